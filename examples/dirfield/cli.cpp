@@ -1,0 +1,213 @@
+// The dirfield command-line program: argument parsing, reports, thread limit, input (see cli.h).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "cli.h"
+
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <sstream>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
+namespace cli {
+
+namespace {
+
+const std::vector<Option>& common_options() {
+  static const std::vector<Option> options = {
+      {"report", "FILE.json", "write stage timings and counts as JSON"},
+      {"threads", "N", "use at most N threads (default: all cores)"},
+      {"help", "", "show this help"},
+  };
+  return options;
+}
+
+const Option* find_option(const Command& command, const std::string& name) {
+  for (const auto* list : {&command.options, &common_options()})
+    for (const Option& option : *list)
+      if (option.name == name) return &option;
+  return nullptr;
+}
+
+std::string json_string(const std::string& s) {
+  std::ostringstream out;
+  out << '"';
+  for (unsigned char c : s) {
+    if (c == '"' || c == '\\') out << '\\' << c;
+    else if (c < 0x20) out << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
+    else out << c;
+  }
+  out << '"';
+  return out.str();
+}
+
+}  // namespace
+
+std::string usage(const Command& command) {
+  std::ostringstream out;
+  out << "usage: dirfield " << command.name;
+  for (const auto& p : command.positionals) out << ' ' << p;
+  out << " [options]\n\n" << command.summary << "\n\noptions:\n";
+  for (const auto* list : {&command.options, &common_options()})
+    for (const Option& option : *list) {
+      std::string left = "--" + option.name + (option.value_name.empty() ? "" : " " + option.value_name);
+      out << "  " << std::left << std::setw(28) << left << ' ' << option.help
+          << (option.repeatable ? " (repeatable)" : "") << '\n';
+    }
+  return out.str();
+}
+
+Arguments parse(const Command& command, int argc, char** argv, int first) {
+  Arguments args;
+  args.command = &command;
+  for (int i = first; i < argc; ++i) {
+    const std::string word = argv[i];
+    if (word.rfind("--", 0) == 0 && word.size() > 2) {
+      std::string name = word.substr(2), value;
+      const std::size_t equals = name.find('=');
+      const bool inline_value = equals != std::string::npos;
+      if (inline_value) {
+        value = name.substr(equals + 1);
+        name = name.substr(0, equals);
+      }
+      const Option* option = find_option(command, name);
+      if (!option) throw Usage_error("unknown option --" + name);
+      if (option->value_name.empty()) {
+        if (inline_value) throw Usage_error("--" + name + " takes no value");
+      } else if (!inline_value) {
+        if (i + 1 >= argc) throw Usage_error("--" + name + " needs a value (" + option->value_name + ")");
+        value = argv[++i];
+      }
+      auto& slot = args.values[name];
+      if (!slot.empty() && !option->repeatable) throw Usage_error("--" + name + " is given twice");
+      slot.push_back(value);
+    } else {
+      args.positional.push_back(word);
+    }
+  }
+  if (args.has("help")) return args;
+  if (args.positional.size() < command.positionals.size())
+    throw Usage_error("missing " + command.positionals[args.positional.size()]);
+  if (args.positional.size() > command.positionals.size())
+    throw Usage_error("unexpected argument '" + args.positional[command.positionals.size()] + "'");
+  return args;
+}
+
+std::string Arguments::text(const std::string& name, const std::string& fallback) const {
+  auto it = values.find(name);
+  return it == values.end() ? fallback : it->second.back();
+}
+
+std::vector<std::string> Arguments::all(const std::string& name) const {
+  auto it = values.find(name);
+  return it == values.end() ? std::vector<std::string>{} : it->second;
+}
+
+long parse_integer(const std::string& what, const std::string& text, long min, long max) {
+  std::size_t used = 0;
+  long value = 0;
+  try {
+    value = std::stol(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size())
+    throw Usage_error(what + ": expected an integer, got '" + text + "'");
+  if (value < min || value > max)
+    throw Usage_error(what + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  return value;
+}
+
+double parse_real(const std::string& what, const std::string& text, double min, double max) {
+  std::size_t used = 0;
+  double value = 0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size() || !std::isfinite(value))
+    throw Usage_error(what + ": expected a finite number, got '" + text + "'");
+  if (value < min || value > max) {
+    std::ostringstream range;
+    range << what << ": " << text << " is out of range [" << min << ", " << max << "]";
+    throw Usage_error(range.str());
+  }
+  return value;
+}
+
+long Arguments::integer(const std::string& name, long fallback, long min, long max) const {
+  return has(name) ? parse_integer("--" + name, text(name), min, max) : fallback;
+}
+
+double Arguments::real(const std::string& name, double fallback, double min, double max) const {
+  return has(name) ? parse_real("--" + name, text(name), min, max) : fallback;
+}
+
+void Report::stage(const std::string& name) {
+  end_stage();
+  current_ = name;
+  start_ = std::chrono::steady_clock::now();
+}
+
+void Report::end_stage() {
+  if (current_.empty()) return;
+  stages_.emplace_back(current_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+  current_.clear();
+}
+
+void Report::write(const std::string& filename) {
+  end_stage();
+  dirfield::internal::Atomic_file file(filename, std::ios::out);
+  std::ostream& out = file.stream();
+  out << std::setprecision(10) << "{\n  \"stages_seconds\": {";
+  for (std::size_t i = 0; i != stages_.size(); ++i)
+    out << (i ? ", " : "") << json_string(stages_[i].first) << ": " << stages_[i].second;
+  out << "}";
+  for (const auto& [name, value] : numbers_) {
+    out << ",\n  " << json_string(name) << ": ";
+    if (std::isfinite(value)) out << value;
+    else out << "null";
+  }
+  for (const auto& [name, value] : texts_) out << ",\n  " << json_string(name) << ": " << json_string(value);
+  out << "\n}\n";
+  file.commit();
+}
+
+Thread_limit::Thread_limit(long threads) : threads_(int(threads)) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if (threads > 0)
+    control_ = std::make_shared<tbb::global_control>(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+  threads_ = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+#else
+  threads_ = 1;  // built without TBB: everything runs on one thread
+#endif
+}
+
+Thread_limit::~Thread_limit() = default;
+
+Point_cloud read_point_cloud(const std::string& filename) {
+  using Point_and_normal = std::pair<Point, Vector>;
+  std::vector<Point_and_normal> read;
+  const auto info = dirfield::IO::read_points(
+      filename, std::back_inserter(read),
+      dirfield::parameters::point_map(CGAL::First_of_pair_property_map<Point_and_normal>())
+          .normal_map(CGAL::Second_of_pair_property_map<Point_and_normal>()));
+  Point_cloud cloud;
+  cloud.filename = filename;
+  cloud.has_normals = info.has_normals;
+  cloud.points.reserve(read.size());
+  cloud.normals.reserve(read.size());
+  for (const auto& [p, n] : read) {
+    cloud.points.push_back(p);
+    cloud.normals.push_back(n);
+  }
+  cloud.indices.resize(read.size());
+  for (std::size_t i = 0; i != read.size(); ++i) cloud.indices[i] = i;
+  return cloud;
+}
+
+}  // namespace cli

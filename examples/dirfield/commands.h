@@ -1,0 +1,14 @@
+// The dirfield program's sub-commands, one file each.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_COMMANDS_H
+#define DIRFIELD_COMMANDS_H
+
+#include "cli.h"
+
+namespace cli {
+const Command& info_command();
+const Command& normals_command();
+}  // namespace cli
+
+#endif  // DIRFIELD_COMMANDS_H

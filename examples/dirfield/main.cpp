@@ -1,0 +1,65 @@
+// dirfield: the command-line program over the dirfield library.
+//
+//   dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]
+//
+// Exit codes: 0 on success, 1 on bad input (a one-line reason on stderr), 2 on a usage error.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "commands.h"
+
+#include <dirfield/errors.h>
+
+#include <iostream>
+
+namespace {
+
+const std::vector<const cli::Command*>& commands() {
+  static const std::vector<const cli::Command*> all = {&cli::info_command(), &cli::normals_command()};
+  return all;
+}
+
+void print_overview(std::ostream& out) {
+  out << "usage: dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]\n\ncommands:\n";
+  for (const cli::Command* command : commands())
+    out << "  " << command->name << std::string(12 - std::min<std::size_t>(11, command->name.size()), ' ')
+        << command->summary.substr(0, command->summary.find('\n')) << '\n';
+  out << "\n'dirfield COMMAND --help' describes a command.\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    print_overview(std::cerr);
+    return 2;
+  }
+  const std::string name = argv[1];
+  if (name == "--help" || name == "-h" || name == "help") {
+    print_overview(std::cout);
+    return 0;
+  }
+  const cli::Command* command = nullptr;
+  for (const cli::Command* c : commands())
+    if (c->name == name) command = c;
+  if (!command) {
+    std::cerr << "dirfield: unknown command '" << name << "' (try dirfield --help)\n";
+    return 2;
+  }
+  try {
+    const cli::Arguments args = cli::parse(*command, argc, argv, 2);
+    if (args.has("help")) {
+      std::cout << cli::usage(*command);
+      return 0;
+    }
+    return command->run(args);
+  } catch (const cli::Usage_error& e) {
+    std::cerr << "dirfield " << name << ": " << e.what() << " (try dirfield " << name << " --help)\n";
+    return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "dirfield " << name << ": out of memory\n";
+    return 1;
+  } catch (const std::exception& e) {
+    std::cerr << "dirfield " << name << ": " << e.what() << '\n';
+    return 1;
+  }
+}

@@ -1,0 +1,406 @@
+// dirfield: the neighborhood graph of a point set, built once and used by every later algorithm.
+//
+// Computes, for each point, its neighbors within a radius h (default: `spacing_factor` times CGAL's
+// average spacing), or optionally its k nearest (made symmetric), in compressed sparse row arrays.
+// Input: a range of points with a point map. Output: a `Neighborhood_graph`.
+//
+// The graph stores its own copy of the points, in double precision and in spatial (Hilbert) order: vertex v
+// is the user's point `input_index(v)`. Edge lengths are computed from these points, exactly, rather than
+// stored; that keeps the graph at 4 bytes per neighbor (plus 32 bytes per point). Neighbor lists are sorted
+// by vertex. Construction is parallel with TBB and gives the same arrays at any thread count.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_NEIGHBORHOOD_GRAPH_H
+#define DIRFIELD_NEIGHBORHOOD_GRAPH_H
+
+#include <dirfield/errors.h>
+#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/kernel.h>
+#include <dirfield/internal/parallel.h>
+#include <dirfield/internal/spatial_order.h>
+#include <dirfield/parameters.h>
+
+#include <CGAL/tags.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace dirfield {
+
+/// The connected components of a graph.
+struct Graph_components {
+  std::vector<std::uint32_t> component_of;  ///< per vertex; components are numbered by their first vertex
+  std::vector<std::size_t> size;            ///< per component
+  std::size_t count() const { return size.size(); }
+};
+
+class Neighborhood_graph {
+ public:
+  using Vertex = std::uint32_t;
+  using Point = internal::Point;
+
+  /// The neighbors of one vertex: a contiguous, sorted range of vertices.
+  class Neighbor_range {
+   public:
+    Neighbor_range(const Vertex* b, const Vertex* e) : begin_(b), end_(e) {}
+    const Vertex* begin() const { return begin_; }
+    const Vertex* end() const { return end_; }
+    std::size_t size() const { return std::size_t(end_ - begin_); }
+    bool empty() const { return begin_ == end_; }
+    Vertex operator[](std::size_t i) const { return begin_[i]; }
+
+   private:
+    const Vertex *begin_, *end_;
+  };
+
+  Neighborhood_graph() = default;
+
+  /// Assembles a graph from its arrays: `points` in the graph's vertex order, `input_index[v]` the user's
+  /// index of vertex v, and CSR arrays (`offsets` has one entry per vertex plus one; the neighbors of v are
+  /// `targets[offsets[v] .. offsets[v+1])`). Throws `Invalid_input` if the arrays are inconsistent.
+  Neighborhood_graph(internal::Point_array points, internal::Index_array input_index,
+                     internal::Index_array offsets, internal::Index_array targets, double radius)
+      : points_(std::move(points)), input_index_(std::move(input_index)), offsets_(std::move(offsets)),
+        targets_(std::move(targets)), radius_(radius) {
+    const std::size_t n = points_.size();
+    if (input_index_.size() != n || offsets_.size() != n + 1 || offsets_.front() != 0 ||
+        offsets_.back() != targets_.size() || !std::is_sorted(offsets_.begin(), offsets_.end()))
+      throw Invalid_input("neighborhood graph: inconsistent CSR arrays");
+    for (Vertex t : targets_)
+      if (t >= n) throw Invalid_input("neighborhood graph: neighbor index out of range");
+  }
+
+  std::size_t number_of_vertices() const { return points_.size(); }
+  /// Directed edges: a symmetric pair of neighbors counts twice.
+  std::size_t number_of_edges() const { return targets_.size(); }
+  Neighbor_range neighbors(Vertex v) const {
+    return {targets_.data() + offsets_[v], targets_.data() + offsets_[v + 1]};
+  }
+  std::size_t degree(Vertex v) const { return offsets_[v + 1] - offsets_[v]; }
+  /// The position of vertex v (working precision).
+  const Point& point(Vertex v) const { return points_[v]; }
+  const internal::Point_array& points() const { return points_; }
+  /// The index, in the user's range, of the point that vertex v stands for.
+  std::size_t input_index(Vertex v) const { return input_index_[v]; }
+  /// The inverse of `input_index`: the vertex of each of the user's points.
+  std::vector<Vertex> vertex_of_input() const {
+    std::vector<Vertex> vertex(points_.size());
+    for (Vertex v = 0; v != Vertex(points_.size()); ++v) vertex[input_index_[v]] = v;
+    return vertex;
+  }
+  /// h: the search radius (for a k-nearest graph, its longest edge). Edges added for `minimum_neighbors`
+  /// may be longer.
+  double radius() const { return radius_; }
+  double edge_length(Vertex u, Vertex v) const { return std::sqrt(CGAL::squared_distance(points_[u], points_[v])); }
+  double mean_degree() const { return points_.empty() ? 0. : double(targets_.size()) / double(points_.size()); }
+
+  /// Connected components by breadth-first search; deterministic (numbered in vertex order).
+  Graph_components connected_components() const {
+    const Vertex none = std::numeric_limits<Vertex>::max();
+    Graph_components c;
+    c.component_of.assign(points_.size(), none);
+    std::vector<Vertex> queue;
+    for (Vertex seed = 0; seed != Vertex(points_.size()); ++seed) {
+      if (c.component_of[seed] != none) continue;
+      const auto id = std::uint32_t(c.size.size());
+      queue.assign(1, seed);
+      c.component_of[seed] = id;
+      for (std::size_t head = 0; head != queue.size(); ++head)
+        for (Vertex w : neighbors(queue[head]))
+          if (c.component_of[w] == none) {
+            c.component_of[w] = id;
+            queue.push_back(w);
+          }
+      c.size.push_back(queue.size());
+    }
+    return c;
+  }
+
+  /// Bytes held by the graph's arrays.
+  std::size_t memory_bytes() const {
+    return points_.capacity() * sizeof(Point) + input_index_.capacity() * sizeof(std::uint32_t) +
+           offsets_.capacity() * sizeof(std::uint32_t) + targets_.capacity() * sizeof(Vertex);
+  }
+
+ private:
+  internal::Point_array points_;
+  internal::Index_array input_index_;
+  internal::Index_array offsets_{0};
+  internal::Index_array targets_;
+  double radius_ = 0;
+};
+
+/// The default radius is this many average spacings (CGAL's definition, `compute_average_spacing` with k = 6).
+/// On uniform random surface samples it gives about 20 neighbors per point (2.5 gives 14, and on 1M random
+/// sphere samples already leaves a point isolated).
+constexpr double default_spacing_factor = 3;
+/// In the default radius graph, a point with fewer neighbors than this within h also gets its nearest ones
+/// (symmetrically), so that sparse regions and stray points stay connected to the surface.
+constexpr unsigned default_minimum_neighbors = 6;
+/// The graph-size guard: building fails with `Resource_error` beyond this many bytes of neighbor lists.
+constexpr double default_maximum_graph_bytes = 4. * (1u << 30);
+
+namespace internal {
+
+/// The radius-h neighbors of every point of `tree`, excluding itself, sorted; CSR arrays.
+/// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
+template <class ConcurrencyTag>
+void radius_neighbors(const Point_array& points, const Point_tree& tree, double h, double expected_degree,
+                      unsigned minimum_degree, Index_array& offsets, Index_array& targets) {
+  const double h2 = h * h;
+  const double search_radius = h * (1 + 1e-7);  // a little more, then the exact test
+  // Blocks depend on n only (determinism); big ones get huge pages (Large_allocator.h).
+  const std::size_t block = std::clamp<std::size_t>(points.size() / 64, 1024, 1 << 15);
+  std::vector<Index_array> lists((points.size() + block - 1) / block);
+  offsets.assign(points.size() + 1, 0);
+  for_each_block<ConcurrencyTag>(points.size(), block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+    std::vector<std::uint32_t> found;
+    lists[b].reserve(std::size_t(double(end - begin) * expected_degree * 1.25));
+    for (std::size_t v = begin; v != end; ++v) {
+      found.clear();
+      tree.points_in_ball(points[v], search_radius, found);
+      auto keep = std::remove_if(found.begin(), found.end(), [&](std::uint32_t w) {
+        return w == v || CGAL::squared_distance(points[v], points[w]) > h2;
+      });
+      std::sort(found.begin(), keep);
+      lists[b].insert(lists[b].end(), found.begin(), keep);
+      offsets[v + 1] = std::uint32_t(keep - found.begin());
+    }
+  });
+  std::uint64_t total = 0;
+  for (const auto& list : lists) total += list.size();
+  if (total >= std::numeric_limits<std::uint32_t>::max())
+    throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges: use a smaller radius");
+  // Room for the edges `add_symmetric_edges` will add to and from the points below the minimum degree.
+  std::uint64_t room = 0;
+  for (std::size_t v = 0; v != points.size(); ++v)
+    if (offsets[v + 1] < minimum_degree) room += 2 * minimum_degree;
+  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  targets.reserve(offsets.back() + room);
+  targets.resize(offsets.back());
+  for (std::size_t b = 0; b != lists.size(); ++b)
+    std::copy(lists[b].begin(), lists[b].end(), targets.begin() + offsets[std::min(points.size(), b * block)]);
+}
+
+/// The k nearest points of each vertex in `vertices` (within `max_radius`, excluding itself; ties broken by
+/// index so that the result does not depend on the tree's traversal), as directed edges (vertex, neighbor).
+template <class ConcurrencyTag>
+std::vector<std::pair<std::uint32_t, std::uint32_t>> nearest_edges(const Point_array& points,
+                                                                   const Point_tree& tree,
+                                                                   const Index_array& vertices,
+                                                                   unsigned k, double max_radius) {
+  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> nearest(vertices.size() * std::size_t(k), none);
+  for_each_block<ConcurrencyTag>(vertices.size(), 2048, [&](std::size_t, std::size_t begin, std::size_t end) {
+    std::vector<std::pair<std::uint32_t, double>> found;
+    for (std::size_t i = begin; i != end; ++i) {
+      const std::uint32_t v = vertices[i];
+      found.clear();
+      tree.nearest(points[v], k + 1, found);
+      std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+        return a.second != b.second ? a.second < b.second : a.first < b.first;
+      });
+      std::size_t kept = 0;
+      for (const auto& [w, d2] : found)
+        if (w != v && kept < k && d2 <= max_radius * max_radius) nearest[i * k + kept++] = w;
+    }
+  });
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+  for (std::size_t i = 0; i != nearest.size(); ++i)
+    if (nearest[i] != none) edges.emplace_back(vertices[i / k], nearest[i]);
+  return edges;
+}
+
+/// Adds `edges` and their reverses to the CSR graph (offsets, targets), keeping each list sorted and free
+/// of duplicates. In place: lists move towards the end, last vertex first, so no second copy of the graph
+/// is allocated if `targets` has the capacity.
+inline void add_symmetric_edges(std::vector<std::pair<std::uint32_t, std::uint32_t>> edges, Index_array& offsets,
+                                Index_array& targets) {
+  const std::size_t added = edges.size();
+  for (std::size_t i = 0; i != added; ++i) edges.emplace_back(edges[i].second, edges[i].first);
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  const std::size_t n = offsets.size() - 1;
+
+  // The merged list of one vertex: its old list and its new neighbors, sorted, without duplicates.
+  std::vector<std::uint32_t> merged;
+  auto merge = [&](std::size_t v, std::vector<std::pair<std::uint32_t, std::uint32_t>>::const_iterator extra) {
+    merged.clear();
+    auto old = targets.begin() + offsets[v], old_end = targets.begin() + offsets[v + 1];
+    for (; extra != edges.end() && extra->first == v; ++extra) {
+      for (; old != old_end && *old < extra->second; ++old) merged.push_back(*old);
+      if (old != old_end && *old == extra->second) ++old;
+      merged.push_back(extra->second);
+    }
+    merged.insert(merged.end(), old, old_end);
+  };
+
+  // New list sizes, then new offsets.
+  std::vector<std::pair<std::size_t, std::size_t>> first_extra;  // (vertex, index into edges)
+  for (std::size_t i = 0; i != edges.size(); ++i)
+    if (i == 0 || edges[i].first != edges[i - 1].first) first_extra.emplace_back(edges[i].first, i);
+  std::vector<std::uint64_t> new_end(n);
+  {
+    std::uint64_t end = 0;
+    auto next = first_extra.begin();
+    for (std::size_t v = 0; v != n; ++v) {
+      std::size_t size = offsets[v + 1] - offsets[v];
+      if (next != first_extra.end() && next->first == v) {
+        merge(v, edges.begin() + std::ptrdiff_t((next++)->second));
+        size = merged.size();
+      }
+      new_end[v] = end += size;
+    }
+    if (end >= std::numeric_limits<std::uint32_t>::max())
+      throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges");
+    targets.resize(end);
+  }
+  // Move the lists, last vertex first (a list never moves down, so nothing is overwritten before it moves).
+  auto next = first_extra.rbegin();
+  for (std::size_t v = n; v-- != 0;) {
+    const std::uint64_t new_begin = v == 0 ? 0 : new_end[v - 1];
+    if (next != first_extra.rend() && next->first == v) {
+      merge(v, edges.begin() + std::ptrdiff_t((next++)->second));
+      std::copy(merged.begin(), merged.end(), targets.begin() + std::ptrdiff_t(new_begin));
+    } else {
+      std::copy_backward(targets.begin() + offsets[v], targets.begin() + offsets[v + 1],
+                         targets.begin() + std::ptrdiff_t(new_end[v]));
+    }
+  }
+  for (std::size_t v = 0; v != n; ++v) offsets[v + 1] = std::uint32_t(new_end[v]);
+}
+
+/// CGAL's average spacing (`compute_average_spacing` with k = 6: the mean, over points, of the distances to
+/// the point itself and its 6 nearest neighbors, divided by 7), computed on the graph's tree. Above 20,000
+/// points it is estimated from 20,000 query points spread evenly along the spatial order; that changes the
+/// estimate by well under 1% and costs 50 times less on a million points.
+template <class ConcurrencyTag>
+double average_spacing(const Point_array& points, const Point_tree& tree) {
+  const std::size_t n = points.size(), queries = std::min<std::size_t>(n, 20000), block = 1000;
+  std::vector<double> block_sums((queries + block - 1) / block, 0.);
+  for_each_block<ConcurrencyTag>(queries, block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+    std::vector<std::pair<std::uint32_t, double>> found;
+    for (std::size_t q = begin; q != end; ++q) {
+      found.clear();
+      tree.nearest(points[q * n / queries], 7, found);
+      double sum = 0;
+      for (const auto& neighbor : found) sum += std::sqrt(neighbor.second);
+      block_sums[b] += sum / double(found.size());
+    }
+  });
+  double total = 0;  // summed in block order: the same at any thread count
+  for (double sum : block_sums) total += sum;
+  return total / double(queries);
+}
+
+/// Estimates the mean degree of a radius-h graph from a sample of vertices, and throws `Resource_error` if
+/// the graph would exceed `max_bytes` or the 32-bit edge index.
+inline double estimate_degree(const Point_array& points, const Point_tree& tree, double h, double max_bytes) {
+  const std::size_t n = points.size(), samples = std::min<std::size_t>(n, 64);
+  double total = 0;
+  for (std::size_t s = 0; s != samples; ++s) total += double(tree.count_in_ball(points[s * n / samples], h));
+  const double edges = total / double(samples) * double(n);
+  const double bytes = edges * sizeof(std::uint32_t);
+  if (bytes > max_bytes || edges >= double(std::numeric_limits<std::uint32_t>::max()))
+    throw Resource_error("neighborhood radius " + std::to_string(h) + " gives about " +
+                         std::to_string(std::llround(edges / double(n))) + " neighbors per point; the graph of " +
+                         std::to_string(n) + " points would need " + std::to_string(std::llround(bytes / 1e6)) +
+                         " MB (limit " + std::to_string(std::llround(max_bytes / 1e6)) + " MB): use a smaller radius");
+  return edges / double(n);
+}
+
+}  // namespace internal
+
+/// Builds the neighborhood graph of `points`.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag` or `CGAL::Parallel_tag`; the result does not depend on it.
+/// \tparam PointRange a range of elements from which the point map reads points of a CGAL kernel.
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map} the points; default: `CGAL::Identity_property_map` \cgalParamNEnd
+///   \cgalParamNBegin{neighbor_radius} h, the search radius; default: `spacing_factor` times the average
+///     spacing \cgalParamNEnd
+///   \cgalParamNBegin{spacing_factor} the default radius in average spacings; default: 3 \cgalParamNEnd
+///   \cgalParamNBegin{neighbor_count} k: build the symmetric k-nearest graph instead (within
+///     `neighbor_radius` if that is given too); default: unused \cgalParamNEnd
+///   \cgalParamNBegin{minimum_neighbors} m: in a radius graph, a point with fewer than m neighbors
+///     within h is also joined to its m nearest points (both ways); 0 gives the plain radius graph;
+///     default: 6 \cgalParamNEnd
+///   \cgalParamNBegin{maximum_graph_bytes} the size guard; default: 4 GiB \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// Throws `Invalid_input` (empty input, a non-finite coordinate, a radius that is not positive, or one that
+/// cannot be estimated because all points coincide) and `Resource_error` (the graph would not fit).
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
+Neighborhood_graph build_neighborhood_graph(const PointRange& points,
+                                            const NamedParameters& np = parameters::default_values()) {
+  using parameters::is_default_parameter;
+  using parameters::value_or;
+  internal::Point_array input = internal::copy_points(points, np);
+  if (input.size() >= std::numeric_limits<std::uint32_t>::max())
+    throw Resource_error("more than 2^32 - 2 points");
+
+  internal::Index_array order = internal::hilbert_order<ConcurrencyTag>(input);
+  internal::Point_array sorted(input.size());
+  for (std::size_t v = 0; v != order.size(); ++v) sorted[v] = input[order[v]];
+  input = {};
+
+  double h = value_or(np, CGAL::internal_np::neighbor_radius, 0.);
+  const bool radius_given = !is_default_parameter<NamedParameters, CGAL::internal_np::neighbor_radius_t>::value;
+  if (radius_given && !(h > 0 && std::isfinite(h)))
+    throw Invalid_input("neighbor_radius must be positive and finite, not " + std::to_string(h));
+  const unsigned k = value_or(np, internal_np::neighbor_count, 0u);
+  const bool knn = !is_default_parameter<NamedParameters, internal_np::neighbor_count_t>::value;
+  if (knn && k == 0) throw Invalid_input("neighbor_count must be at least 1");
+
+  const internal::Point_tree tree(sorted, ConcurrencyTag());
+  if (!radius_given && !knn) {
+    const double factor = value_or(np, internal_np::spacing_factor, default_spacing_factor);
+    if (!(factor > 0 && std::isfinite(factor)))
+      throw Invalid_input("spacing_factor must be positive and finite, not " + std::to_string(factor));
+    if (sorted.size() < 2) throw Invalid_input("one point has no neighbors; give neighbor_radius to build its graph");
+    const double spacing = internal::average_spacing<ConcurrencyTag>(sorted, tree);
+    if (!(spacing > 0)) throw Invalid_input("all points coincide: the average spacing is 0");
+    h = factor * spacing;
+  }
+
+  internal::Index_array offsets(sorted.size() + 1, 0), targets;
+  internal::Index_array sparse;  // vertices that get their nearest neighbors added
+  unsigned nearest = 0;
+  double max_nearest_distance = std::numeric_limits<double>::infinity();
+  if (knn) {
+    nearest = k;
+    if (radius_given) max_nearest_distance = h;
+    sparse.resize(sorted.size());
+    std::iota(sparse.begin(), sparse.end(), std::uint32_t(0));
+    targets.reserve(2 * std::size_t(k) * sorted.size());
+  } else {
+    const double degree = internal::estimate_degree(
+        sorted, tree, h, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
+    nearest = value_or(np, internal_np::minimum_neighbors, default_minimum_neighbors);
+    internal::radius_neighbors<ConcurrencyTag>(sorted, tree, h, degree, nearest, offsets, targets);
+    for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)
+      if (offsets[v + 1] - offsets[v] < nearest) sparse.push_back(v);
+  }
+  if (!sparse.empty())
+    internal::add_symmetric_edges(
+        internal::nearest_edges<ConcurrencyTag>(sorted, tree, sparse, nearest, max_nearest_distance), offsets, targets);
+  if (knn) {  // a k-nearest graph's radius is its longest edge
+    double longest2 = 0;
+    for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)
+      for (std::uint32_t e = offsets[v]; e != offsets[v + 1]; ++e)
+        longest2 = std::max(longest2, CGAL::squared_distance(sorted[v], sorted[targets[e]]));
+    h = std::sqrt(longest2);
+  }
+  return Neighborhood_graph(std::move(sorted), std::move(order), std::move(offsets), std::move(targets), h);
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_NEIGHBORHOOD_GRAPH_H

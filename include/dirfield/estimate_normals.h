@@ -1,0 +1,234 @@
+// dirfield: oriented normals for a point set.
+//
+// `estimate_normals` computes a unit normal per point with CGAL's jet fitting (`CGAL::jet_estimate_normals`)
+// and orients them with CGAL's minimum spanning tree propagation (`CGAL::mst_orient_normals`). The points the
+// spanning tree cannot reach (another connected component of its k-nearest graph) are not dropped: each such
+// component is oriented in turn by the same method, seeded at its highest point, whose normal is made to
+// point up (+z). On a closed surface that makes every normal point outward.
+//
+// `prepare_normals` applies the `input_normals` policy: use the normals the input has (an error names the
+// first zero or non-finite one), estimate them all, or re-estimate only the bad ones.
+//
+// Both work on index ranges over private copies in spatial order: the user's range is never reordered
+// (`mst_orient_normals` reorders the range it is given; CGAL-NOTES.md section 4).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_ESTIMATE_NORMALS_H
+#define DIRFIELD_ESTIMATE_NORMALS_H
+
+#include <dirfield/errors.h>
+#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/kernel.h>
+#include <dirfield/internal/spatial_order.h>
+#include <dirfield/parameters.h>
+
+#include <CGAL/jet_estimate_normals.h>
+#include <CGAL/mst_orient_normals.h>
+#include <CGAL/pca_estimate_normals.h>
+#include <CGAL/tags.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dirfield {
+
+/// What to do with the normals a point set comes with (named parameter `input_normals`).
+enum class Input_normals {
+  use,      ///< use them; a zero or non-finite normal is an error
+  estimate, ///< ignore them and estimate all normals
+  repair    ///< use them, and re-estimate the zero or non-finite ones
+};
+
+/// How normals are fitted (named parameter `normal_estimator`).
+enum class Normal_estimator {
+  jet,  ///< CGAL's jet fitting (`jet_estimate_normals`), degree `degree_fitting`: the default
+  pca   ///< CGAL's principal component analysis (`pca_estimate_normals`): a plane fit
+};
+
+/// What normal estimation did.
+struct Normal_estimation_result {
+  std::size_t estimated = 0;           ///< normals computed by jet fitting
+  std::size_t fallbacks = 0;           ///< degenerate fits (a zero or non-finite normal) replaced by +z
+  std::size_t oriented_by_mst = 0;     ///< oriented by the spanning tree from the highest point
+  std::size_t extra_components = 0;    ///< further components, each oriented from its own highest point
+  std::size_t points_in_extra_components = 0;
+  std::size_t repaired = 0;            ///< with `Input_normals::repair`: given normals that were replaced
+};
+
+/// The default number of neighbors for jet fitting and orientation.
+constexpr unsigned default_normal_neighbors = 18;
+
+namespace internal {
+
+struct Normal_options {
+  Normal_estimator estimator = Normal_estimator::jet;
+  unsigned neighbors = default_normal_neighbors;
+  int degree = 2;
+
+  template <class NP>
+  static Normal_options from(const NP& np) {
+    using parameters::value_or;
+    return {value_or(np, internal_np::normal_estimator, Normal_estimator::jet),
+            unsigned(value_or(np, internal_np::normal_neighbors, default_normal_neighbors)),
+            int(value_or(np, CGAL::internal_np::degree_fitting, 2))};
+  }
+};
+
+// Property maps keyed by a 32-bit index into the working arrays.
+using Index_point_map = boost::iterator_property_map<const Point*, boost::typed_identity_property_map<std::uint32_t>,
+                                                     Point, const Point&>;
+using Index_vector_map = boost::iterator_property_map<Vector*, boost::typed_identity_property_map<std::uint32_t>,
+                                                      Vector, Vector&>;
+
+/// Estimates and orients normals for `points` (working copies, user order) into `normals`.
+template <class ConcurrencyTag>
+Normal_estimation_result estimate_normals(const Point_array& points, const Normal_options& options,
+                                          Vector_array& normals) {
+  const std::size_t n = points.size();
+  unsigned k = options.neighbors;
+  int degree = options.degree;
+  if (n < 3) throw Invalid_input("normal estimation needs at least 3 points, not " + std::to_string(n));
+  // Jet fitting of degree d needs (d+1)(d+2)/2 points; a tiny input gets a plane fit instead.
+  k = std::max(2u, std::min<unsigned>(k, unsigned(std::min<std::size_t>(n - 1, 1u << 20))));
+  if ((degree + 1) * (degree + 2) / 2 > int(k) + 1) degree = 1;
+
+  Normal_estimation_result result;
+  normals.assign(n, Vector(0, 0, 0));
+  Index_array ids = hilbert_order<ConcurrencyTag>(points);
+  const Index_point_map point_map(points.data());
+  const Index_vector_map normal_map(normals.data());
+  const auto np = CGAL::parameters::point_map(point_map).normal_map(normal_map).geom_traits(Work_kernel());
+  if (options.estimator == Normal_estimator::pca) CGAL::pca_estimate_normals<ConcurrencyTag>(ids, k, np);
+  else CGAL::jet_estimate_normals<ConcurrencyTag>(ids, k, np.degree_fitting(degree));
+  result.estimated = n;
+  for (Vector& normal : normals) {
+    const double length2 = normal.squared_length();
+    if (!(length2 > 0) || !std::isfinite(length2)) {
+      normal = Vector(0, 0, 1);
+      ++result.fallbacks;
+    } else {
+      normal = normal / std::sqrt(length2);
+    }
+  }
+
+  auto first_unoriented = CGAL::mst_orient_normals(ids, k, np);
+  result.oriented_by_mst = std::size_t(first_unoriented - ids.begin());
+  // Each call orients at least its range's highest point, so this loop ends.
+  Index_array rest(first_unoriented, ids.end());
+  while (!rest.empty()) {
+    const std::size_t before = rest.size();
+    rest.erase(rest.begin(), CGAL::mst_orient_normals(rest, std::min<unsigned>(k, unsigned(before)), np));
+    ++result.extra_components;
+    result.points_in_extra_components += before - rest.size();
+  }
+  return result;
+}
+
+inline bool is_valid_normal(const Vector& v) { return is_finite(v) && v.squared_length() > 0; }
+
+/// The index of the first zero or non-finite normal, or `normals.size()`.
+inline std::size_t first_invalid_normal(const Vector_array& normals) {
+  return std::size_t(std::find_if_not(normals.begin(), normals.end(), is_valid_normal) - normals.begin());
+}
+
+/// Re-estimates the invalid entries of `normals`, orienting each like the sum of the valid given normals
+/// among its k nearest points (or, with none, as the spanning tree oriented it).
+template <class ConcurrencyTag>
+Normal_estimation_result repair_normals(const Point_array& points, const Normal_options& options,
+                                        Vector_array& normals) {
+  Vector_array estimated;
+  Normal_estimation_result result = estimate_normals<ConcurrencyTag>(points, options, estimated);
+  const unsigned k = options.neighbors;
+  const Point_tree tree(points, ConcurrencyTag());
+  std::vector<std::pair<std::uint32_t, double>> near;
+  std::vector<std::size_t> invalid;
+  for (std::size_t i = 0; i != normals.size(); ++i)
+    if (!is_valid_normal(normals[i])) invalid.push_back(i);
+  for (std::size_t i : invalid) {
+    near.clear();
+    tree.nearest(points[i], k + 1, near);
+    Vector sum(0, 0, 0);
+    for (const auto& neighbor : near)
+      if (is_valid_normal(normals[neighbor.first])) sum = sum + normals[neighbor.first];
+    normals[i] = sum * estimated[i] < 0 ? -estimated[i] : estimated[i];
+  }
+  result.repaired = invalid.size();
+  return result;
+}
+
+template <class PointRange, class NP>
+void write_normals(PointRange& points, const NP& np, const Vector_array& normals) {
+  using Helper = Np_helper<PointRange, NP>;
+  static_assert(Helper::has_normal_map(), "dirfield: this function needs a normal_map named parameter");
+  auto normal_map = Helper::get_normal_map(points, np);
+  using User_vector = typename boost::property_traits<decltype(normal_map)>::value_type;
+  std::size_t i = 0;
+  for (auto&& element : points) put(normal_map, element, from_work_vector<User_vector>(normals[i++]));
+}
+
+template <class PointRange, class NP>
+Vector_array read_normals(const PointRange& points, const NP& np) {
+  using Helper = Np_helper<PointRange, NP>;
+  static_assert(Helper::has_normal_map(), "dirfield: this function needs a normal_map named parameter");
+  auto normal_map = Helper::get_normal_map(points, np);
+  Vector_array normals;
+  normals.reserve(points.size());
+  for (const auto& element : points) normals.push_back(to_work_vector(get(normal_map, element)));
+  return normals;
+}
+
+}  // namespace internal
+
+/// Estimates an oriented unit normal for every point and writes it through the normal map.
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map} the points; default: `CGAL::Identity_property_map` \cgalParamNEnd
+///   \cgalParamNBegin{normal_map} where the normals are written (required) \cgalParamNEnd
+///   \cgalParamNBegin{normal_estimator} `Normal_estimator::jet` or `Normal_estimator::pca`; default: jet
+///     \cgalParamNEnd
+///   \cgalParamNBegin{normal_neighbors} k for fitting and orientation; default: 18 \cgalParamNEnd
+///   \cgalParamNBegin{degree_fitting} the jet's degree; default: 2 (1 below 6 points) \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// Throws `Invalid_input` for fewer than 3 points or a non-finite coordinate.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
+Normal_estimation_result estimate_normals(PointRange& points, const NamedParameters& np = parameters::default_values()) {
+  const internal::Point_array work = internal::copy_points(points, np);
+  internal::Vector_array normals;
+  const Normal_estimation_result result =
+      internal::estimate_normals<ConcurrencyTag>(work, internal::Normal_options::from(np), normals);
+  internal::write_normals(points, np, normals);
+  return result;
+}
+
+/// Makes sure every point has a valid normal, following the `input_normals` policy (default:
+/// `Input_normals::use`): with `use`, throws `Invalid_input` naming the first zero or non-finite normal;
+/// with `estimate`, calls `estimate_normals`; with `repair`, re-estimates only the bad normals.
+/// Valid given normals are normalized in place. Takes the named parameters of `estimate_normals`.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
+Normal_estimation_result prepare_normals(PointRange& points, const NamedParameters& np = parameters::default_values()) {
+  using parameters::value_or;
+  const Input_normals policy = value_or(np, internal_np::input_normals, Input_normals::use);
+  if (policy == Input_normals::estimate) return estimate_normals<ConcurrencyTag>(points, np);
+
+  internal::Vector_array normals = internal::read_normals(points, np);
+  Normal_estimation_result result;
+  const std::size_t bad = internal::first_invalid_normal(normals);
+  if (bad != normals.size()) {
+    if (policy == Input_normals::use)
+      throw Invalid_input("normal " + std::to_string(bad) + " is zero or not finite");
+    result = internal::repair_normals<ConcurrencyTag>(internal::copy_points(points, np),
+                                                      internal::Normal_options::from(np), normals);
+  }
+  for (internal::Vector& normal : normals) normal = normal / std::sqrt(normal.squared_length());
+  internal::write_normals(points, np, normals);
+  return result;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_ESTIMATE_NORMALS_H

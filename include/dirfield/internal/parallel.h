@@ -1,0 +1,64 @@
+// Internal: deterministic parallel loops.
+//
+// Work is split into blocks of a fixed size, independent of the number of threads, and each block writes
+// only its own slots; so the result is the same at any thread count. Without TBB (or with a
+// `CGAL::Sequential_tag`) the blocks run in order on the calling thread.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_INTERNAL_PARALLEL_H
+#define DIRFIELD_INTERNAL_PARALLEL_H
+
+#include <CGAL/tags.h>
+
+#include <algorithm>
+#include <cstddef>
+#include <type_traits>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#endif
+
+namespace dirfield {
+namespace internal {
+
+template <class ConcurrencyTag>
+constexpr bool is_parallel() {
+#ifdef CGAL_LINKED_WITH_TBB
+  return std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value;
+#else
+  static_assert(!std::is_convertible<ConcurrencyTag, CGAL::Parallel_tag>::value,
+                "Parallel_tag is enabled but TBB is unavailable.");
+  return false;
+#endif
+}
+
+/// Calls `body(block_index, begin, end)` for the blocks [b*block_size, min(n, (b+1)*block_size)).
+template <class ConcurrencyTag, class Body>
+void for_each_block(std::size_t n, std::size_t block_size, const Body& body) {
+  const std::size_t blocks = (n + block_size - 1) / block_size;
+  auto run = [&](std::size_t b) { body(b, b * block_size, std::min(n, (b + 1) * block_size)); };
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (is_parallel<ConcurrencyTag>()) {
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, blocks, 1),
+                      [&](const tbb::blocked_range<std::size_t>& r) {
+                        for (std::size_t b = r.begin(); b != r.end(); ++b) run(b);
+                      });
+    return;
+  }
+#endif
+  for (std::size_t b = 0; b != blocks; ++b) run(b);
+}
+
+/// Calls `body(i)` for every i in [0, n); `body` must write only slot i.
+template <class ConcurrencyTag, class Body>
+void for_each_index(std::size_t n, const Body& body) {
+  for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i != end; ++i) body(i);
+  });
+}
+
+}  // namespace internal
+}  // namespace dirfield
+
+#endif  // DIRFIELD_INTERNAL_PARALLEL_H

@@ -1,0 +1,14 @@
+// dirfield's own named parameters, as an X-macro list (no include guard, like CGAL's own list).
+// DIRFIELD_add_named_parameter(tag type, tag value, builder function name)
+// Each name is checked against CGAL's list at compile time: a clash fails to build (see parameters.h).
+
+// neighborhood graph
+DIRFIELD_add_named_parameter(neighbor_count_t, neighbor_count, neighbor_count)
+DIRFIELD_add_named_parameter(spacing_factor_t, spacing_factor, spacing_factor)
+DIRFIELD_add_named_parameter(minimum_neighbors_t, minimum_neighbors, minimum_neighbors)
+DIRFIELD_add_named_parameter(maximum_graph_bytes_t, maximum_graph_bytes, maximum_graph_bytes)
+
+// normals
+DIRFIELD_add_named_parameter(normal_estimator_t, normal_estimator, normal_estimator)
+DIRFIELD_add_named_parameter(normal_neighbors_t, normal_neighbors, normal_neighbors)
+DIRFIELD_add_named_parameter(input_normals_t, input_normals, input_normals)

@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs the Debian packages dirfield builds with (nothing is vendored or downloaded from elsewhere).
+# As root it runs apt-get; otherwise it prints the command and stops.
+set -euo pipefail
+packages=(build-essential cmake libcgal-dev libeigen3-dev libboost-graph-dev libtbb-dev catch2 libbenchmark-dev
+          libpng-dev ccache)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps.sh: all ${#packages[@]} packages are installed"
+  exit 0
+fi
+command=(apt-get install -y --no-install-recommends "${missing[@]}")
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps.sh: missing packages; as root run: ${command[*]}" >&2
+  exit 1
+fi
+# Refresh the package lists only when they are missing or a day old.
+if [ -z "$(find /var/lib/apt/lists -maxdepth 1 -name '*Packages*' -mtime -1 2>/dev/null | head -1)" ]; then
+  apt-get update -q
+fi
+DEBIAN_FRONTEND=noninteractive "${command[@]}"

@@ -1,0 +1,160 @@
+// Generic: the public functions run with Epick, Simple_cartesian<double>, Simple_cartesian<float>, Epeck,
+// CGAL::Point_set_3 and a user's own point struct through property maps, and give the same results.
+#include "support.h"
+
+#include <dirfield/IO/read_points.h>
+#include <dirfield/IO/write_PLY.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/estimate_normals.h>
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Point_set_3.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/property_map.h>
+
+#include <set>
+
+namespace params = dirfield::parameters;
+
+namespace {
+
+/// What a kernel's run produced, in double precision, in input order.
+struct Outcome {
+  std::vector<std::set<std::size_t>> neighbors;
+  double radius = 0;
+  std::vector<test::Vector> normals;
+  std::size_t read_back = 0;
+};
+
+std::vector<std::set<std::size_t>> neighbor_sets(const dirfield::Neighborhood_graph& graph) {
+  std::vector<std::set<std::size_t>> sets(graph.number_of_vertices());
+  for (std::uint32_t v = 0; v != graph.number_of_vertices(); ++v)
+    for (auto w : graph.neighbors(v)) sets[graph.input_index(v)].insert(graph.input_index(w));
+  return sets;
+}
+
+/// Sphere samples rounded to float, so that every kernel gets exactly the same coordinates.
+std::vector<test::Point> input_points(std::size_t n) {
+  std::vector<test::Point> out;
+  for (const auto& s : test::sphere_samples(n, 77))
+    out.emplace_back(float(s.first.x()), float(s.first.y()), float(s.first.z()));
+  return out;
+}
+
+template <class Kernel>
+Outcome run_with_kernel(const std::vector<test::Point>& input, const std::string& scratch) {
+  using P = typename Kernel::Point_3;
+  using V = typename Kernel::Vector_3;
+  using PN = std::pair<P, V>;
+  std::vector<PN> points;
+  for (const auto& p : input) points.emplace_back(P(p.x(), p.y(), p.z()), V(0, 0, 0));
+  const auto np = params::point_map(CGAL::First_of_pair_property_map<PN>()).normal_map(CGAL::Second_of_pair_property_map<PN>());
+  Outcome out;
+  const auto graph = dirfield::build_neighborhood_graph(points, np);
+  out.neighbors = neighbor_sets(graph);
+  out.radius = graph.radius();
+  dirfield::estimate_normals(points, np);
+  for (const auto& p : points)
+    out.normals.emplace_back(CGAL::to_double(p.second.x()), CGAL::to_double(p.second.y()), CGAL::to_double(p.second.z()));
+  dirfield::IO::write_PLY(scratch + "/kernel.ply", points, np);
+  std::vector<PN> back;
+  dirfield::IO::read_points(scratch + "/kernel.ply", std::back_inserter(back), np);
+  out.read_back = back.size();
+  return out;
+}
+
+void check_same(const Outcome& a, const Outcome& reference, double normal_tolerance_degrees) {
+  CHECK(a.neighbors == reference.neighbors);
+  CHECK(a.radius == Approx(reference.radius).epsilon(1e-6));
+  REQUIRE(a.normals.size() == reference.normals.size());
+  double worst = 0;
+  for (std::size_t i = 0; i != a.normals.size(); ++i)
+    worst = std::max(worst, test::angle_degrees(a.normals[i], reference.normals[i]));
+  CHECK(worst < normal_tolerance_degrees);
+  CHECK(a.read_back == reference.read_back);
+}
+
+/// A user's own point type, read and written through property maps.
+struct My_point {
+  float position[3];
+  float normal[3];
+  int label;
+};
+
+struct My_position_map {
+  using key_type = My_point;
+  using value_type = CGAL::Epick::Point_3;
+  using reference = value_type;
+  using category = boost::readable_property_map_tag;
+  friend value_type get(My_position_map, const My_point& p) {
+    return value_type(p.position[0], p.position[1], p.position[2]);
+  }
+  friend void put(My_position_map, My_point& p, const value_type& v) {
+    for (int i = 0; i != 3; ++i) p.position[i] = float(v[i]);
+  }
+};
+
+struct My_normal_map {
+  using key_type = My_point;
+  using value_type = CGAL::Epick::Vector_3;
+  using reference = value_type;
+  using category = boost::read_write_property_map_tag;
+  friend value_type get(My_normal_map, const My_point& p) { return value_type(p.normal[0], p.normal[1], p.normal[2]); }
+  friend void put(My_normal_map, My_point& p, const value_type& v) {
+    for (int i = 0; i != 3; ++i) p.normal[i] = float(v[i]);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("generic: Epick, Simple_cartesian<double>, Simple_cartesian<float> and Epeck agree", "[generic]") {
+  const std::string dir = test::scratch_folder("kernels");
+  const auto input = input_points(3000);
+  const Outcome reference = run_with_kernel<CGAL::Simple_cartesian<double>>(input, dir);
+  CHECK(reference.read_back == input.size());
+  SECTION("Epick") { check_same(run_with_kernel<CGAL::Epick>(input, dir), reference, 1e-9); }
+  SECTION("Simple_cartesian<float>") {
+    // Normals are stored in float: agreement to float precision.
+    check_same(run_with_kernel<CGAL::Simple_cartesian<float>>(input, dir), reference, 1e-3);
+  }
+  SECTION("Epeck") { check_same(run_with_kernel<CGAL::Epeck>(input_points(3000), dir), reference, 1e-9); }
+}
+
+TEST_CASE("generic: a user's point struct through property maps", "[generic]") {
+  const std::string dir = test::scratch_folder("user_type");
+  const auto input = input_points(3000);
+  const Outcome reference = run_with_kernel<CGAL::Simple_cartesian<double>>(input, dir);
+  std::vector<My_point> points;
+  for (std::size_t i = 0; i != input.size(); ++i)
+    points.push_back({{float(input[i].x()), float(input[i].y()), float(input[i].z())}, {0, 0, 0}, int(i)});
+  const auto np = params::point_map(My_position_map()).normal_map(My_normal_map());
+  CHECK(neighbor_sets(dirfield::build_neighborhood_graph(points, np)) == reference.neighbors);
+  dirfield::estimate_normals(points, np);
+  for (std::size_t i = 0; i != points.size(); ++i) {
+    REQUIRE(points[i].label == int(i));  // not reordered
+    REQUIRE(test::angle_degrees(test::Vector(points[i].normal[0], points[i].normal[1], points[i].normal[2]),
+                                reference.normals[i]) < 1e-3);
+  }
+  dirfield::IO::write_PLY(dir + "/user.ply", points, np);
+  std::vector<My_point> back;
+  const auto info = dirfield::IO::read_points(dir + "/user.ply", std::back_inserter(back), np);
+  CHECK(info.has_normals);
+  REQUIRE(back.size() == points.size());
+  CHECK(back[10].position[2] == points[10].position[2]);
+}
+
+TEST_CASE("generic: CGAL::Point_set_3 with its own parameters()", "[generic]") {
+  const auto input = input_points(3000);
+  const Outcome reference = run_with_kernel<CGAL::Simple_cartesian<double>>(input, test::scratch_folder("ps3"));
+  CGAL::Point_set_3<CGAL::Epick::Point_3> points(true);
+  for (const auto& p : input) points.insert(CGAL::Epick::Point_3(p.x(), p.y(), p.z()));
+  CHECK(neighbor_sets(dirfield::build_neighborhood_graph(points, points.parameters())) == reference.neighbors);
+  // A CGAL chain continues with dirfield's names through extend().
+  dirfield::estimate_normals(points, params::extend(points.parameters()).normal_neighbors(18));
+  std::size_t i = 0;
+  for (auto index : points) {
+    const auto& n = points.normal(index);
+    REQUIRE(test::angle_degrees(test::Vector(n.x(), n.y(), n.z()), reference.normals[i++]) < 1e-9);
+  }
+}

@@ -1,0 +1,213 @@
+// The neighborhood graph: exact against brute force, symmetric, identical at any thread count, its
+// components, its default radius, and its errors.
+#include "support.h"
+
+#include <dirfield/Neighborhood_graph.h>
+
+#include <CGAL/compute_average_spacing.h>
+#include <CGAL/IO/read_points.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
+#include <set>
+
+using dirfield::Neighborhood_graph;
+namespace params = dirfield::parameters;
+
+namespace {
+
+/// The neighbors of each input point, as input indices.
+std::vector<std::set<std::size_t>> neighbor_sets(const Neighborhood_graph& graph) {
+  std::vector<std::set<std::size_t>> sets(graph.number_of_vertices());
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
+    for (auto w : graph.neighbors(v)) sets[graph.input_index(v)].insert(graph.input_index(w));
+  return sets;
+}
+
+std::vector<std::set<std::size_t>> brute_force_radius(const std::vector<test::Point>& points, double h) {
+  std::vector<std::set<std::size_t>> sets(points.size());
+  for (std::size_t i = 0; i != points.size(); ++i)
+    for (std::size_t j = 0; j != points.size(); ++j)
+      if (i != j && CGAL::squared_distance(points[i], points[j]) <= h * h) sets[i].insert(j);
+  return sets;
+}
+
+/// i's k nearest others, ties broken by index.
+std::vector<std::size_t> brute_force_nearest(const std::vector<test::Point>& points, std::size_t i, unsigned k) {
+  std::vector<std::pair<double, std::size_t>> all;
+  for (std::size_t j = 0; j != points.size(); ++j)
+    if (j != i) all.emplace_back(CGAL::squared_distance(points[i], points[j]), j);
+  std::sort(all.begin(), all.end());
+  std::vector<std::size_t> out;
+  for (unsigned r = 0; r != k && r != all.size(); ++r) out.push_back(all[r].second);
+  return out;
+}
+
+bool same_arrays(const Neighborhood_graph& a, const Neighborhood_graph& b) {
+  if (a.number_of_vertices() != b.number_of_vertices() || a.number_of_edges() != b.number_of_edges() ||
+      a.radius() != b.radius())
+    return false;
+  for (Neighborhood_graph::Vertex v = 0; v != a.number_of_vertices(); ++v) {
+    if (a.input_index(v) != b.input_index(v) || a.point(v) != b.point(v)) return false;
+    if (!std::equal(a.neighbors(v).begin(), a.neighbors(v).end(), b.neighbors(v).begin(), b.neighbors(v).end()))
+      return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("radius graph: neighbor lists equal a brute-force radius search on 2k random points", "[graph]") {
+  const auto points = test::cube_samples(2000, 7);
+  for (double h : {0.05, 0.12}) {
+    const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_radius(h).minimum_neighbors(0));
+    CHECK(graph.radius() == h);
+    CHECK(neighbor_sets(graph) == brute_force_radius(points, h));
+  }
+}
+
+TEST_CASE("radius graph: sparse points are joined to their nearest neighbors, both ways", "[graph]") {
+  // With h = 0.05 most of the 2k points have fewer than 6 neighbors within h.
+  const auto points = test::cube_samples(2000, 8);
+  const double h = 0.05;
+  const unsigned m = 6;
+  const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_radius(h).minimum_neighbors(m));
+  auto expected = brute_force_radius(points, h);
+  const auto within_h = expected;
+  for (std::size_t i = 0; i != points.size(); ++i)
+    if (within_h[i].size() < m)
+      for (std::size_t j : brute_force_nearest(points, i, m)) {
+        expected[i].insert(j);
+        expected[j].insert(i);
+      }
+  CHECK(neighbor_sets(graph) == expected);
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) CHECK(graph.degree(v) >= m);
+}
+
+TEST_CASE("k-nearest graph: the symmetric union of brute-force k nearest neighbors", "[graph]") {
+  const auto points = test::cube_samples(2000, 9);
+  const unsigned k = 10;
+  const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_count(k));
+  std::vector<std::set<std::size_t>> expected(points.size());
+  double longest = 0;
+  for (std::size_t i = 0; i != points.size(); ++i)
+    for (std::size_t j : brute_force_nearest(points, i, k)) {
+      expected[i].insert(j);
+      expected[j].insert(i);
+      longest = std::max(longest, std::sqrt(CGAL::squared_distance(points[i], points[j])));
+    }
+  CHECK(neighbor_sets(graph) == expected);
+  CHECK(graph.radius() == Approx(longest).epsilon(1e-12));
+}
+
+TEST_CASE("graph: symmetric, sorted, no self loops, edge lengths within the radius", "[graph]") {
+  const auto samples = test::sphere_samples(5000, 3);
+  std::vector<test::Point> points;
+  for (const auto& s : samples) points.push_back(s.first);
+  const auto graph = dirfield::build_neighborhood_graph(points, params::minimum_neighbors(0));
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const auto list = graph.neighbors(v);
+    CHECK(std::is_sorted(list.begin(), list.end()));
+    CHECK(std::adjacent_find(list.begin(), list.end()) == list.end());
+    for (auto w : list) {
+      CHECK(w != v);
+      CHECK(graph.edge_length(v, w) <= graph.radius());
+      const auto back = graph.neighbors(w);
+      CHECK(std::binary_search(back.begin(), back.end(), v));
+    }
+  }
+}
+
+TEST_CASE("graph: the same arrays at 1 and 2 threads, and sequentially", "[graph][determinism]") {
+  const auto samples = test::sphere_samples(60000, 4);
+  std::vector<test::Point> points;
+  for (const auto& s : samples) points.push_back(s.first);
+  const auto sequential = dirfield::build_neighborhood_graph<CGAL::Sequential_tag>(points);
+  const auto knn_sequential = dirfield::build_neighborhood_graph<CGAL::Sequential_tag>(points, params::neighbor_count(8));
+#ifdef CGAL_LINKED_WITH_TBB
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    INFO("threads: " << threads);
+    CHECK(same_arrays(dirfield::build_neighborhood_graph<CGAL::Parallel_tag>(points), sequential));
+    CHECK(same_arrays(dirfield::build_neighborhood_graph<CGAL::Parallel_tag>(points, params::neighbor_count(8)),
+                      knn_sequential));
+  }
+#else
+  WARN("built without TBB: only the sequential graph was built");
+#endif
+}
+
+TEST_CASE("graph: the default radius is 3 times CGAL's average spacing", "[graph]") {
+  // Up to 20k points the spacing is CGAL's, exactly; the bunny (37,706 points) is estimated from 20k queries.
+  const auto samples = test::sphere_samples(15000, 5);
+  std::vector<test::Point> points;
+  for (const auto& s : samples) points.push_back(s.first);
+  const double cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(points, 6);
+  CHECK(dirfield::build_neighborhood_graph(points).radius() == Approx(3 * cgal).epsilon(1e-12));
+  CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(2)).radius() ==
+        Approx(2 * cgal).epsilon(1e-12));
+
+  DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
+  std::vector<test::Point> bunny;
+  REQUIRE(CGAL::IO::read_points(dirfield_data::file("meshes/bunny00.off"), std::back_inserter(bunny)));
+  const double bunny_cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(bunny, 6);
+  const auto graph = dirfield::build_neighborhood_graph(bunny);
+  CHECK(graph.radius() == Approx(3 * bunny_cgal).epsilon(0.01));
+  // The bunny's vertices include stray points far from the rest: they are joined to their nearest neighbors.
+  CHECK(graph.connected_components().count() == 1);
+  CHECK(dirfield::build_neighborhood_graph(bunny, params::minimum_neighbors(0)).connected_components().count() > 1);
+}
+
+TEST_CASE("graph: connected components of two far spheres and a stray point", "[graph]") {
+  std::vector<test::Point> points;
+  for (const auto& s : test::sphere_samples(3000, 1)) points.push_back(s.first);
+  for (const auto& s : test::sphere_samples(2000, 2, 1, test::Point(10, 0, 0))) points.push_back(s.first);
+  points.emplace_back(0, 0, 5);  // nearer the first sphere (4) than the second (10.2)
+  const auto graph = dirfield::build_neighborhood_graph(points, params::minimum_neighbors(0));
+  const auto components = graph.connected_components();
+  REQUIRE(components.count() == 3);
+  std::vector<std::size_t> sizes = components.size;
+  std::sort(sizes.begin(), sizes.end());
+  CHECK(sizes == std::vector<std::size_t>{1, 2000, 3000});
+  // Components agree with the geometry: same component iff same sphere.
+  const auto vertex = graph.vertex_of_input();
+  for (std::size_t i = 0; i < points.size(); i += 97)
+    CHECK((components.component_of[vertex[i]] == components.component_of[vertex[0]]) == (i < 3000));
+  // With the default minimum degree the stray point joins the nearest sphere.
+  CHECK(dirfield::build_neighborhood_graph(points).connected_components().count() == 2);
+}
+
+TEST_CASE("graph: bad input gets a clear error", "[graph][errors]") {
+  using Catch::Matchers::Contains;
+  std::vector<test::Point> empty;
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(empty), Contains("empty"));
+  auto points = test::cube_samples(100, 1);
+  points[42] = test::Point(0, std::nan(""), 0);
+  CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points), dirfield::Invalid_input);
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points), Contains("point 42") && Contains("non-finite"));
+  points[42] = test::Point(0, std::numeric_limits<double>::infinity(), 0);
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points), Contains("point 42"));
+  points[42] = test::Point(0.5, 0.5, 0.5);
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points, params::neighbor_radius(0.)), Contains("positive"));
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points, params::neighbor_radius(-1.)), Contains("positive"));
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points, params::spacing_factor(std::nan(""))),
+                    Contains("spacing_factor"));
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points, params::neighbor_count(0)), Contains("neighbor_count"));
+  const std::vector<test::Point> one = {test::Point(1, 2, 3)};
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(one), Contains("one point"));
+  CHECK(dirfield::build_neighborhood_graph(one, params::neighbor_radius(1.)).number_of_edges() == 0);
+  const std::vector<test::Point> same(50, test::Point(1, 2, 3));
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(same), Contains("coincide"));
+}
+
+TEST_CASE("graph: a radius that would not fit in memory is refused at once", "[graph][errors]") {
+  const auto points = test::cube_samples(100000, 2);
+  // All 10^10 pairs: about 40 GB of neighbor lists.
+  CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points, params::neighbor_radius(10.)), dirfield::Resource_error);
+  CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points, params::neighbor_radius(10.)),
+                    Catch::Matchers::Contains("smaller radius"));
+  CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points, params::neighbor_radius(0.2).maximum_graph_bytes(1e6)),
+                  dirfield::Resource_error);
+}
