@@ -4,13 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-jobs=${DIRFIELD_JOBS:-2}
-
-bash scripts/install-deps.sh
-bash scripts/get-data.sh
-
-cmake --preset release
-cmake --build --preset release -j "$jobs" --target bunny_normals dirfield_cli
+bash scripts/build.sh bunny_normals dirfield_cli
 mkdir -p build/demo
 data=${DIRFIELD_DATA_DIR:-$root/build/data}
 build/release/examples/dirfield/dirfield info "$data/meshes/bunny00.off"

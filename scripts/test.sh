@@ -6,12 +6,13 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 jobs=${DIRFIELD_JOBS:-2}
 
-bash scripts/install-deps.sh
-bash scripts/get-data.sh
-
-cmake --preset release
-cmake --build --preset release -j "$jobs"
+bash scripts/build.sh
 ctest --preset release -j "$jobs"
+
+# The build still works without TBB (everything sequential): the suite again, without it.
+cmake --preset no-tbb >/dev/null
+cmake --build --preset no-tbb -j "$jobs" --target dirfield_tests dirfield_cli
+ctest --preset no-tbb -j "$jobs"
 
 # find_package(dirfield) from another project, against the installed tree.
 prefix=$(mktemp -d)

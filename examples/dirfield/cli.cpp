@@ -7,6 +7,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <type_traits>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
@@ -106,37 +107,38 @@ std::vector<std::string> Arguments::all(const std::string& name) const {
   return it == values.end() ? std::vector<std::string>{} : it->second;
 }
 
-long parse_integer(const std::string& what, const std::string& text, long min, long max) {
+namespace {
+
+/// Parses all of `text` as a T (std::stol or std::stod) in [min, max]; throws Usage_error naming `what`.
+template <class T>
+T parse_number(const std::string& what, const std::string& text, T min, T max) {
   std::size_t used = 0;
-  long value = 0;
+  T value{};
   try {
-    value = std::stol(text, &used);
+    if constexpr (std::is_integral_v<T>) value = std::stol(text, &used);
+    else value = std::stod(text, &used);
   } catch (const std::exception&) {
     used = 0;
   }
-  if (used == 0 || used != text.size())
-    throw Usage_error(what + ": expected an integer, got '" + text + "'");
-  if (value < min || value > max)
-    throw Usage_error(what + ": " + text + " is out of range [" + std::to_string(min) + ", " + std::to_string(max) + "]");
+  if (used == 0 || used != text.size() || !std::isfinite(double(value)))
+    throw Usage_error(what + ": expected " + (std::is_integral_v<T> ? "an integer" : "a finite number") +
+                      ", got '" + text + "'");
+  if (value < min || value > max) {
+    std::ostringstream message;
+    message << what << ": " << text << " is out of range [" << min << ", " << max << "]";
+    throw Usage_error(message.str());
+  }
   return value;
 }
 
+}  // namespace
+
+long parse_integer(const std::string& what, const std::string& text, long min, long max) {
+  return parse_number(what, text, min, max);
+}
+
 double parse_real(const std::string& what, const std::string& text, double min, double max) {
-  std::size_t used = 0;
-  double value = 0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size() || !std::isfinite(value))
-    throw Usage_error(what + ": expected a finite number, got '" + text + "'");
-  if (value < min || value > max) {
-    std::ostringstream range;
-    range << what << ": " << text << " is out of range [" << min << ", " << max << "]";
-    throw Usage_error(range.str());
-  }
-  return value;
+  return parse_number(what, text, min, max);
 }
 
 long Arguments::integer(const std::string& name, long fallback, long min, long max) const {

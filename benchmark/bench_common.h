@@ -1,0 +1,112 @@
+// What the benchmark programs share: timing, peak memory, inputs, and JSON output. Benchmarks print JSON
+// on stdout and are never part of ctest; scripts/bench.sh runs them.
+#ifndef DIRFIELD_BENCH_COMMON_H
+#define DIRFIELD_BENCH_COMMON_H
+
+#include <dirfield/internal/kernel.h>
+
+#include <CGAL/IO/read_points.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace bench {
+
+using Point = dirfield::internal::Point;
+
+/// n uniform random points on the unit sphere (seeded).
+inline std::vector<Point> sphere(std::size_t n, unsigned seed = 1) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> g;
+  std::vector<Point> out(n);
+  for (Point& p : out) {
+    double x = g(rng), y = g(rng), z = g(rng), r = std::sqrt(x * x + y * y + z * z);
+    p = Point(x / r, y / r, z / r);
+  }
+  return out;
+}
+
+inline std::vector<Point> read(const std::string& file) {
+  std::vector<Point> out;
+  if (!CGAL::IO::read_points(file, std::back_inserter(out))) throw std::runtime_error("cannot read " + file);
+  return out;
+}
+
+/// The process's peak resident memory (VmHWM) in bytes; `reset_peak()` restarts it at the current size.
+inline double peak_bytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) * 1024;
+  return 0;
+}
+inline double current_bytes() {
+  std::ifstream status("/proc/self/status");
+  for (std::string line; std::getline(status, line);)
+    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) * 1024;
+  return 0;
+}
+inline void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+
+/// Runs `f` `repeats` times; returns the median time in seconds and the largest rise of peak memory.
+struct Measure {
+  double seconds = 0, min_seconds = 0, peak_rise_bytes = 0;
+};
+inline Measure measure(int repeats, const std::function<void()>& f) {
+  std::vector<double> times;
+  Measure m;
+  for (int r = 0; r != repeats; ++r) {
+    reset_peak();
+    const double before = current_bytes();
+    const auto start = std::chrono::steady_clock::now();
+    f();
+    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    m.peak_rise_bytes = std::max(m.peak_rise_bytes, peak_bytes() - before);
+  }
+  std::sort(times.begin(), times.end());
+  m.seconds = times[times.size() / 2];
+  m.min_seconds = times.front();
+  return m;
+}
+
+/// A flat JSON object written field by field.
+class Json {
+ public:
+  Json& field(const std::string& name, double value) {
+    std::ostringstream s;
+    s << std::setprecision(6) << value;
+    return raw(name, s.str());
+  }
+  Json& field(const std::string& name, const std::string& value) { return raw(name, "\"" + value + "\""); }
+  Json& raw(const std::string& name, const std::string& value) {
+    text_ += (text_.empty() ? "" : ", ") + ("\"" + name + "\": ") + value;
+    return *this;
+  }
+  std::string str() const { return "{" + text_ + "}"; }
+
+ private:
+  std::string text_;
+};
+
+inline std::string machine() {
+  std::ifstream cpu("/proc/cpuinfo");
+  std::string model;
+  for (std::string line; std::getline(cpu, line);)
+    if (line.rfind("model name", 0) == 0) {
+      model = line.substr(line.find(':') + 2);
+      break;
+    }
+  return model;
+}
+
+}  // namespace bench
+
+#endif  // DIRFIELD_BENCH_COMMON_H
