@@ -34,7 +34,7 @@ int main(int argc, char** argv) {
     std::cout << "normals: " << normals.oriented_by_mst << " oriented by the spanning tree, "
               << normals.extra_components << " further components\n";
 
-    // Built once, used by every later stage: neighbors within 3 average spacings.
+    // Built once, used by every later stage: neighbors within 4 average spacings.
     const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(points, points.parameters());
     std::cout << "graph: radius " << graph.radius() << ", " << graph.mean_degree() << " neighbors per point, "
               << graph.connected_components().count() << " component(s), " << graph.memory_bytes() / 1024

@@ -139,13 +139,13 @@ TEST_CASE("graph: the same arrays at 1 and 2 threads, and sequentially", "[graph
 #endif
 }
 
-TEST_CASE("graph: the default radius is 3 times CGAL's average spacing", "[graph]") {
+TEST_CASE("graph: the default radius is 4 times CGAL's average spacing", "[graph]") {
   // Up to 20k points the spacing is CGAL's, exactly; the bunny (37,706 points) is estimated from 20k queries.
   const auto samples = test::sphere_samples(15000, 5);
   std::vector<test::Point> points;
   for (const auto& s : samples) points.push_back(s.first);
   const double cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(points, 6);
-  CHECK(dirfield::build_neighborhood_graph(points).radius() == Approx(3 * cgal).epsilon(1e-12));
+  CHECK(dirfield::build_neighborhood_graph(points).radius() == Approx(4 * cgal).epsilon(1e-12));
   CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(2)).radius() ==
         Approx(2 * cgal).epsilon(1e-12));
 
@@ -154,7 +154,7 @@ TEST_CASE("graph: the default radius is 3 times CGAL's average spacing", "[graph
   REQUIRE(CGAL::IO::read_points(dirfield_data::file("meshes/bunny00.off"), std::back_inserter(bunny)));
   const double bunny_cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(bunny, 6);
   const auto graph = dirfield::build_neighborhood_graph(bunny);
-  CHECK(graph.radius() == Approx(3 * bunny_cgal).epsilon(0.01));
+  CHECK(graph.radius() == Approx(4 * bunny_cgal).epsilon(0.01));
   // The bunny's vertices include stray points far from the rest: they are joined to their nearest neighbors.
   CHECK(graph.connected_components().count() == 1);
   CHECK(dirfield::build_neighborhood_graph(bunny, params::minimum_neighbors(0)).connected_components().count() > 1);

@@ -9,6 +9,8 @@
 namespace cli {
 const Command& info_command();
 const Command& normals_command();
+const Command& field_command();
+const Command& render_command();
 }  // namespace cli
 
 #endif  // DIRFIELD_COMMANDS_H

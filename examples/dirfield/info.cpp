@@ -60,7 +60,7 @@ const Command& info_command() {
       {"IN"},
       "Prints the point count, bounding box, average spacing, and the connected components of the neighborhood\n"
       "graph at the default radius. IN is a PLY, OFF, XYZ or PWN file.",
-      {{"spacing-factor", "F", "the radius in average spacings (default 3)"}},
+      {{"spacing-factor", "F", "the radius in average spacings (default 4)"}},
       run_info};
   return command;
 }

@@ -82,6 +82,9 @@ class Neighborhood_graph {
     return {targets_.data() + offsets_[v], targets_.data() + offsets_[v + 1]};
   }
   std::size_t degree(Vertex v) const { return offsets_[v + 1] - offsets_[v]; }
+  /// The index of v's first edge: v's neighbors are edges first_edge(v) .. first_edge(v + 1) - 1, in the
+  /// order of `neighbors(v)`. Per-edge data (weights) is stored in that order.
+  std::size_t first_edge(Vertex v) const { return offsets_[v]; }
   /// The position of vertex v (working precision).
   const Point& point(Vertex v) const { return points_[v]; }
   const internal::Point_array& points() const { return points_; }
@@ -136,9 +139,10 @@ class Neighborhood_graph {
 };
 
 /// The default radius is this many average spacings (CGAL's definition, `compute_average_spacing` with k = 6).
-/// On uniform random surface samples it gives about 20 neighbors per point (2.5 gives 14, and on 1M random
-/// sphere samples already leaves a point isolated).
-constexpr double default_spacing_factor = 3;
+/// On uniform random surface samples it gives about 35 neighbors per point. The wavefront needs that many:
+/// on 20k random sphere samples its mean error ranges over 3.4-6.6 degrees (8 samplings) at 3 spacings
+/// (20 neighbors) and over 2.0-3.5 at 4; at 2.5 spacings (14 neighbors) 1M samples already isolate a point.
+constexpr double default_spacing_factor = 4;
 /// In the default radius graph, a point with fewer neighbors than this within h also gets its nearest ones
 /// (symmetrically), so that sparse regions and stray points stay connected to the surface.
 constexpr unsigned default_minimum_neighbors = 6;
@@ -325,7 +329,7 @@ inline double estimate_degree(const Point_array& points, const Point_tree& tree,
 ///   \cgalParamNBegin{point_map} the points; default: `CGAL::Identity_property_map` \cgalParamNEnd
 ///   \cgalParamNBegin{neighbor_radius} h, the search radius; default: `spacing_factor` times the average
 ///     spacing \cgalParamNEnd
-///   \cgalParamNBegin{spacing_factor} the default radius in average spacings; default: 3 \cgalParamNEnd
+///   \cgalParamNBegin{spacing_factor} the default radius in average spacings; default: 4 \cgalParamNEnd
 ///   \cgalParamNBegin{neighbor_count} k: build the symmetric k-nearest graph instead (within
 ///     `neighbor_radius` if that is given too); default: unused \cgalParamNEnd
 ///   \cgalParamNBegin{minimum_neighbors} m: in a radius graph, a point with fewer than m neighbors

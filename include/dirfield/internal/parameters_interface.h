@@ -12,3 +12,15 @@ DIRFIELD_add_named_parameter(maximum_graph_bytes_t, maximum_graph_bytes, maximum
 DIRFIELD_add_named_parameter(normal_estimator_t, normal_estimator, normal_estimator)
 DIRFIELD_add_named_parameter(normal_neighbors_t, normal_neighbors, normal_neighbors)
 DIRFIELD_add_named_parameter(input_normals_t, input_normals, input_normals)
+
+// direction fields
+DIRFIELD_add_named_parameter(symmetry_order_t, symmetry_order, symmetry_order)
+DIRFIELD_add_named_parameter(discontinuities_t, discontinuities, discontinuities)
+DIRFIELD_add_named_parameter(direction_map_t, direction_map, direction_map)
+DIRFIELD_add_named_parameter(direction_estimator_t, direction_estimator, direction_estimator)
+DIRFIELD_add_named_parameter(transport_directions_t, transport_directions, transport_directions)
+DIRFIELD_add_named_parameter(normal_agreement_angle_t, normal_agreement_angle, normal_agreement_angle)
+DIRFIELD_add_named_parameter(relaxation_order_t, relaxation_order, relaxation_order)
+DIRFIELD_add_named_parameter(relaxation_radii_t, relaxation_radii, relaxation_radii)
+DIRFIELD_add_named_parameter(energy_tolerance_t, energy_tolerance, energy_tolerance)
+DIRFIELD_add_named_parameter(update_order_t, update_order, update_order)

@@ -1,0 +1,57 @@
+// dirfield field IN OUT.ply: the paper's direction field (sources and sinks, wavefront, relaxation).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "commands.h"
+#include "field_options.h"
+
+#include <dirfield/IO/write_PLY.h>
+
+#include <iostream>
+
+namespace cli {
+namespace {
+
+int run_field_command(const Arguments& args) {
+  const Thread_limit threads(args.integer("threads", 0, 0, 1024));
+  Report report;
+  report.stage("read");
+  Point_cloud cloud = read_point_cloud(args.positional[0]);
+  const Field_setup setup = parse_field_options(args, cloud.points.size());
+  const Field_run run = run_field(cloud, setup, report);
+  const Field_columns columns = field_columns(run);
+
+  report.stage("write");
+  namespace params = dirfield::parameters;
+  dirfield::IO::write_PLY(args.positional[1], cloud.indices,
+                          params::point_map(cloud.point_map()).normal_map(cloud.normal_map()),
+                          dirfield::IO::vector_property<float>({"dx", "dy", "dz"}, CGAL::make_property_map(columns.direction)),
+                          dirfield::IO::scalar_property<unsigned char>("constrained", CGAL::make_property_map(columns.constrained)),
+                          dirfield::IO::scalar_property<float>("dist", CGAL::make_property_map(columns.dist)));
+  report.end_stage();
+
+  std::cout << "field: " << cloud.points.size() << " points, h = " << run.graph.radius() << ", "
+            << run.propagation.seeds << " initially directed, " << run.propagation.fallbacks << " fallbacks; energy "
+            << run.relaxation.energy.front() << " after the wavefront, " << run.relaxation.energy.back() << " after "
+            << run.relaxation.passes << " passes; " << run.singularities.size() << " singularities (index sum "
+            << dirfield::index_sum(run.singularities) << ", " << run.spurious << " not at a discontinuity)\n";
+  report.count("points", double(cloud.points.size()));
+  report.count("threads", threads.threads());
+  if (args.has("report")) report.write(args.text("report"));
+  return 0;
+}
+
+}  // namespace
+
+const Command& field_command() {
+  static const Command command{
+      "field",
+      {"IN", "OUT.ply"},
+      "Computes the direction field of the paper: directions from sources and sinks (and --directions),\n"
+      "grown by the wavefront, then relaxed. Writes x y z nx ny nz dx dy dz constrained dist per input point.\n"
+      "With no option, each connected part grows from one random direction.",
+      field_options(),
+      run_field_command};
+  return command;
+}
+
+}  // namespace cli

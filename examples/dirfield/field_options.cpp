@@ -1,0 +1,165 @@
+// The dirfield program: the shared field options and pipeline (see field_options.h).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "field_options.h"
+
+#include <dirfield/estimate_normals.h>
+#include <dirfield/initial_directions.h>
+
+#include <fstream>
+#include <sstream>
+
+namespace cli {
+
+std::vector<Option> field_options() {
+  return {
+      {"source", "X,Y,Z,R[,RX,RY,RZ]", "a source: center, radius, optional reference direction", true},
+      {"sink", "X,Y,Z,R[,RX,RY,RZ]", "a sink: center, radius, optional reference direction", true},
+      {"directions", "FILE", "constrained directions, lines 'INDEX DX DY DZ' ('... free': unconstrained)"},
+      {"random-seed", "S", "seed for components with no initial direction (default 0)"},
+      {"radius", "H", "the neighborhood radius h (default 4 average spacings)"},
+      {"passes", "N", "relaxation passes (default 10)"},
+      {"normals", "estimate|input", "estimate normals, or use the input's (default: input if it has them)"},
+  };
+}
+
+namespace {
+
+std::vector<double> numbers(const std::string& option, const std::string& text) {
+  std::vector<double> out;
+  std::stringstream words(text);
+  for (std::string word; std::getline(words, word, ',');) out.push_back(parse_real(option, word, -1e300, 1e300));
+  return out;
+}
+
+dirfield::Discontinuity parse_discontinuity(const std::string& option, const std::string& text) {
+  const std::vector<double> v = numbers(option, text);
+  if (v.size() != 4 && v.size() != 7)
+    throw Usage_error(option + ": expected X,Y,Z,R or X,Y,Z,R,RX,RY,RZ, got '" + text + "'");
+  if (!(v[3] > 0)) throw Usage_error(option + ": the radius must be positive, got '" + text + "'");
+  const Point center(v[0], v[1], v[2]);
+  dirfield::Discontinuity d = option == "--source" ? dirfield::Discontinuity::source(center, v[3])
+                                                   : dirfield::Discontinuity::sink(center, v[3]);
+  if (v.size() == 7) {
+    if (v[4] == 0 && v[5] == 0 && v[6] == 0) throw Usage_error(option + ": the reference direction is zero");
+    d = d.with_reference(Vector(v[4], v[5], v[6]));
+  }
+  return d;
+}
+
+void read_directions(const std::string& file, std::size_t points, Field_setup& setup) {
+  std::ifstream in(file);
+  if (!in) throw dirfield::IO_error(file + ": cannot open (missing or unreadable)");
+  std::string line;
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    std::istringstream words(line);
+    std::string first;
+    if (!(words >> first) || first[0] == '#') continue;
+    const std::string where = file + " line " + std::to_string(number);
+    double dx, dy, dz;
+    std::string flag, extra;
+    std::size_t used = 0;
+    long long index = -1;
+    try {
+      index = std::stoll(first, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != first.size() || !(words >> dx >> dy >> dz))
+      throw dirfield::IO_error(where + ": expected 'INDEX DX DY DZ [free]'");
+    words >> flag;
+    if ((!flag.empty() && flag != "free") || (words >> extra))
+      throw dirfield::IO_error(where + ": unexpected '" + (flag != "free" ? flag : extra) + "' (only 'free' may follow)");
+    if (index < 0 || std::size_t(index) >= points)
+      throw dirfield::IO_error(where + ": index " + first + " is not a point (the input has " +
+                               std::to_string(points) + ")");
+    if (!std::isfinite(dx) || !std::isfinite(dy) || !std::isfinite(dz) || (dx == 0 && dy == 0 && dz == 0))
+      throw dirfield::IO_error(where + ": the direction must be finite and nonzero");
+    setup.directions.emplace_back(std::size_t(index), Vector(dx, dy, dz));
+    setup.free_direction.push_back(flag == "free");
+  }
+}
+
+}  // namespace
+
+Field_setup parse_field_options(const Arguments& args, std::size_t points) {
+  Field_setup setup;
+  for (const char* kind : {"source", "sink"})
+    for (const std::string& text : args.all(kind)) setup.discontinuities.push_back(parse_discontinuity(std::string("--") + kind, text));
+  setup.random_seed = unsigned(args.integer("random-seed", 0, 0, 4294967295L));
+  setup.radius = args.real("radius", 0, 1e-300, 1e300);
+  setup.passes = args.integer("passes", 10, 0, 100000);
+  const std::string normals = args.text("normals", "");
+  if (!normals.empty() && normals != "estimate" && normals != "input")
+    throw Usage_error("--normals: expected estimate or input, got '" + normals + "'");
+  setup.estimate_normals = normals == "estimate";
+  if (args.has("directions")) read_directions(args.text("directions"), points, setup);
+  return setup;
+}
+
+Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report) {
+  namespace params = dirfield::parameters;
+  const auto np = params::point_map(cloud.point_map()).normal_map(cloud.normal_map());
+  return about_input(cloud, [&] {
+    report.stage("normals");
+    if (setup.estimate_normals || !cloud.has_normals) {
+      const auto result = dirfield::estimate_normals(cloud.indices, np);
+      report.count("normals_estimated", double(result.estimated));
+      report.count("normal_components_oriented_separately", double(result.extra_components));
+    } else {
+      dirfield::prepare_normals(cloud.indices, np);  // the input's; a zero or NaN one is an error
+    }
+    report.stage("graph");
+    Field_run run;
+    run.graph = setup.radius > 0 ? dirfield::build_neighborhood_graph(cloud.indices, np.neighbor_radius(setup.radius))
+                                 : dirfield::build_neighborhood_graph(cloud.indices, np);
+    report.count("radius", run.graph.radius());
+    report.count("mean_neighbors", run.graph.mean_degree());
+    report.stage("initial_directions");
+    run.field = dirfield::make_direction_field(cloud.indices, run.graph, np);
+    std::vector<Vector> given(cloud.points.size(), Vector(0, 0, 0));
+    std::vector<unsigned char> constrained(cloud.points.size(), 1);
+    for (std::size_t i = 0; i != setup.directions.size(); ++i) {
+      given[setup.directions[i].first] = setup.directions[i].second;
+      constrained[setup.directions[i].first] = setup.free_direction[i] ? 0 : 1;
+    }
+    const auto init = dirfield::initialize_directions(
+        cloud.indices, run.graph, run.field,
+        np.discontinuities(setup.discontinuities)
+            .direction_map(CGAL::make_property_map(given))
+            .point_is_constrained_map(CGAL::make_property_map(constrained))
+            .random_seed(setup.random_seed));
+    report.count("random_seeds", double(init.random_seeds));
+    report.stage("wavefront");
+    run.propagation = dirfield::propagate_directions(run.graph, run.field);
+    report.count("wavefront_deferrals", double(run.propagation.deferrals));
+    report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
+    report.stage("relaxation");
+    run.relaxation = dirfield::relax_directions(run.graph, run.field, params::number_of_iterations(setup.passes));
+    report.count("energy_after_wavefront", run.relaxation.energy.front());
+    report.count("energy_after_relaxation", run.relaxation.energy.back());
+    report.stage("singularities");
+    run.singularities = dirfield::find_singularities(run.graph, run.field);
+    run.spurious = dirfield::count_spurious(run.singularities, setup.discontinuities, run.graph.radius());
+    report.end_stage();
+    report.count("singularities", double(run.singularities.size()));
+    report.count("singularity_index_sum", dirfield::index_sum(run.singularities));
+    report.count("singularities_not_at_discontinuities", double(run.spurious));
+    return run;
+  });
+}
+
+Field_columns field_columns(const Field_run& run) {
+  const std::size_t n = run.graph.number_of_vertices();
+  Field_columns c{std::vector<Vector>(n), std::vector<float>(n), std::vector<unsigned char>(n)};
+  for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) {
+    const std::size_t i = run.graph.input_index(v);
+    const auto& d = run.field.direction(v);
+    c.direction[i] = Vector(d.x(), d.y(), d.z());
+    c.dist[i] = float(run.propagation.dist[v]);
+    c.constrained[i] = run.field.is_constrained(v) ? 1 : 0;
+  }
+  return c;
+}
+
+}  // namespace cli

@@ -1,0 +1,131 @@
+// dirfield render IN.ply OUT.png: a picture of a point set, colored by a property, with its field as streaks.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "commands.h"
+
+#include <dirfield/IO/PNG.h>
+#include <dirfield/estimate_normals.h>
+#include <dirfield/render_points.h>
+
+#include <CGAL/IO/PLY.h>
+#include <CGAL/Point_set_3.h>
+#include <CGAL/Point_set_3/IO.h>
+
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+namespace cli {
+namespace {
+
+using Point_set = CGAL::Point_set_3<Point, Vector>;
+
+/// A scalar property of any PLY number type, as doubles.
+std::optional<std::vector<double>> scalar_property(const Point_set& points, const std::string& name) {
+  std::optional<std::vector<double>> out;
+  auto try_type = [&](auto sample) {
+    using T = decltype(sample);
+    if (out) return;
+    auto [map, found] = points.property_map<T>(name);
+    if (!found) return;
+    out.emplace();
+    for (auto i : points) out->push_back(double(map[i]));
+  };
+  try_type(float());
+  try_type(double());
+  try_type((unsigned char)(0));
+  try_type((signed char)(0));
+  try_type(int());
+  try_type((unsigned int)(0));
+  try_type(short());
+  try_type((unsigned short)(0));
+  return out;
+}
+
+std::pair<double, double> two_numbers(const std::string& option, const std::string& text) {
+  const std::size_t comma = text.find(',');
+  if (comma == std::string::npos) throw Usage_error(option + ": expected two numbers A,B, got '" + text + "'");
+  return {parse_real(option, text.substr(0, comma), -1e6, 1e6), parse_real(option, text.substr(comma + 1), -1e6, 1e6)};
+}
+
+int run_render(const Arguments& args) {
+  const Thread_limit threads(args.integer("threads", 0, 0, 1024));
+  dirfield::Render_options options;
+  if (args.has("view")) std::tie(options.azimuth, options.elevation) = two_numbers("--view", args.text("view"));
+  if (args.has("size")) {
+    const auto [w, h] = two_numbers("--size", args.text("size"));
+    if (w != std::floor(w) || h != std::floor(h) || w < 8 || h < 8 || w > 16384 || h > 16384)
+      throw Usage_error("--size: expected whole widths and heights in [8, 16384], got '" + args.text("size") + "'");
+    options.width = int(w);
+    options.height = int(h);
+  }
+  const long symmetry = args.integer("symmetry", 1, 1, 4);
+  if (symmetry == 3) throw Usage_error("--symmetry: expected 1, 2 or 4");
+  Report report;
+  report.stage("read");
+  const std::string in = args.positional[0];
+  Point_set points;
+  if (dirfield::IO::internal::lowercase_extension(in) == "ply") {
+    dirfield::IO::internal::Point_file_header header;
+    dirfield::IO::internal::read_checked(in, header);  // the same checks as every reader: a clear error
+    std::ifstream stream(in, std::ios::binary);
+    dirfield::IO::internal::Cerr_capture quiet;
+    if (!CGAL::IO::read_PLY(stream, points)) throw dirfield::IO_error(in + ": malformed PLY file");
+  } else {
+    dirfield::IO::read_point_set(in, points);
+  }
+  if (!points.has_normal_map()) {
+    report.stage("normals");
+    points.add_normal_map();
+    dirfield::estimate_normals(points, points.parameters());
+  }
+  std::vector<dirfield::internal::Point> p;
+  std::vector<dirfield::internal::Vector> n;
+  for (auto i : points) {
+    p.push_back(dirfield::internal::to_work_point(points.point(i)));
+    n.push_back(dirfield::internal::to_work_vector(points.normal(i)));
+  }
+  std::optional<std::vector<dirfield::Color>> colors;
+  if (args.has("color-by")) {
+    const auto values = scalar_property(points, args.text("color-by"));
+    if (!values) throw dirfield::Invalid_input(in + ": no property '" + args.text("color-by") + "' to color by");
+    colors = dirfield::colors_of(*values);
+  }
+  std::optional<std::vector<dirfield::internal::Vector>> directions;
+  const auto dx = scalar_property(points, "dx"), dy = scalar_property(points, "dy"), dz = scalar_property(points, "dz");
+  if (dx && dy && dz) {
+    directions.emplace();
+    for (std::size_t i = 0; i != dx->size(); ++i) directions->emplace_back((*dx)[i], (*dy)[i], (*dz)[i]);
+  }
+  report.stage("render");
+  const dirfield::IO::Image image = dirfield::render_points(p, n, options, colors ? &*colors : nullptr,
+                                                            directions ? &*directions : nullptr, int(symmetry));
+  report.stage("write");
+  dirfield::IO::write_PNG(args.positional[1], image);
+  report.end_stage();
+  std::cout << "render: " << p.size() << " points" << (directions ? " with a field" : "") << ", "
+            << options.width << "x" << options.height << " image\n";
+  report.count("points", double(p.size()));
+  report.count("threads", threads.threads());
+  if (args.has("report")) report.write(args.text("report"));
+  return 0;
+}
+
+}  // namespace
+
+const Command& render_command() {
+  static const Command command{
+      "render",
+      {"IN", "OUT.png"},
+      "Draws a point set as shaded splats, with its field (dx dy dz) as streaks, headless, to a PNG.\n"
+      "+y is up; the view is orthographic.",
+      {{"color-by", "PROPERTY", "color by a scalar property of IN (e.g. dist)"},
+       {"view", "AZIMUTH,ELEVATION", "camera angles in degrees (default 0,0: looking along -z)"},
+       {"size", "W,H", "image size in pixels (default 900,900)"},
+       {"symmetry", "N", "draw the field as 1, 2 or 4 directions (default 1)"}},
+      run_render};
+  return command;
+}
+
+}  // namespace cli

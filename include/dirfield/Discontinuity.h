@@ -1,0 +1,85 @@
+// dirfield: sources and sinks, the user's discontinuities of the field.
+//
+// A source (or sink) is a center, which need not be a sample, and a radius r: every point within r of the
+// center gets the direction away from (toward) it, projected onto its tangent plane, and keeps it
+// (constrained) unless the discontinuity is made free. An optional reference tangent direction fixes where
+// polar angles around it start.
+//
+//   auto top = dirfield::Discontinuity::source(Point(0, 0, 1), 0.1);
+//   auto bottom = dirfield::Discontinuity::sink(Point(0, 0, -1), 0.1).with_reference(Vector(1, 0, 0));
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_DISCONTINUITY_H
+#define DIRFIELD_DISCONTINUITY_H
+
+#include <dirfield/errors.h>
+#include <dirfield/internal/kernel.h>
+
+#include <cmath>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace dirfield {
+
+struct Discontinuity {
+  enum class Kind { source, sink };
+
+  Kind kind = Kind::source;
+  internal::Point center;
+  double radius = 0;
+  std::optional<internal::Vector> reference;  ///< a tangent direction where polar angles start
+  bool constrained = true;                    ///< whether the points inside keep their direction
+
+  /// A source at `center` (any CGAL point type) with radius `radius`.
+  template <class Point>
+  static Discontinuity source(const Point& center, double radius) {
+    return make(Kind::source, center, radius);
+  }
+  template <class Point>
+  static Discontinuity sink(const Point& center, double radius) {
+    return make(Kind::sink, center, radius);
+  }
+  template <class Vector>
+  Discontinuity with_reference(const Vector& direction) const {
+    Discontinuity d = *this;
+    d.reference = internal::to_work_vector(direction);
+    return d;
+  }
+  /// The points inside are initialized but may change in relaxation.
+  Discontinuity free() const {
+    Discontinuity d = *this;
+    d.constrained = false;
+    return d;
+  }
+
+  /// The direction the discontinuity gives at p (not yet projected): away from the center for a source,
+  /// toward it for a sink.
+  internal::Vector direction_at(const internal::Point& p) const {
+    return kind == Kind::source ? p - center : center - p;
+  }
+
+  /// "source 0 at (0, 0, 1) with radius 0.1", for messages.
+  std::string describe(std::size_t index) const {
+    std::ostringstream s;
+    s << (kind == Kind::source ? "source " : "sink ") << index << " at (" << center.x() << ", " << center.y()
+      << ", " << center.z() << ") with radius " << radius;
+    return s.str();
+  }
+
+ private:
+  template <class Point>
+  static Discontinuity make(Kind kind, const Point& center, double radius) {
+    Discontinuity d;
+    d.kind = kind;
+    d.center = internal::to_work_point(center);
+    d.radius = radius;
+    if (!internal::is_finite(d.center) || !(radius > 0) || !std::isfinite(radius))
+      throw Invalid_input(d.describe(0) + ": the center must be finite and the radius positive");
+    return d;
+  }
+};
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_DISCONTINUITY_H

@@ -1,0 +1,77 @@
+// dirfield: RGB images and PNG files (Boost.GIL with libpng; link PNG::PNG).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_IO_PNG_H
+#define DIRFIELD_IO_PNG_H
+
+#include <dirfield/errors.h>
+#include <dirfield/internal/Atomic_file.h>
+
+#include <boost/gil.hpp>
+#include <boost/gil/extension/io/png.hpp>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace dirfield {
+namespace IO {
+
+/// An 8-bit RGB image, row-major from the top-left pixel.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgb;  ///< 3 bytes per pixel
+
+  Image() = default;
+  Image(int w, int h, std::array<std::uint8_t, 3> background = {255, 255, 255}) : width(w), height(h) {
+    rgb.resize(std::size_t(w) * std::size_t(h) * 3);
+    for (std::size_t i = 0; i != rgb.size(); ++i) rgb[i] = background[i % 3];
+  }
+  std::uint8_t* pixel(int x, int y) { return rgb.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3; }
+  const std::uint8_t* pixel(int x, int y) const {
+    return rgb.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3;
+  }
+};
+
+/// Writes `image` as PNG; whole or not at all (an `IO_error` leaves no file).
+inline void write_PNG(const std::string& filename, const Image& image) {
+  namespace gil = boost::gil;
+  const auto view = gil::interleaved_view(image.width, image.height,
+                                          reinterpret_cast<const gil::rgb8_pixel_t*>(image.rgb.data()),
+                                          std::ptrdiff_t(image.width) * 3);
+  dirfield::internal::Atomic_file file(filename);
+  try {
+    gil::write_view(file.stream(), view, gil::png_tag());
+  } catch (const std::exception& e) {
+    throw IO_error(filename + ": cannot write PNG: " + e.what());
+  }
+  file.commit();
+}
+
+/// Reads a PNG as RGB (gray and palette images are converted); throws `IO_error` naming the file.
+inline Image read_PNG(const std::string& filename) {
+  namespace gil = boost::gil;
+  gil::rgb8_image_t read;
+  try {
+    gil::read_and_convert_image(filename, read, gil::png_tag());
+  } catch (const std::exception& e) {
+    throw IO_error(filename + ": cannot read PNG: " + e.what());
+  }
+  Image image(int(read.width()), int(read.height()));
+  const auto view = gil::const_view(read);
+  for (int y = 0; y != image.height; ++y)
+    for (int x = 0; x != image.width; ++x) {
+      const auto& p = view(x, y);
+      std::uint8_t* q = image.pixel(x, y);
+      q[0] = gil::at_c<0>(p);
+      q[1] = gil::at_c<1>(p);
+      q[2] = gil::at_c<2>(p);
+    }
+  return image;
+}
+
+}  // namespace IO
+}  // namespace dirfield
+
+#endif  // DIRFIELD_IO_PNG_H

@@ -1,0 +1,81 @@
+// dirfield: the whole pipeline in one call, for users who do not care about the steps.
+//
+//   auto result = dirfield::compute_direction_field(points,
+//       dirfield::parameters::point_map(pm).normal_map(nm).direction_map(dm)
+//           .discontinuities({dirfield::Discontinuity::source(top, 0.1), dirfield::Discontinuity::sink(bottom, 0.1)}));
+//
+// Steps: normals (`prepare_normals`, or `estimate_normals` if no normal map is given), the neighborhood
+// graph, the initial directions, the wavefront, then `number_of_iterations` relaxation passes (default 10;
+// Gauss-Seidel ones run in the wavefront's conquest order). The directions are written through
+// `direction_map` if given; the result keeps the graph and the field for further algorithms. Every named
+// parameter of the steps is accepted.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_COMPUTE_DIRECTION_FIELD_H
+#define DIRFIELD_COMPUTE_DIRECTION_FIELD_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/estimate_normals.h>
+#include <dirfield/field_analysis.h>
+#include <dirfield/initial_directions.h>
+#include <dirfield/propagate_directions.h>
+#include <dirfield/relax_directions.h>
+
+#include <CGAL/property_map.h>
+
+namespace dirfield {
+
+struct Direction_field_result {
+  Neighborhood_graph graph;
+  Direction_field field;
+  Normal_estimation_result normals;
+  Initialization_result initialization;
+  Propagation_result propagation;
+  Relaxation_result relaxation;
+};
+
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
+Direction_field_result compute_direction_field(PointRange& points,
+                                               const NamedParameters& np = parameters::default_values()) {
+  using Helper = internal::Np_helper<PointRange, NamedParameters>;
+  Direction_field_result result;
+  result.graph = build_neighborhood_graph<ConcurrencyTag>(points, np);
+  if constexpr (Helper::has_normal_map()) {
+    result.normals = prepare_normals<ConcurrencyTag>(points, np);
+    result.field = make_direction_field(points, result.graph, np);
+  } else {
+    // No normal map: estimate the normals into a map of our own.
+    std::vector<internal::Vector> normals(points.size(), internal::Vector(0, 0, 0));
+    std::vector<std::size_t> indices(points.size());
+    std::iota(indices.begin(), indices.end(), std::size_t(0));
+    const auto point_map = Helper::get_const_point_map(points, np);
+    std::vector<internal::Point> copies;
+    copies.reserve(points.size());
+    for (const auto& element : points) copies.push_back(internal::to_work_point(get(point_map, element)));
+    const auto own = parameters::point_map(CGAL::make_property_map(std::as_const(copies)))
+                         .normal_map(CGAL::make_property_map(normals))
+                         .normal_neighbors(parameters::value_or(np, internal_np::normal_neighbors, default_normal_neighbors))
+                         .symmetry_order(parameters::value_or(np, internal_np::symmetry_order, 1));
+    result.normals = estimate_normals<ConcurrencyTag>(indices, own);
+    result.field = make_direction_field(indices, result.graph, own);
+  }
+  result.initialization = initialize_directions(points, result.graph, result.field, np);
+  result.propagation = propagate_directions(result.graph, result.field, np);
+  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
+    std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
+    for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
+    result.relaxation =
+        relax_directions<ConcurrencyTag>(result.graph, result.field, parameters::extend(np).update_order(std::cref(conquest)));
+  } else {
+    result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field, np);
+  }
+  if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::direction_map_t>::value)
+    write_directions(points, result.graph, result.field, np);
+  return result;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_COMPUTE_DIRECTION_FIELD_H

@@ -1,0 +1,170 @@
+// Internal: the direction at a vertex from its neighbors' directions (the paper's Eq. 2, and a better one).
+//
+// Each counted neighbor's direction is brought into the vertex's tangent plane (projection, or transport by
+// the smallest rotation between the normals), written in the vertex's frame as z and raised to the
+// symmetry's power z^N. Then either
+//  - the weighted average of the z^N (Eq. 2: the paper's sum, then projection and normalization), or
+//  - a weighted first-order fit z^N(x) ~ a + G x over the neighbors' tangent-plane positions x, moved from
+//    the neighbors' centroid towards the vertex itself (x = 0). In the wavefront all directed neighbors lie
+//    behind the front, so their average is the field at their centroid, off the vertex; the fit corrects
+//    that, along each principal axis of the neighbors' positions as far as one standard deviation of them
+//    (a full extrapolation, repeated over the front, amplifies errors: on the sphere test it diverged).
+// The result's N-th root is the direction; a vanishing sum means "no direction yet".
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_INTERNAL_DIRECTION_ESTIMATE_H
+#define DIRFIELD_INTERNAL_DIRECTION_ESTIMATE_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/tangent.h>
+
+#include <algorithm>
+
+namespace dirfield {
+
+/// How the wavefront computes a direction from the directed neighbors (named parameter
+/// `direction_estimator`).
+enum class Direction_estimator {
+  average,    ///< the paper's Eq. 2: the weighted average
+  linear_fit  ///< a weighted first-order fit evaluated at the point: removes the wavefront's lag (default)
+};
+
+namespace internal {
+
+struct Estimate_options {
+  int symmetry = 1;
+  bool transport = true;
+  bool linear_fit = false;
+  double trust_region = 1;  ///< how far (in standard deviations of the neighbors) the fit extrapolates
+};
+
+/// The neighbor w's direction at v, in v's frame, as a power z^N (unit for N > 1 or with transport).
+inline Planar neighbor_power(const Direction_field& field, const Frame& frame, Neighborhood_graph::Vertex v,
+                             Neighborhood_graph::Vertex w, const Estimate_options& options) {
+  Planar z = frame.coordinates(bring(field.direction(w), field.normal(w), field.normal(v), options.transport));
+  if (options.symmetry != 1) {
+    const double l2 = z.squared_length();
+    if (!(l2 > 0)) return {};
+    z = z * (1 / std::sqrt(l2));
+  }
+  return power(z, options.symmetry);
+}
+
+/// An estimate at a vertex v: the direction (zero if none), and, over the counted neighbors, the sum of their
+/// weights and of weight * cos(N theta), theta the angle between v's current direction and theirs: v's share
+/// of the smoothness energy is weight - alignment.
+struct Estimate {
+  Vector direction{0, 0, 0};
+  double weight = 0, alignment = 0;
+};
+
+/// The estimate at v from the neighbors w with `counts(w)` (and v's own direction with `self_weight`).
+template <class Counts>
+Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_field& field, const Edge_weights& weights,
+                            Neighborhood_graph::Vertex v, const Estimate_options& options, const Counts& counts,
+                            double self_weight = 0) {
+  const Vector& nv = field.normal(v);
+  const bool directed = field.is_directed(v);
+  if (options.symmetry == 1 && !options.linear_fit) {
+    // The common case, in 3D without a frame: the sum of the neighbors' directions brought to v's plane.
+    Vector sum(0, 0, 0);
+    double sw = 0;
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      const double weight = weights.weight[e++];
+      if (weight == 0 || !field.is_directed(w) || !counts(w)) continue;
+      sum = sum + bring(field.direction(w), field.normal(w), nv, options.transport) * weight;
+      sw += weight;
+    }
+    Estimate out;
+    out.weight = sw;
+    out.alignment = directed ? field.direction(v) * sum : 0;
+    out.direction = tangent_unit(directed ? sum + field.direction(v) * self_weight : sum, nv);
+    return out;
+  }
+
+  const Frame frame(nv);
+  double sw = 0;
+  Planar sz;
+  // For the fit: sums of x, x x^T and x z^T, with x the tangent-plane position in units of h.
+  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sxzx = 0, sxzy = 0, syzx = 0, syzy = 0;
+  std::size_t used = 0;
+  const double inv_h = 1 / weights.radius;
+  std::size_t e = graph.first_edge(v);
+  for (const auto w : graph.neighbors(v)) {
+    const double weight = weights.weight[e++];
+    if (weight == 0 || !field.is_directed(w) || !counts(w)) continue;
+    const Planar z = neighbor_power(field, frame, v, w, options);
+    sw += weight;
+    sz += z * weight;
+    ++used;
+    if (options.linear_fit) {
+      const Planar x = frame.coordinates(graph.point(w) - graph.point(v)) * inv_h;
+      sx += weight * x.x;
+      sy += weight * x.y;
+      sxx += weight * x.x * x.x;
+      sxy += weight * x.x * x.y;
+      syy += weight * x.y * x.y;
+      sxzx += weight * x.x * z.x;
+      sxzy += weight * x.x * z.y;
+      syzx += weight * x.y * z.x;
+      syzy += weight * x.y * z.y;
+    }
+  }
+  Estimate out;
+  out.weight = sw;
+  const double fit_weight = sw;
+  if (directed) {
+    const Planar zv = power(frame.coordinates(field.direction(v)), options.symmetry);
+    out.alignment = zv.x * sz.x + zv.y * sz.y;
+    if (self_weight > 0) {
+      sw += self_weight;
+      sz += zv * self_weight;
+    }
+  }
+  if (!(sw > 0)) return out;
+  Planar result = sz * (1 / sw);
+  if (options.linear_fit && used >= 3) {
+    // The fit z(x) = mean(z) + G^T (x - mean(x)), moved towards x = 0 along each principal axis of the
+    // positions, but only as far as the neighbors spread along it (trust_region standard deviations): over
+    // the whole front a full extrapolation amplifies errors and is unstable.
+    const double mx = sx / fit_weight, my = sy / fit_weight;
+    const double cxx = sxx / fit_weight - mx * mx, cxy = sxy / fit_weight - mx * my, cyy = syy / fit_weight - my * my;
+    const Planar mz = sz * (1 / sw);
+    const double kxzx = sxzx / fit_weight - mx * mz.x, kxzy = sxzy / fit_weight - mx * mz.y;
+    const double kyzx = syzx / fit_weight - my * mz.x, kyzy = syzy / fit_weight - my * mz.y;
+    const double half_trace = (cxx + cyy) / 2, det = cxx * cyy - cxy * cxy;
+    const double root = std::sqrt(std::max(0., half_trace * half_trace - det));
+    Planar fitted = result;
+    for (int axis = 0; axis != 2; ++axis) {
+      const double lambda = axis == 0 ? half_trace + root : half_trace - root;
+      if (!(lambda > 1e-4)) continue;  // no spread along this axis (below 0.01 h): no slope there
+      double ux = cxy, uy = lambda - cxx;  // an eigenvector of the covariance for lambda
+      if (ux * ux + uy * uy < 1e-24) {
+        ux = lambda - cyy;
+        uy = cxy;
+      }
+      if (ux * ux + uy * uy < 1e-24) {
+        ux = axis == 0 ? 1 : 0;
+        uy = 1 - ux;
+      }
+      const double length = std::sqrt(ux * ux + uy * uy);
+      ux /= length;
+      uy /= length;
+      const double offset = mx * ux + my * uy;  // the centroid's position along the axis
+      const double step = std::min(1., options.trust_region * std::sqrt(lambda) / std::max(std::abs(offset), 1e-300));
+      fitted.x -= step * offset * (ux * kxzx + uy * kyzx) / lambda;
+      fitted.y -= step * offset * (ux * kxzy + uy * kyzy) / lambda;
+    }
+    if (fitted.x * result.x + fitted.y * result.y > 0) result = fitted;  // never reverse the average
+  }
+  if (result.squared_length() >= 1e-18) out.direction = frame.vector(unit_root(result, options.symmetry));
+  return out;
+}
+
+}  // namespace internal
+}  // namespace dirfield
+
+#endif  // DIRFIELD_INTERNAL_DIRECTION_ESTIMATE_H

@@ -1,0 +1,126 @@
+// dirfield: relaxation, the paper's "Smoothing the directions".
+//
+// `relax_directions(graph, field, np)` runs passes that recompute every unconstrained vertex from all its
+// neighbors (whose normals agree), each weighted by exp(-|p_i - p|^2 / h^2) (Eq. 2, as an average).
+// Constrained vertices never change. Two orders:
+//  - `Relaxation_order::jacobi` (default): every vertex from the previous pass's field (a double buffer),
+//    in parallel; deterministic at any thread count. The vertex's own direction counts too, with weight 1
+//    (it is the point at distance 0): that damping keeps simultaneous updates from oscillating.
+//  - `Relaxation_order::gauss_seidel`: in place, in a given order (`update_order`, e.g. the wavefront's
+//    conquest order; default the vertex order); sequential. Each update minimizes the vertex's share of
+//    the smoothness energy, so the energy never increases.
+// Options: the number of passes (`number_of_iterations`, default 10); the radius of each pass
+// (`relaxation_radii`, a std::vector<double>: the paper's growing h; a pass's neighbors are the graph's
+// within that radius; default: the graph's radius for every pass); a stop tolerance on the relative change of
+// the smoothness energy (`energy_tolerance`, default 0: run every pass); progress and cancellation through
+// CGAL's `callback`, called after each pass.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_RELAX_DIRECTIONS_H
+#define DIRFIELD_RELAX_DIRECTIONS_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/field_analysis.h>
+#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/parallel.h>
+#include <dirfield/parameters.h>
+
+#include <functional>
+#include <numeric>
+#include <vector>
+
+namespace dirfield {
+
+enum class Relaxation_order { jacobi, gauss_seidel };
+
+struct Relaxation_result {
+  std::size_t passes = 0;       ///< passes run
+  std::vector<double> energy;   ///< smoothness energy before the first pass and after each pass run
+  bool converged = false;       ///< stopped early by `energy_tolerance`
+  bool cancelled = false;       ///< stopped by the callback
+};
+
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
+Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,
+                                   const NamedParameters& np = parameters::default_values()) {
+  using Vertex = Neighborhood_graph::Vertex;
+  using parameters::value_or;
+  const std::size_t n = graph.number_of_vertices();
+  if (field.size() != n) throw Invalid_input("relax_directions: the graph and the field differ in size");
+  const std::size_t passes = std::size_t(value_or(np, CGAL::internal_np::number_of_iterations, 10));
+  const std::vector<double> radii = value_or(np, internal_np::relaxation_radii, std::vector<double>());
+  for (double r : radii)
+    if (!(r > 0) || !std::isfinite(r)) throw Invalid_input("relaxation_radii must be positive and finite");
+  const double tolerance = value_or(np, internal_np::energy_tolerance, 0.);
+  const Relaxation_order relaxation_order = value_or(np, internal_np::relaxation_order, Relaxation_order::jacobi);
+  const internal::Estimate_options options{field.symmetry(), value_or(np, internal_np::transport_directions, true), false};
+  const double min_cos = internal::normal_agreement_cos(np);
+  const std::function<bool(double)> callback =
+      value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
+
+  std::vector<Vertex> update_order;
+  if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
+    const auto& given = CGAL::parameters::get_parameter_reference(np, internal_np::update_order);
+    update_order.assign(given.begin(), given.end());
+    if (update_order.size() != n) throw Invalid_input("update_order must list every vertex once");
+  } else {
+    update_order.resize(n);
+    std::iota(update_order.begin(), update_order.end(), Vertex(0));
+  }
+
+  Relaxation_result result;
+  internal::Edge_weights weights;
+  auto weights_for_pass = [&](std::size_t pass) {
+    const double h = radii.empty() ? graph.radius() : radii[std::min(pass, radii.size() - 1)];
+    if (weights.weight.empty() || weights.radius != h)
+      weights = internal::edge_weights<ConcurrencyTag>(graph, field, h, min_cos, !radii.empty());
+  };
+  const auto all = [](Vertex) { return true; };
+  const std::size_t blocks = (n + internal::energy_block - 1) / internal::energy_block;
+  internal::Vector_array next;
+  for (std::size_t pass = 0; pass != passes; ++pass) {
+    weights_for_pass(pass);
+    if (relaxation_order == Relaxation_order::jacobi) {
+      // One sweep computes the new field and, from the same sums, the energy of the old one.
+      internal::Energy_sums sums(blocks);
+      next = field.directions();
+      internal::for_each_block<ConcurrencyTag>(n, internal::energy_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+        for (std::size_t v = begin; v != end; ++v) {
+          const internal::Estimate e = internal::estimate_direction(graph, field, weights, Vertex(v), options, all, 1.);
+          if (field.is_directed(Vertex(v))) sums.add(b, e);
+          if (!field.is_constrained(Vertex(v)) && e.direction != CGAL::NULL_VECTOR) next[v] = e.direction;
+        }
+      });
+      std::swap(field.directions(), next);
+      result.energy.push_back(sums.energy());
+    } else {
+      result.energy.push_back(internal::smoothness_energy<ConcurrencyTag>(graph, field, weights, options.transport));
+      for (const Vertex v : update_order) {
+        if (field.is_constrained(v)) continue;
+        // No self term here: the update is then the exact minimizer of v's share of the energy.
+        const internal::Vector d = internal::estimate_direction(graph, field, weights, v, options, all).direction;
+        if (d != CGAL::NULL_VECTOR) field.directions()[v] = d;
+      }
+    }
+    ++result.passes;
+    const std::size_t k = result.energy.size();
+    if (tolerance > 0 && k >= 2 &&
+        std::abs(result.energy[k - 2] - result.energy[k - 1]) <= tolerance * std::max(result.energy[k - 2], 1e-300)) {
+      result.converged = true;
+      break;
+    }
+    if (callback && !callback(double(pass + 1) / double(passes))) {
+      result.cancelled = true;
+      break;
+    }
+  }
+  result.energy.push_back(internal::smoothness_energy<ConcurrencyTag>(graph, field, weights, options.transport));
+  return result;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_RELAX_DIRECTIONS_H
