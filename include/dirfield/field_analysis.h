@@ -62,7 +62,7 @@ struct Energy_sums {
       m += misalignment[b];
       w += weight[b];
     }
-    return w > 0 ? m / w : 0;
+    return w > 0 ? std::max(0., m / w) : 0;  // rounding can leave -1e-17 for a parallel field
   }
 };
 

@@ -2,15 +2,18 @@
 //
 // `propagate_directions(graph, field, np)` gives every undirected vertex a direction, in order of its
 // distance from the initially directed ones, so that the field grows at constant speed from all seeds:
-//  - the sets of the paper: I (directed), B (the border, in a Boost.Graph `d_ary_heap_indirect`) and O;
-//  - dist of a vertex is its shortest-path distance through the graph from the nearest initially directed
-//    vertex (Eq. 1): exactly Dijkstra's, with decrease-key when a shorter path appears;
-//  - the border vertex with the smallest key is taken and given the estimate of its directed neighbors
-//    (Eq. 2, or the first-order fit: see direction_estimate.h), over neighbors whose normals agree;
+//  - the sets of the paper: I (directed), B (the border, in a Boost.Graph `d_ary_heap_indirect`, with
+//    decrease-key when a shorter path appears) and O;
+//  - the border vertex that the front reaches first is taken: by Eq. 1's graph distance as in the paper
+//    (`Wavefront_order::graph_distance`), or, by default, by an arrival time that follows the geodesic
+//    distance more closely (`Wavefront_order::geodesic`, see its documentation);
+//  - it gets the estimate of its directed neighbors (Eq. 2, or the first-order fit: see
+//    direction_estimate.h), over neighbors whose normals agree;
 //  - a vertex whose estimate vanishes is deferred, and taken again as soon as one more of its neighbors is
 //    directed. A vertex that is never resolved gets, at the end, the direction of its nearest directed
 //    neighbor projected onto its tangent plane (or its frame's first axis): the result counts these fallbacks.
-// The result gives every vertex its dist and the order in which it was directed (seeds first).
+// The result gives every vertex its dist, the shortest-path distance through the graph from the nearest
+// initially directed vertex (Eq. 1, exactly Dijkstra's), and the order in which it was directed (seeds first).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_PROPAGATE_DIRECTIONS_H
@@ -41,7 +44,92 @@ struct Propagation_result {
   internal::Index_array order;          ///< per vertex: when it was directed, 0 for the first seed
 };
 
+/// The order in which the wavefront takes border points (named parameter `wavefront_order`).
+enum class Wavefront_order {
+  /// By Eq. 1's distance smoothed by a local first-order fit: it follows the geodesic distance much more
+  /// closely, so the front stays close to a geodesic circle and each point sees its directed neighbors evenly.
+  /// The default.
+  geodesic,
+  /// By Eq. 1's graph distance, as in the paper. On random samples the shortest paths zigzag, the front is
+  /// ragged, and each point sees its directed neighbors less evenly.
+  graph_distance
+};
+
 namespace internal {
+
+/// Eq. 1: the shortest-path distance through the graph from the nearest seed (Dijkstra).
+inline Large_vector<double> seed_distances(const Neighborhood_graph& graph, const std::vector<std::uint8_t>& is_seed) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  Large_vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<std::size_t> index_in_heap(n, std::size_t(-1));
+  auto key_map = boost::make_iterator_property_map(dist.begin(), boost::identity_property_map());
+  auto index_map = boost::make_iterator_property_map(index_in_heap.begin(), boost::identity_property_map());
+  boost::d_ary_heap_indirect<Vertex, 4, decltype(index_map), decltype(key_map), std::less<double>> heap(key_map, index_map);
+  for (Vertex v = 0; v != n; ++v)
+    if (is_seed[v]) {
+      dist[v] = 0;
+      heap.push(v);
+    }
+  std::vector<std::uint8_t> done(n, 0);
+  while (!heap.empty()) {
+    const Vertex u = heap.top();
+    heap.pop();
+    done[u] = 1;
+    for (const Vertex w : graph.neighbors(u)) {
+      const double through_u = dist[u] + graph.edge_length(u, w);
+      if (!done[w] && through_u < dist[w]) {
+        dist[w] = through_u;
+        heap.push_or_update(w);
+      }
+    }
+  }
+  return dist;
+}
+
+/// The shortest-path distances smoothed: at each vertex, a weighted first-order fit of its neighbors'
+/// distances (seeds left out: the distance has a kink at their border) evaluated at the vertex. Shortest paths
+/// through random samples zigzag, so Eq. 1's distance is noisy from one vertex to the next; the fit follows
+/// the geodesic distance much more closely. Where the fit is not determined the distance is kept.
+template <class ConcurrencyTag>
+Large_vector<double> smoothed_distances(const Neighborhood_graph& graph, const Direction_field& field,
+                                        const Edge_weights& weights, const Large_vector<double>& dist,
+                                        const std::vector<std::uint8_t>& is_seed) {
+  Large_vector<double> out(dist.begin(), dist.end());
+  for_each_index<ConcurrencyTag>(graph.number_of_vertices(), [&](std::size_t i) {
+    const auto u = Neighborhood_graph::Vertex(i);
+    if (is_seed[u] || !std::isfinite(dist[u])) return;
+    const Frame frame(field.normal(u));
+    double sw = 0, sx = 0, sy = 0, st = 0, sxx = 0, sxy = 0, syy = 0, sxt = 0, syt = 0;
+    std::size_t used = 0;
+    std::size_t e = graph.first_edge(u);
+    for (const auto w : graph.neighbors(u)) {
+      const double weight = weights.weight[e++];
+      if (weight == 0 || is_seed[w] || !std::isfinite(dist[w])) continue;
+      const Planar x = frame.coordinates(graph.point(w) - graph.point(u));
+      const double t = dist[w];
+      sw += weight;
+      sx += weight * x.x;
+      sy += weight * x.y;
+      st += weight * t;
+      sxx += weight * x.x * x.x;
+      sxy += weight * x.x * x.y;
+      syy += weight * x.y * x.y;
+      sxt += weight * x.x * t;
+      syt += weight * x.y * t;
+      ++used;
+    }
+    if (used < 3) return;
+    const double mx = sx / sw, my = sy / sw, mt = st / sw;
+    const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
+    const double kx = sxt / sw - mx * mt, ky = syt / sw - my * mt;
+    const double det = cxx * cyy - cxy * cxy, trace = cxx + cyy;
+    if (!(det > 1e-4 * trace * trace)) return;  // the neighbors lie close to a line
+    const double gx = (cyy * kx - cxy * ky) / det, gy = (cxx * ky - cxy * kx) / det;
+    out[u] = mt - (gx * mx + gy * my);
+  });
+  return out;
+}
 
 template <class NP>
 Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
@@ -53,6 +141,8 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 }  // namespace internal
 
 /// \cgalNamedParamsBegin
+///   \cgalParamNBegin{wavefront_order} `Wavefront_order::geodesic` or `::graph_distance` (Eq. 1);
+///     default: geodesic \cgalParamNEnd
 ///   \cgalParamNBegin{direction_estimator} `Direction_estimator::linear_fit` or `::average` (Eq. 2);
 ///     default: linear_fit \cgalParamNEnd
 ///   \cgalParamNBegin{transport_directions} bring neighbors' directions into the tangent plane by the
@@ -78,7 +168,6 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   const double infinity = std::numeric_limits<double>::infinity();
   const std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
   Propagation_result result;
-  result.dist.assign(n, infinity);
   result.order.assign(n, unset);
   std::vector<double> key(n, infinity);
   std::vector<std::size_t> index_in_heap(n, std::size_t(-1));
@@ -90,24 +179,40 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   boost::d_ary_heap_indirect<Vertex, 4, decltype(index_map), decltype(key_map), std::less<double>> border(key_map,
                                                                                                        index_map);
   std::uint32_t next_order = 0;
+  const bool geodesic_order =
+      parameters::value_or(np, internal_np::wavefront_order, Wavefront_order::geodesic) == Wavefront_order::geodesic;
 
-  // Dijkstra's relaxation from a settled vertex (Eq. 1), for every settled vertex, resolved or not, so
-  // that dist is exactly the shortest-path distance.
+  // Dijkstra's relaxation from a settled vertex (Eq. 1), for every settled vertex, resolved or not. With the
+  // graph order the key is that distance (so dist is exact, with decrease-key); with the geodesic order dist
+  // is computed first, and the key of a border vertex is its smoothed distance.
+  std::vector<std::uint8_t> is_seed(n, 0);
+  for (Vertex v = 0; v != n; ++v) is_seed[v] = field.is_directed(v) ? 1 : 0;
+  internal::Large_vector<double> smoothed;
+  if (geodesic_order) {
+    result.dist = internal::seed_distances(graph, is_seed);
+    smoothed = internal::smoothed_distances<CGAL::Parallel_if_available_tag>(graph, field, weights, result.dist, is_seed);
+  } else {
+    result.dist.assign(n, infinity);
+  }
   auto relax = [&](Vertex u) {
     for (const Vertex w : graph.neighbors(u)) {
       if (settled[w]) continue;
-      const double through_u = result.dist[u] + graph.edge_length(u, w);
-      if (through_u < result.dist[w]) {
-        result.dist[w] = through_u;
-        key[w] = through_u;
+      if (geodesic_order) {
+        if (key[w] == infinity) {
+          key[w] = smoothed[w];
+          border.push(w);
+        }
+      } else if (result.dist[u] + graph.edge_length(u, w) < result.dist[w]) {
+        result.dist[w] = key[w] = result.dist[u] + graph.edge_length(u, w);
         border.push_or_update(w);
       }
     }
   };
 
   for (Vertex v = 0; v != n; ++v)
-    if (field.is_directed(v)) {
+    if (is_seed[v]) {
       result.dist[v] = 0;
+      key[v] = 0;
       settled[v] = 1;
       result.order[v] = next_order++;
       ++result.seeds;
