@@ -6,6 +6,8 @@
 #include <dirfield/internal/kernel.h>
 
 #include <CGAL/IO/read_points.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits_3.h>
 
 #include <algorithm>
 #include <chrono>
@@ -95,6 +97,24 @@ class Json {
  private:
   std::string text_;
 };
+
+/// CGAL's plain k-nearest query for every point (a Kd_tree over the points, queries in input order, one
+/// thread): the cost unit that stays comparable across machines.
+inline double plain_knn_seconds(const std::vector<Point>& points, unsigned k) {
+  using Traits = CGAL::Search_traits_3<dirfield::internal::Work_kernel>;
+  using Knn = CGAL::Orthogonal_k_neighbor_search<Traits>;
+  return measure(1, [&] {
+           typename Knn::Tree tree(points.begin(), points.end());
+           tree.build();
+           double checksum = 0;
+           for (const auto& p : points) {
+             Knn search(tree, p, k + 1);
+             for (const auto& r : search) checksum += r.second;
+           }
+           if (checksum < 0) std::cout << "";  // keeps the queries
+         })
+      .seconds;
+}
 
 inline std::string machine() {
   std::ifstream cpu("/proc/cpuinfo");

@@ -12,8 +12,6 @@
 
 #include <dirfield_data.h>
 
-#include <CGAL/Orthogonal_k_neighbor_search.h>
-#include <CGAL/Search_traits_3.h>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
@@ -23,23 +21,6 @@
 #include <memory>
 
 namespace {
-
-/// CGAL's plain k-nearest query for every point: a Kd_tree over the points, queries in input order.
-double plain_knn_seconds(const std::vector<bench::Point>& points, unsigned k) {
-  using Traits = CGAL::Search_traits_3<dirfield::internal::Work_kernel>;
-  using Knn = CGAL::Orthogonal_k_neighbor_search<Traits>;
-  return bench::measure(1, [&] {
-           Knn::Tree tree(points.begin(), points.end());
-           tree.build();
-           double checksum = 0;
-           for (const auto& p : points) {
-             Knn search(tree, p, k + 1);
-             for (const auto& r : search) checksum += r.second;
-           }
-           if (checksum < 0) std::cout << "";  // keep the queries
-         })
-      .seconds;
-}
 
 void run(const std::string& name, const std::vector<bench::Point>& points, double radius, int threads) {
 #ifdef CGAL_LINKED_WITH_TBB
@@ -56,7 +37,7 @@ void run(const std::string& name, const std::vector<bench::Point>& points, doubl
   const bench::Measure with_default_radius =
       bench::measure(1, [&] { dirfield::build_neighborhood_graph(points).number_of_edges(); });
   const unsigned k = unsigned(std::lround(graph->mean_degree()));
-  const double knn = plain_knn_seconds(points, k);
+  const double knn = bench::plain_knn_seconds(points, k);
   const double n = double(points.size());
   std::cout << bench::Json()
                    .field("benchmark", "graph_build")

@@ -115,3 +115,96 @@ TEST_CASE("cli: usage errors give exit code 2 and one line", "[cli][errors]") {
     CHECK_FALSE(std::filesystem::exists(out));
   }
 }
+
+namespace {
+
+std::string ply_header(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::string header, line;
+  while (std::getline(in, line) && line != "end_header") header += line + "\n";
+  return header;
+}
+
+}  // namespace
+
+TEST_CASE("cli: field and render on the bunny", "[cli][data]") {
+  DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
+  const std::string dir = test::scratch_folder("cli_field");
+  const std::string bunny = dirfield_data::file("meshes/bunny00.off");
+  const Run field = run("field " + bunny + " " + dir + "/field.ply --source -0.33,0.296,0.13,0.05 "
+                        "--sink -0.26,-0.49,0,0.05,1,0,0 --passes 5 --report " + dir + "/field.json", dir);
+  CHECK(field.exit_code == 0);
+  CHECK(field.err.empty());
+  CHECK(ply_header(dir + "/field.ply") ==
+        "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 37706\n"
+        "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
+        "property float nz\nproperty float dx\nproperty float dy\nproperty float dz\nproperty uchar constrained\n"
+        "property float dist\n");
+  const std::string report = slurp(dir + "/field.json");
+  for (const char* key : {"\"energy_after_wavefront\"", "\"energy_after_relaxation\"", "\"singularities\"",
+                          "\"singularity_index_sum\": 2", "\"wavefront\"", "\"relaxation\"", "\"graph\""})
+    CHECK_THAT(report, Catch::Matchers::Contains(key));
+
+  const Run render = run("render " + dir + "/field.ply " + dir + "/field.png --color-by dist --view 30,15 --size 300,200", dir);
+  CHECK(render.exit_code == 0);
+  const std::string png = slurp(dir + "/field.png");
+  REQUIRE(png.size() > 1000);
+  CHECK(png.substr(1, 3) == "PNG");
+
+  // With no option at all: one random seed, a complete field.
+  const Run plain = run("field " + dirfield_data::file("points_3/kitten.xyz") + " " + dir + "/kitten.ply --report " +
+                        dir + "/kitten.json", dir);
+  CHECK(plain.exit_code == 0);
+  CHECK_THAT(slurp(dir + "/kitten.json"), Catch::Matchers::Contains("\"random_seeds\": 1") &&
+                                              Catch::Matchers::Contains("\"wavefront_fallbacks\": 0"));
+}
+
+TEST_CASE("cli: field options and their errors", "[cli][errors]") {
+  const std::string dir = test::scratch_folder("cli_field_bad");
+  // A small sphere, with normals.
+  std::string xyz;
+  for (const auto& [p, n] : test::sphere_samples(3000, 8))
+    xyz += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + " " +
+           std::to_string(n.x()) + " " + std::to_string(n.y()) + " " + std::to_string(n.z()) + "\n";
+  test::write_text(dir + "/sphere.xyz", xyz);
+  test::write_text(dir + "/good.txt", "# index dx dy dz\n0 1 0 0\n7 0 1 0 free\n");
+  test::write_text(dir + "/bad_index.txt", "3000 1 0 0\n");
+  test::write_text(dir + "/bad_words.txt", "0 1 zero 0\n");
+  test::write_text(dir + "/bad_flag.txt", "0 1 0 0 loose\n");
+  test::write_text(dir + "/zero.txt", "0 0 0 0\n");
+  const std::string in = dir + "/sphere.xyz", out = dir + "/out.ply";
+  CHECK(run("field " + in + " " + out + " --directions " + dir + "/good.txt --passes 2", dir).exit_code == 0);
+  std::filesystem::remove(out);
+  struct Case {
+    std::string options, message;
+    int code;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"--directions " + dir + "/bad_index.txt", "index 3000", 1},
+           {"--directions " + dir + "/bad_words.txt", "line 1", 1},
+           {"--directions " + dir + "/bad_flag.txt", "loose", 1},
+           {"--directions " + dir + "/zero.txt", "nonzero", 1},
+           {"--directions " + dir + "/missing.txt", "cannot open", 1},
+           {"--source 0,0,5,0.1", "contains no point", 1},
+           {"--source 0,0,1", "X,Y,Z,R", 2},
+           {"--source 0,0,1,-1", "radius", 2},
+           {"--sink 0,0,-1,0.1,0,0,0", "reference direction is zero", 2},
+           {"--sink a,0,-1,0.1", "finite number", 2},
+           {"--passes -1", "out of range", 2},
+           {"--normals guess", "estimate or input", 2},
+           {"--radius 0", "out of range", 2},
+       }) {
+    INFO(c.options);
+    const Run r = run("field " + in + " " + out + " " + c.options, dir);
+    CHECK(r.exit_code == c.code);
+    CHECK(lines(r.err) == 1);
+    CHECK_THAT(r.err, Catch::Matchers::Contains(c.message));
+    CHECK_FALSE(std::filesystem::exists(out));
+  }
+  const Run missing_property = run("render " + in + " " + dir + "/x.png --color-by nothing", dir);
+  CHECK(missing_property.exit_code == 1);
+  CHECK_THAT(missing_property.err, Catch::Matchers::Contains("nothing"));
+  CHECK(run("render " + in + " " + dir + "/x.png --size 10", dir).exit_code == 2);
+  CHECK(run("render " + in + " " + dir + "/x.png --symmetry 3", dir).exit_code == 2);
+  CHECK_FALSE(std::filesystem::exists(dir + "/x.png"));
+}

@@ -179,6 +179,12 @@ void Report::write(const std::string& filename) {
   file.commit();
 }
 
+void finish(Report& report, const Arguments& args, const Thread_limit& threads, std::size_t points) {
+  report.count("points", double(points));
+  report.count("threads", threads.threads());
+  if (args.has("report")) report.write(args.text("report"));
+}
+
 Thread_limit::Thread_limit(long threads) : threads_(int(threads)) {
 #ifdef CGAL_LINKED_WITH_TBB
   if (threads > 0)

@@ -86,6 +86,11 @@ class Report {
   std::chrono::steady_clock::time_point start_;
 };
 
+class Thread_limit;
+
+/// Ends a command: counts the points and threads, and writes the report if --report was given.
+void finish(Report& report, const Arguments& args, const Thread_limit& threads, std::size_t points);
+
 /// Limits the number of threads for the command's lifetime (--threads N; 0 means all cores).
 class Thread_limit {
  public:

@@ -34,9 +34,7 @@ int run_field_command(const Arguments& args) {
             << run.relaxation.energy.front() << " after the wavefront, " << run.relaxation.energy.back() << " after "
             << run.relaxation.passes << " passes; " << run.singularities.size() << " singularities (index sum "
             << dirfield::index_sum(run.singularities) << ", " << run.spurious << " not at a discontinuity)\n";
-  report.count("points", double(cloud.points.size()));
-  report.count("threads", threads.threads());
-  if (args.has("report")) report.write(args.text("report"));
+  finish(report, args, threads, cloud.points.size());
   return 0;
 }
 

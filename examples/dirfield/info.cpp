@@ -39,7 +39,6 @@ int run_info(const Arguments& args) {
             << "\nmean neighbors: " << graph.mean_degree() << "\ncomponents: " << components.count()
             << " (largest " << largest << " points)\n";
 
-  report.count("points", double(cloud.points.size()));
   report.count("has_normals", cloud.has_normals);
   report.count("diagonal", diagonal);
   report.count("average_spacing", graph.radius() / factor);
@@ -47,8 +46,7 @@ int run_info(const Arguments& args) {
   report.count("mean_neighbors", graph.mean_degree());
   report.count("components", double(components.count()));
   report.count("largest_component", double(largest));
-  report.count("threads", threads.threads());
-  if (args.has("report")) report.write(args.text("report"));
+  finish(report, args, threads, cloud.points.size());
   return 0;
 }
 

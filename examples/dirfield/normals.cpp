@@ -34,14 +34,12 @@ int run_normals(const Arguments& args) {
               << " further components oriented separately";
   if (result.fallbacks) std::cout << ", " << result.fallbacks << " degenerate fits set to +z";
   std::cout << "\n";
-  report.count("points", double(cloud.points.size()));
   report.count("k", double(k));
   report.count("oriented_by_mst", double(result.oriented_by_mst));
   report.count("extra_components", double(result.extra_components));
   report.count("points_in_extra_components", double(result.points_in_extra_components));
   report.count("fallbacks", double(result.fallbacks));
-  report.count("threads", threads.threads());
-  if (args.has("report")) report.write(args.text("report"));
+  finish(report, args, threads, cloud.points.size());
   return 0;
 }
 

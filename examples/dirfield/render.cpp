@@ -106,9 +106,7 @@ int run_render(const Arguments& args) {
   report.end_stage();
   std::cout << "render: " << p.size() << " points" << (directions ? " with a field" : "") << ", "
             << options.width << "x" << options.height << " image\n";
-  report.count("points", double(p.size()));
-  report.count("threads", threads.threads());
-  if (args.has("report")) report.write(args.text("report"));
+  finish(report, args, threads, p.size());
   return 0;
 }
 

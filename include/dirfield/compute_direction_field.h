@@ -62,7 +62,7 @@ Direction_field_result compute_direction_field(PointRange& points,
     result.field = make_direction_field(indices, result.graph, own);
   }
   result.initialization = initialize_directions(points, result.graph, result.field, np);
-  result.propagation = propagate_directions(result.graph, result.field, np);
+  result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, np);
   if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
     std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
     for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;

@@ -22,6 +22,7 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Planar_fit.h>
 #include <dirfield/internal/direction_estimate.h>
 #include <dirfield/parameters.h>
 
@@ -100,33 +101,19 @@ Large_vector<double> smoothed_distances(const Neighborhood_graph& graph, const D
     const auto u = Neighborhood_graph::Vertex(i);
     if (is_seed[u] || !std::isfinite(dist[u])) return;
     const Frame frame(field.normal(u));
-    double sw = 0, sx = 0, sy = 0, st = 0, sxx = 0, sxy = 0, syy = 0, sxt = 0, syt = 0;
-    std::size_t used = 0;
+    Planar_fit<1> fit;
     std::size_t e = graph.first_edge(u);
     for (const auto w : graph.neighbors(u)) {
       const double weight = weights.weight[e++];
       if (weight == 0 || is_seed[w] || !std::isfinite(dist[w])) continue;
-      const Planar x = frame.coordinates(graph.point(w) - graph.point(u));
-      const double t = dist[w];
-      sw += weight;
-      sx += weight * x.x;
-      sy += weight * x.y;
-      st += weight * t;
-      sxx += weight * x.x * x.x;
-      sxy += weight * x.x * x.y;
-      syy += weight * x.y * x.y;
-      sxt += weight * x.x * t;
-      syt += weight * x.y * t;
-      ++used;
+      fit.add(weight, frame.coordinates(graph.point(w) - graph.point(u)), {dist[w]});
     }
-    if (used < 3) return;
-    const double mx = sx / sw, my = sy / sw, mt = st / sw;
-    const double cxx = sxx / sw - mx * mx, cxy = sxy / sw - mx * my, cyy = syy / sw - my * my;
-    const double kx = sxt / sw - mx * mt, ky = syt / sw - my * mt;
-    const double det = cxx * cyy - cxy * cxy, trace = cxx + cyy;
-    if (!(det > 1e-4 * trace * trace)) return;  // the neighbors lie close to a line
-    const double gx = (cyy * kx - cxy * ky) / det, gy = (cxx * ky - cxy * kx) / det;
-    out[u] = mt - (gx * mx + gy * my);
+    if (fit.count() < 3) return;
+    bool determined;
+    const Planar g = fit.gradient(0, determined);
+    if (!determined) return;  // the neighbors lie close to a line
+    const Planar m = fit.mean_position();
+    out[u] = fit.mean_value()[0] - (g.x * m.x + g.y * m.y);
   });
   return out;
 }
@@ -140,6 +127,8 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 
 }  // namespace internal
 
+/// The wavefront itself is sequential; with `CGAL::Parallel_tag` its preparation (weights, Dijkstra's
+/// distances and their smoothing) runs in parallel. The result does not depend on the tag.
 /// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{wavefront_order} `Wavefront_order::geodesic` or `::graph_distance` (Eq. 1);
 ///     default: geodesic \cgalParamNEnd
@@ -152,15 +141,15 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 ///   \cgalParamNBegin{callback} `std::function<bool(double)>` called with the progress in [0, 1]; returning
 ///     false stops (the rest get fallbacks) \cgalParamNEnd
 /// \cgalNamedParamsEnd
-template <class NamedParameters = parameters::Default_named_parameters>
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
 Propagation_result propagate_directions(const Neighborhood_graph& graph, Direction_field& field,
                                         const NamedParameters& np = parameters::default_values()) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   if (field.size() != n) throw Invalid_input("propagate_directions: the graph and the field differ in size");
   const internal::Estimate_options options = internal::wavefront_options(field, np);
-  const internal::Edge_weights weights = internal::edge_weights<CGAL::Parallel_if_available_tag>(
-      graph, field, graph.radius(), internal::normal_agreement_cos(np));
+  const double min_cos = internal::normal_agreement_cos(np);
   // Read by value: a reference to get_parameter's temporary would dangle (CGAL-NOTES.md section 6).
   const std::function<bool(double)> callback =
       parameters::value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());
@@ -187,11 +176,17 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   // is computed first, and the key of a border vertex is its smoothed distance.
   std::vector<std::uint8_t> is_seed(n, 0);
   for (Vertex v = 0; v != n; ++v) is_seed[v] = field.is_directed(v) ? 1 : 0;
+  internal::Edge_weights weights;
+  auto compute_weights = [&] {
+    weights = internal::edge_weights<ConcurrencyTag>(graph, field, graph.radius(), min_cos);
+  };
   internal::Large_vector<double> smoothed;
   if (geodesic_order) {
-    result.dist = internal::seed_distances(graph, is_seed);
-    smoothed = internal::smoothed_distances<CGAL::Parallel_if_available_tag>(graph, field, weights, result.dist, is_seed);
+    // Dijkstra is sequential: the weights are computed beside it.
+    internal::run_beside<ConcurrencyTag>([&] { result.dist = internal::seed_distances(graph, is_seed); }, compute_weights);
+    smoothed = internal::smoothed_distances<ConcurrencyTag>(graph, field, weights, result.dist, is_seed);
   } else {
+    compute_weights();
     result.dist.assign(n, infinity);
   }
   auto relax = [&](Vertex u) {

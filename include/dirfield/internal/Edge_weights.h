@@ -52,7 +52,7 @@ Edge_weights edge_weights(const Neighborhood_graph& graph, const Direction_field
       const double d2 = CGAL::squared_distance(graph.point(u), graph.point(w_vertex));
       const bool agree = field.normal(u) * field.normal(w_vertex) >= min_normal_cos;
       const bool in_range = !cutoff || d2 <= h * h || d2 > graph_radius2;
-      w.weight[e++] = agree && in_range ? float(std::exp(-d2 * inv_h2)) : 0.f;
+      w.weight[e++] = agree && in_range ? std::exp(float(-d2 * inv_h2)) : 0.f;  // float exp: twice as fast
     }
   });
   return w;

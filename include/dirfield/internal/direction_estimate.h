@@ -18,6 +18,7 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Planar_fit.h>
 #include <dirfield/internal/tangent.h>
 
 #include <algorithm>
@@ -88,9 +89,7 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
   const Frame frame(nv);
   double sw = 0;
   Planar sz;
-  // For the fit: sums of x, x x^T and x z^T, with x the tangent-plane position in units of h.
-  double sx = 0, sy = 0, sxx = 0, sxy = 0, syy = 0, sxzx = 0, sxzy = 0, syzx = 0, syzy = 0;
-  std::size_t used = 0;
+  Planar_fit<2> fit;  // z over the positions x in the tangent plane, in units of h
   const double inv_h = 1 / weights.radius;
   std::size_t e = graph.first_edge(v);
   for (const auto w : graph.neighbors(v)) {
@@ -99,23 +98,10 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
     const Planar z = neighbor_power(field, frame, v, w, options);
     sw += weight;
     sz += z * weight;
-    ++used;
-    if (options.linear_fit) {
-      const Planar x = frame.coordinates(graph.point(w) - graph.point(v)) * inv_h;
-      sx += weight * x.x;
-      sy += weight * x.y;
-      sxx += weight * x.x * x.x;
-      sxy += weight * x.x * x.y;
-      syy += weight * x.y * x.y;
-      sxzx += weight * x.x * z.x;
-      sxzy += weight * x.x * z.y;
-      syzx += weight * x.y * z.x;
-      syzy += weight * x.y * z.y;
-    }
+    if (options.linear_fit) fit.add(weight, frame.coordinates(graph.point(w) - graph.point(v)) * inv_h, {z.x, z.y});
   }
   Estimate out;
   out.weight = sw;
-  const double fit_weight = sw;
   if (directed) {
     const Planar zv = power(frame.coordinates(field.direction(v)), options.symmetry);
     out.alignment = zv.x * sz.x + zv.y * sz.y;
@@ -126,15 +112,13 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
   }
   if (!(sw > 0)) return out;
   Planar result = sz * (1 / sw);
-  if (options.linear_fit && used >= 3) {
-    // The fit z(x) = mean(z) + G^T (x - mean(x)), moved towards x = 0 along each principal axis of the
-    // positions, but only as far as the neighbors spread along it (trust_region standard deviations): over
-    // the whole front a full extrapolation amplifies errors and is unstable.
-    const double mx = sx / fit_weight, my = sy / fit_weight;
-    const double cxx = sxx / fit_weight - mx * mx, cxy = sxy / fit_weight - mx * my, cyy = syy / fit_weight - my * my;
-    const Planar mz = sz * (1 / sw);
-    const double kxzx = sxzx / fit_weight - mx * mz.x, kxzy = sxzy / fit_weight - mx * mz.y;
-    const double kyzx = syzx / fit_weight - my * mz.x, kyzy = syzy / fit_weight - my * mz.y;
+  if (options.linear_fit && fit.count() >= 3) {
+    // The fit moved from the neighbors' centroid towards x = 0 along each principal axis of the positions,
+    // but only as far as the neighbors spread along it (trust_region standard deviations): over the whole
+    // front a full extrapolation amplifies errors and is unstable.
+    const Planar m = fit.mean_position();
+    const auto [cxx, cxy, cyy] = fit.covariance();
+    const Planar kzx = fit.cross_covariance(0), kzy = fit.cross_covariance(1);
     const double half_trace = (cxx + cyy) / 2, det = cxx * cyy - cxy * cxy;
     const double root = std::sqrt(std::max(0., half_trace * half_trace - det));
     Planar fitted = result;
@@ -153,10 +137,10 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
       const double length = std::sqrt(ux * ux + uy * uy);
       ux /= length;
       uy /= length;
-      const double offset = mx * ux + my * uy;  // the centroid's position along the axis
+      const double offset = m.x * ux + m.y * uy;  // the centroid's position along the axis
       const double step = std::min(1., options.trust_region * std::sqrt(lambda) / std::max(std::abs(offset), 1e-300));
-      fitted.x -= step * offset * (ux * kxzx + uy * kyzx) / lambda;
-      fitted.y -= step * offset * (ux * kxzy + uy * kyzy) / lambda;
+      fitted.x -= step * offset * (ux * kzx.x + uy * kzx.y) / lambda;
+      fitted.y -= step * offset * (ux * kzy.x + uy * kzy.y) / lambda;
     }
     if (fitted.x * result.x + fitted.y * result.y > 0) result = fitted;  // never reverse the average
   }

@@ -17,6 +17,7 @@
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #endif
 
 namespace dirfield {
@@ -56,6 +57,19 @@ void for_each_index(std::size_t n, const Body& body) {
   for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i != end; ++i) body(i);
   });
+}
+
+/// Runs `a` and `b`, at the same time with a parallel tag (their results must not depend on it).
+template <class ConcurrencyTag, class A, class B>
+void run_beside(const A& a, const B& b) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (is_parallel<ConcurrencyTag>()) {
+    tbb::parallel_invoke(a, b);
+    return;
+  }
+#endif
+  a();
+  b();
 }
 
 }  // namespace internal
