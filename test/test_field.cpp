@@ -125,14 +125,27 @@ TEST_CASE("field: on the unit sphere the wavefront follows the meridians", "[fie
                    << ": after 10 passes mean " << mean(after) << " deg (wavefront " << mean(deviation) << ")");
     }
 
-    // The variants, for the record: the paper's Eq. 2 (sum, then project) and the transported average.
-    for (bool transport : {false, true}) {
-      const auto plain = sphere_wavefront(
-          samples, params::direction_estimator(dirfield::Direction_estimator::average).transport_directions(transport));
-      const auto d = meridian_deviation(plain.graph, plain.field);
-      WARN("seed " << seed << (transport ? " transported average" : " Eq. 2 (project)") << ": mean " << mean(d)
-                   << " deg, 99th percentile " << test::quantile(d, 0.99) << "; first-order fit (default): mean "
-                   << mean(deviation) << ", 99th percentile " << test::quantile(deviation, 0.99));
+    // The variants, for the record: the paper's Eq. 2 (sum, then project) in the paper's order, and each
+    // change on its own.
+    using E = dirfield::Direction_estimator;
+    using O = dirfield::Wavefront_order;
+    struct Variant {
+      const char* name;
+      E estimator;
+      bool transport;
+      O order;
+    };
+    for (const Variant& variant : {Variant{"paper (Eq. 2, project, graph distance)", E::average, false, O::graph_distance},
+                                   Variant{"transported average, graph distance", E::average, true, O::graph_distance},
+                                   Variant{"first-order fit, graph distance", E::linear_fit, true, O::graph_distance},
+                                   Variant{"transported average, smoothed distance", E::average, true, O::geodesic}}) {
+      const auto other = sphere_wavefront(samples, params::direction_estimator(variant.estimator)
+                                                       .transport_directions(variant.transport)
+                                                       .wavefront_order(variant.order));
+      const auto d = meridian_deviation(other.graph, other.field);
+      WARN("seed " << seed << " " << variant.name << ": mean " << mean(d) << " deg, 99th percentile "
+                   << test::quantile(d, 0.99) << " (default: " << mean(deviation) << ", "
+                   << test::quantile(deviation, 0.99) << ")");
     }
   }
 }

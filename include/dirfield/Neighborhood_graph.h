@@ -140,8 +140,8 @@ class Neighborhood_graph {
 
 /// The default radius is this many average spacings (CGAL's definition, `compute_average_spacing` with k = 6).
 /// On uniform random surface samples it gives about 35 neighbors per point. The wavefront needs that many:
-/// on 20k random sphere samples its mean error ranges over 3.4-6.6 degrees (8 samplings) at 3 spacings
-/// (20 neighbors) and over 2.0-3.5 at 4; at 2.5 spacings (14 neighbors) 1M samples already isolate a point.
+/// on 20k random sphere samples its mean error ranged over 2.6-7.1 degrees (5 samplings) at 3 spacings
+/// (20 neighbors) and over 1.6-3.0 at 4; at 2.5 spacings (14 neighbors) 1M samples already isolate a point.
 constexpr double default_spacing_factor = 4;
 /// In the default radius graph, a point with fewer neighbors than this within h also gets its nearest ones
 /// (symmetrically), so that sparse regions and stray points stay connected to the surface.
