@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# The demo, from a fresh clone: dependencies, data, Release build, then the main example on the Stanford
-# bunny. Output files go to build/demo.
+# The demo, from a fresh clone: dependencies, data, Release build, then the examples on the Stanford bunny
+# (its normals, its direction field and a picture of it). Output files go to build/demo.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/build.sh bunny_normals dirfield_cli
+bash scripts/build.sh bunny_normals sources_and_sinks dirfield_cli
 mkdir -p build/demo
 data=${DIRFIELD_DATA_DIR:-$root/build/data}
 build/release/examples/dirfield/dirfield info "$data/meshes/bunny00.off"
 build/release/examples/bunny_normals "$data/meshes/bunny00.off" build/demo/bunny_normals.ply
+# The bunny's direction field from a source on its head to a sink under its feet, and its picture.
+build/release/examples/sources_and_sinks build/demo
+echo "demo.sh: the outputs are in build/demo"

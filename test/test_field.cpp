@@ -333,6 +333,24 @@ TEST_CASE("field: bad input gets a clear error", "[field][errors]") {
   CHECK_THROWS_WITH(dirfield::propagate_directions(graph, field, params::normal_agreement_angle(0.)), Contains("normal_agreement_angle"));
 }
 
+TEST_CASE("field: a growing radius per pass, and the stop tolerance", "[field][relaxation]") {
+  const auto samples = test::sphere_samples(5000, 6);
+  auto run = sphere_wavefront(samples, params::default_values());
+  const double h = run.graph.radius();
+  auto grown = run.field;
+  const auto schedule = dirfield::relax_directions(
+      run.graph, grown, params::number_of_iterations(6).relaxation_radii(std::vector<double>{0.5 * h, 0.7 * h, h}));
+  CHECK(schedule.passes == 6);
+  for (Vertex v = 0; v != run.graph.number_of_vertices(); ++v) REQUIRE(grown.direction(v).squared_length() == Approx(1));
+  CHECK(dirfield::smoothness_energy(run.graph, grown) < dirfield::smoothness_energy(run.graph, run.field));
+  CHECK_THROWS_WITH(dirfield::relax_directions(run.graph, grown, params::relaxation_radii(std::vector<double>{-1.})),
+                    Catch::Matchers::Contains("relaxation_radii"));
+  auto tolerant = run.field;
+  const auto stopped = dirfield::relax_directions(run.graph, tolerant, params::number_of_iterations(1000).energy_tolerance(1e-3));
+  CHECK(stopped.converged);
+  CHECK(stopped.passes < 1000);
+}
+
 TEST_CASE("field: progress and cancellation through the callback", "[field]") {
   const auto samples = test::sphere_samples(5000, 4);
   const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
