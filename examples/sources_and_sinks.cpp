@@ -1,6 +1,7 @@
 // Example: the direction field of the Stanford bunny from a source on top of its head and a sink under its
-// front feet, step by step: normals, graph, initial directions, wavefront, relaxation, singularities.
-// Writes the field as PLY and renders it.
+// front feet, step by step: normals, graph, initial directions, wavefront, relaxation, singularities. Then
+// the same with harmonic guidance, which leaves no singularity but the source and the sink. Writes the
+// paper's field as PLY and renders both (bunny_field.png, bunny_field_guided.png).
 //
 //   sources_and_sinks [OUT_FOLDER]      (default: the current folder)
 //
@@ -15,6 +16,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_guidance.h>
 #include <dirfield/initial_directions.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
@@ -57,17 +59,26 @@ int main(int argc, char** argv) {
               << " points\n";
 
     const auto wave = dirfield::propagate_directions(graph, field);
-    auto report = [&](const char* stage) {
-      const auto singularities = dirfield::find_singularities(graph, field);
-      std::cout << stage << ": energy " << dirfield::smoothness_energy(graph, field) << ", " << singularities.size()
+    auto report = [&](const char* stage, const dirfield::Direction_field& f) {
+      const auto singularities = dirfield::find_singularities(graph, f);
+      std::cout << stage << ": energy " << dirfield::smoothness_energy(graph, f) << ", " << singularities.size()
                 << " singularities (index sum " << dirfield::index_sum(singularities) << "), "
                 << dirfield::count_spurious(singularities, discontinuities, graph.radius())
                 << " not at the source or the sink\n";
     };
     std::cout << "wavefront: " << wave.resolved << " points directed, " << wave.fallbacks << " fallbacks\n";
-    report("after the wavefront");
+    report("after the wavefront", field);
     dirfield::relax_directions(graph, field, params::number_of_iterations(10));
-    report("after 10 relaxation passes");
+    report("after 10 relaxation passes", field);
+
+    // With harmonic guidance: every point starts from the gradient of the potential that is 0 at the source
+    // and 1 at the sink, and relaxation keeps following it.
+    dirfield::Direction_field guided = dirfield::make_direction_field(bunny, graph, np);
+    const auto harmonic = dirfield::harmonic_guidance(graph, guided, np.discontinuities(discontinuities));
+    dirfield::initialize_directions(bunny, graph, guided, np.discontinuities(discontinuities).guide(std::cref(harmonic.guide)));
+    report("harmonic gradient", guided);
+    dirfield::relax_directions(graph, guided, params::guide(std::cref(harmonic.guide)));
+    report("with harmonic guidance, after 10 passes", guided);
 
     // Write the field back in input order, then as PLY with the wavefront's distance, and render it.
     dirfield::write_directions(bunny, graph, field, np);
@@ -78,21 +89,15 @@ int main(int argc, char** argv) {
         dirfield::IO::vector_property<float>({"dx", "dy", "dz"}, CGAL::Nth_of_tuple_property_map<2, Sample>()),
         dirfield::IO::scalar_property<float>("dist", CGAL::Nth_of_tuple_property_map<3, Sample>()));
 
-    std::vector<dirfield::internal::Point> p;
-    std::vector<dirfield::internal::Vector> n, d;
-    std::vector<double> dist;
-    for (const auto& [point, normal, direction, distance] : bunny) {
-      p.push_back(dirfield::internal::to_work_point(point));
-      n.push_back(dirfield::internal::to_work_vector(normal));
-      d.push_back(dirfield::internal::to_work_vector(direction));
-      dist.push_back(distance);
-    }
-    const auto colors = dirfield::colors_of(dist);
     dirfield::Render_options view;
     view.azimuth = 30;
     view.elevation = 15;
-    dirfield::IO::write_PNG(out + "bunny_field.png", dirfield::render_points(p, n, view, &colors, &d));
-    std::cout << "wrote " << out << "bunny_field.ply and " << out << "bunny_field.png\n";
+    const std::vector<double> dist(wave.dist.begin(), wave.dist.end());
+    dirfield::IO::write_PNG(out + "bunny_field.png", dirfield::render_field(graph, field, view, &dist));
+    const std::vector<double> potential(harmonic.potential.begin(), harmonic.potential.end());
+    dirfield::IO::write_PNG(out + "bunny_field_guided.png", dirfield::render_field(graph, guided, view, &potential));
+    std::cout << "wrote " << out << "bunny_field.ply, " << out << "bunny_field.png and " << out
+              << "bunny_field_guided.png\n";
   } catch (const std::exception& e) {
     std::cerr << "sources_and_sinks: " << e.what() << "\n";
     return 1;

@@ -4,11 +4,13 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/build.sh bunny_normals sources_and_sinks dirfield_cli
+bash scripts/build.sh bunny_normals sources_and_sinks line_and_cross_fields dirfield_cli
 mkdir -p build/demo
 data=${DIRFIELD_DATA_DIR:-$root/build/data}
 build/release/examples/dirfield/dirfield info "$data/meshes/bunny00.off"
 build/release/examples/bunny_normals "$data/meshes/bunny00.off" build/demo/bunny_normals.ply
 # The bunny's direction field from a source on its head to a sink under its feet, and its picture.
 build/release/examples/sources_and_sinks build/demo
+# A curvature line field on the bunny and a cross field on a sphere.
+build/release/examples/line_and_cross_fields build/demo
 echo "demo.sh: the outputs are in build/demo"

@@ -159,6 +159,42 @@ TEST_CASE("cli: field and render on the bunny", "[cli][data]") {
                                               Catch::Matchers::Contains("\"wavefront_fallbacks\": 0"));
 }
 
+TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
+  const std::string dir = test::scratch_folder("cli_guides");
+  std::string xyz;
+  for (const auto& [p, n] : test::sphere_samples(4000, 9))
+    xyz += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + " " +
+           std::to_string(n.x()) + " " + std::to_string(n.y()) + " " + std::to_string(n.z()) + "\n";
+  test::write_text(dir + "/sphere.xyz", xyz);
+  const std::string in = dir + "/sphere.xyz";
+  const std::string common = "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 4000\n"
+                             "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
+                             "property float nz\nproperty float dx\nproperty float dy\nproperty float dz\n"
+                             "property uchar constrained\nproperty float dist\n";
+
+  const Run harmonic = run("field " + in + " " + dir + "/harmonic.ply --guide harmonic --source 0,0,1,0.2 "
+                           "--sink 0,0,-1,0.2 --report " + dir + "/harmonic.json", dir);
+  CHECK(harmonic.exit_code == 0);
+  CHECK(ply_header(dir + "/harmonic.ply") == common + "property float potential\n");
+  CHECK_THAT(slurp(dir + "/harmonic.json"), Catch::Matchers::Contains("\"singularities\": 2,") &&
+                                                Catch::Matchers::Contains("\"singularities_not_at_discontinuities\": 0") &&
+                                                Catch::Matchers::Contains("\"directions_from_guide\": ") &&
+                                                Catch::Matchers::Contains("\"harmonic_guidance\""));
+
+  const Run lines = run("field " + in + " " + dir + "/lines.ply --symmetry 2 --guide curvature --guide-weight 2 "
+                        "--report " + dir + "/lines.json", dir);
+  CHECK(lines.exit_code == 0);
+  CHECK(ply_header(dir + "/lines.ply") == common + "property float k1\nproperty float k2\n");
+  CHECK_THAT(slurp(dir + "/lines.json"), Catch::Matchers::Contains("\"guide_discrepancy\"") &&
+                                             Catch::Matchers::Contains("\"singularity_index_sum\": 2"));
+  CHECK(run("render " + dir + "/lines.ply " + dir + "/lines.png --symmetry 2 --color-by k1", dir).exit_code == 0);
+  CHECK(std::filesystem::file_size(dir + "/lines.png") > 1000);
+
+  const Run cross = run("field " + in + " " + dir + "/cross.ply --symmetry 4 --passes 30 --report " + dir + "/cross.json", dir);
+  CHECK(cross.exit_code == 0);
+  CHECK_THAT(slurp(dir + "/cross.json"), Catch::Matchers::Contains("\"singularity_index_sum\": 2"));
+}
+
 TEST_CASE("cli: field options and their errors", "[cli][errors]") {
   const std::string dir = test::scratch_folder("cli_field_bad");
   // A small sphere, with normals.
@@ -193,6 +229,12 @@ TEST_CASE("cli: field options and their errors", "[cli][errors]") {
            {"--passes -1", "out of range", 2},
            {"--normals guess", "estimate or input", 2},
            {"--radius 0", "out of range", 2},
+           {"--symmetry 3", "expected 1, 2 or 4", 2},
+           {"--symmetry 8", "out of range", 2},
+           {"--guide smooth", "none, curvature or harmonic", 2},
+           {"--guide-weight 1", "needs --guide", 2},
+           {"--guide curvature --guide-weight -1", "out of range", 2},
+           {"--guide harmonic --source 0,0,1,0.2", "at least one source and one sink", 1},
        }) {
     INFO(c.options);
     const Run r = run("field " + in + " " + out + " " + c.options, dir);

@@ -1,7 +1,7 @@
 // The direction field (the paper's Section 3): accuracy of the wavefront against the sphere's meridians,
 // relaxation's energy, singularities (Poincare-Hopf), exactness of dist against Boost's Dijkstra,
 // constraints, determinism, the bunny, and bad input.
-#include "support.h"
+#include "field_support.h"
 
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/field_analysis.h>
@@ -18,6 +18,9 @@
 #include <tbb/global_control.h>
 #endif
 
+using test::mean;
+using test::meridian_deviation;
+using test::poles;
 using test::Point_with_normal;
 using Vertex = dirfield::Neighborhood_graph::Vertex;
 namespace params = dirfield::parameters;
@@ -26,24 +29,6 @@ namespace {
 
 const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
 const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
-
-std::vector<dirfield::Discontinuity> poles(double radius) {
-  return {dirfield::Discontinuity::source(test::Point(0, 0, 1), radius),
-          dirfield::Discontinuity::sink(test::Point(0, 0, -1), radius)};
-}
-
-/// Deviations (degrees) from the meridian field (pointing south), outside 0.3 rad of the poles.
-std::vector<double> meridian_deviation(const dirfield::Neighborhood_graph& graph, const dirfield::Direction_field& field) {
-  std::vector<double> out;
-  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
-    const auto& p = graph.point(v);
-    const double colatitude = std::acos(std::clamp(p.z(), -1., 1.));
-    if (colatitude < 0.3 || colatitude > M_PI - 0.3) continue;
-    const test::Vector south = test::Vector(0, 0, -1) + (p - CGAL::ORIGIN) * p.z();
-    out.push_back(test::angle_degrees(field.direction(v), south));
-  }
-  return out;
-}
 
 /// Points with per-point vectors, addressed by index: the maps are keyed by the range's elements, indices.
 struct Indexed {
@@ -69,8 +54,6 @@ struct Indexed {
         .point_is_constrained_map(CGAL::make_property_map(std::as_const(constrained)));
   }
 };
-
-double mean(const std::vector<double>& v) { return std::accumulate(v.begin(), v.end(), 0.) / double(v.size()); }
 
 struct Sphere_run {
   dirfield::Neighborhood_graph graph;

@@ -1,10 +1,11 @@
 // Generic: the public functions run with Epick, Simple_cartesian<double>, Simple_cartesian<float>, Epeck,
 // CGAL::Point_set_3 and a user's own point struct through property maps, and give the same results.
-#include "support.h"
+#include "field_support.h"
 
 #include <dirfield/IO/read_points.h>
 #include <dirfield/IO/write_PLY.h>
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/compute_direction_field.h>
 #include <dirfield/estimate_normals.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -24,8 +25,24 @@ struct Outcome {
   std::vector<std::set<std::size_t>> neighbors;
   double radius = 0;
   std::vector<test::Vector> normals;
+  std::vector<test::Vector> directions;  ///< of the harmonically guided field
+  std::vector<double> potential;
   std::size_t read_back = 0;
 };
+
+/// The whole pipeline with harmonic guidance between the poles, on points that have normals.
+template <class PointRange, class NP>
+void guided_field(PointRange& points, const NP& np, Outcome& out) {
+  const auto result = dirfield::compute_direction_field(
+      points, np.discontinuities(test::poles(0.2)).guidance(dirfield::Guidance::harmonic));
+  out.directions.resize(points.size());
+  out.potential.resize(points.size());
+  for (std::uint32_t v = 0; v != result.graph.number_of_vertices(); ++v) {
+    const auto& d = result.field.direction(v);
+    out.directions[result.graph.input_index(v)] = test::Vector(d.x(), d.y(), d.z());
+    out.potential[result.graph.input_index(v)] = result.harmonic->potential[v];
+  }
+}
 
 std::vector<std::set<std::size_t>> neighbor_sets(const dirfield::Neighborhood_graph& graph) {
   std::vector<std::set<std::size_t>> sets(graph.number_of_vertices());
@@ -57,11 +74,23 @@ Outcome run_with_kernel(const std::vector<test::Point>& input, const std::string
   dirfield::estimate_normals(points, np);
   for (const auto& p : points)
     out.normals.emplace_back(CGAL::to_double(p.second.x()), CGAL::to_double(p.second.y()), CGAL::to_double(p.second.z()));
+  guided_field(points, np, out);
   dirfield::IO::write_PLY(scratch + "/kernel.ply", points, np);
   std::vector<PN> back;
   dirfield::IO::read_points(scratch + "/kernel.ply", std::back_inserter(back), np);
   out.read_back = back.size();
   return out;
+}
+
+void check_same_field(const Outcome& a, const Outcome& reference, double tolerance_degrees) {
+  REQUIRE(a.directions.size() == reference.directions.size());
+  double worst = 0, potential = 0;
+  for (std::size_t i = 0; i != a.directions.size(); ++i) {
+    worst = std::max(worst, test::angle_degrees(a.directions[i], reference.directions[i]));
+    potential = std::max(potential, std::abs(a.potential[i] - reference.potential[i]));
+  }
+  CHECK(worst < tolerance_degrees);
+  CHECK(potential < tolerance_degrees / 100);
 }
 
 void check_same(const Outcome& a, const Outcome& reference, double normal_tolerance_degrees) {
@@ -72,6 +101,7 @@ void check_same(const Outcome& a, const Outcome& reference, double normal_tolera
   for (std::size_t i = 0; i != a.normals.size(); ++i)
     worst = std::max(worst, test::angle_degrees(a.normals[i], reference.normals[i]));
   CHECK(worst < normal_tolerance_degrees);
+  check_same_field(a, reference, std::max(1e-6, 30 * normal_tolerance_degrees));
   CHECK(a.read_back == reference.read_back);
 }
 
@@ -136,6 +166,9 @@ TEST_CASE("generic: a user's point struct through property maps", "[generic]") {
     REQUIRE(test::angle_degrees(test::Vector(points[i].normal[0], points[i].normal[1], points[i].normal[2]),
                                 reference.normals[i]) < 1e-3);
   }
+  Outcome mine;
+  guided_field(points, np, mine);
+  check_same_field(mine, reference, 0.03);  // the user's normals are floats
   dirfield::IO::write_PLY(dir + "/user.ply", points, np);
   std::vector<My_point> back;
   const auto info = dirfield::IO::read_points(dir + "/user.ply", std::back_inserter(back), np);

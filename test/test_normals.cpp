@@ -1,6 +1,6 @@
 // Normals: accuracy against analytic and file normals, outward orientation on real closed scans, every
 // component oriented, the input policy, degenerate input.
-#include "support.h"
+#include "field_support.h"
 
 #include <dirfield/estimate_normals.h>
 
@@ -91,24 +91,20 @@ TEST_CASE("normals: sphere_20k_normal.xyz with its normals dropped", "[normals][
 
 TEST_CASE("normals: the bunny's vertices all point outward", "[normals][data]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
-  std::vector<test::Point> vertices;
-  std::vector<std::vector<std::size_t>> faces;
-  REQUIRE(CGAL::IO::read_OFF(dirfield_data::file("meshes/bunny00.off"), vertices, faces));
-  REQUIRE(vertices.size() == 37706);
-  // The mesh's area-weighted vertex normals (the OFF triangles are oriented outward), for evaluation only.
-  std::vector<test::Vector> mesh(vertices.size(), test::Vector(0, 0, 0));
-  for (const auto& f : faces) {
-    const test::Vector n = CGAL::cross_product(vertices[f[1]] - vertices[f[0]], vertices[f[2]] - vertices[f[0]]);
-    for (std::size_t v : f) mesh[v] = mesh[v] + n;
-  }
+  const auto with_mesh_normals = test::mesh_with_normals(dirfield_data::file("meshes/bunny00.off"));
+  REQUIRE(with_mesh_normals.size() == 37706);
+  std::vector<test::Vector> mesh;
   std::vector<Point_with_normal> points;
-  for (const auto& v : vertices) points.emplace_back(v, test::Vector(0, 0, 0));
+  for (const auto& [p, n] : with_mesh_normals) {
+    mesh.push_back(n);
+    points.emplace_back(p, test::Vector(0, 0, 0));
+  }
   dirfield::estimate_normals(points, params::point_map(pm).normal_map(nm));
   const auto error = angles(points, mesh);
   INFO("median " << test::quantile(error, 0.5) << " deg, 99th percentile " << test::quantile(error, 0.99));
   CHECK(count_above(error, 90) == 0);
   // The range was not reordered (CGAL's mst_orient_normals reorders what it is given).
-  for (std::size_t i = 0; i != vertices.size(); ++i) REQUIRE(points[i].first == vertices[i]);
+  for (std::size_t i = 0; i != points.size(); ++i) REQUIRE(points[i].first == with_mesh_normals[i].first);
 }
 
 TEST_CASE("normals: every component is oriented, outward", "[normals]") {

@@ -1,4 +1,5 @@
-// dirfield field IN OUT.ply: the paper's direction field (sources and sinks, wavefront, relaxation).
+// dirfield field IN OUT.ply: the paper's direction field (sources and sinks, wavefront, relaxation), with
+// a symmetry and a guide.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "commands.h"
@@ -22,11 +23,20 @@ int run_field_command(const Arguments& args) {
 
   report.stage("write");
   namespace params = dirfield::parameters;
-  dirfield::IO::write_PLY(args.positional[1], cloud.indices,
-                          params::point_map(cloud.point_map()).normal_map(cloud.normal_map()),
-                          dirfield::IO::vector_property<float>({"dx", "dy", "dz"}, CGAL::make_property_map(columns.direction)),
-                          dirfield::IO::scalar_property<unsigned char>("constrained", CGAL::make_property_map(columns.constrained)),
-                          dirfield::IO::scalar_property<float>("dist", CGAL::make_property_map(columns.dist)));
+  const auto write = [&](const auto&... extra) {
+    dirfield::IO::write_PLY(
+        args.positional[1], cloud.indices, params::point_map(cloud.point_map()).normal_map(cloud.normal_map()),
+        dirfield::IO::vector_property<float>({"dx", "dy", "dz"}, CGAL::make_property_map(columns.direction)),
+        dirfield::IO::scalar_property<unsigned char>("constrained", CGAL::make_property_map(columns.constrained)),
+        dirfield::IO::scalar_property<float>("dist", CGAL::make_property_map(columns.dist)), extra...);
+  };
+  if (run.curvatures)
+    write(dirfield::IO::scalar_property<float>("k1", CGAL::make_property_map(columns.k1)),
+          dirfield::IO::scalar_property<float>("k2", CGAL::make_property_map(columns.k2)));
+  else if (run.harmonic)
+    write(dirfield::IO::scalar_property<float>("potential", CGAL::make_property_map(columns.potential)));
+  else
+    write();
   report.end_stage();
 
   std::cout << "field: " << cloud.points.size() << " points, h = " << run.graph.radius() << ", "
@@ -45,8 +55,10 @@ const Command& field_command() {
       "field",
       {"IN", "OUT.ply"},
       "Computes the direction field of the paper: directions from sources and sinks (and --directions),\n"
-      "grown by the wavefront, then relaxed. Writes x y z nx ny nz dx dy dz constrained dist per input point.\n"
-      "With no option, each connected part grows from one random direction.",
+      "grown by the wavefront, then relaxed. Writes x y z nx ny nz dx dy dz constrained dist per input point,\n"
+      "and k1 k2 with --guide curvature, potential with --guide harmonic. With a guide, every point starts\n"
+      "from the guide's direction and relaxation follows it. With no option, each connected part grows from\n"
+      "one random direction. With --symmetry 2 or 4, dx dy dz is one of the 2 or 4 directions.",
       field_options(),
       run_field_command};
   return command;

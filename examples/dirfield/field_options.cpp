@@ -20,6 +20,11 @@ std::vector<Option> field_options() {
       {"radius", "H", "the neighborhood radius h (default 4 average spacings)"},
       {"passes", "N", "relaxation passes (default 10)"},
       {"normals", "estimate|input", "estimate normals, or use the input's (default: input if it has them)"},
+      {"symmetry", "1|2|4", "a vector field (1, default), a line field (2) or a cross field (4)"},
+      {"guide", "none|curvature|harmonic",
+       "follow principal curvature directions, or the gradient of the harmonic potential from the sources\n"
+       "to the sinks (no singularity but theirs); default none"},
+      {"guide-weight", "W", "how strongly relaxation follows the guide (default 0.25)"},
   };
 }
 
@@ -93,6 +98,20 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points) {
   if (!normals.empty() && normals != "estimate" && normals != "input")
     throw Usage_error("--normals: expected estimate or input, got '" + normals + "'");
   setup.estimate_normals = normals == "estimate";
+  setup.symmetry = int(args.integer("symmetry", 1, 1, 4));
+  if (setup.symmetry == 3) throw Usage_error("--symmetry: expected 1, 2 or 4, got 3");
+  const std::string guide = args.text("guide", "none");
+  if (guide == "curvature")
+    setup.guide = Field_setup::Guide::curvature;
+  else if (guide == "harmonic")
+    setup.guide = Field_setup::Guide::harmonic;
+  else if (guide != "none")
+    throw Usage_error("--guide: expected none, curvature or harmonic, got '" + guide + "'");
+  setup.guide_weight = args.real("guide-weight", dirfield::default_guide_weight, 0, 1e6);
+  if (args.has("guide-weight") && setup.guide == Field_setup::Guide::none)
+    throw Usage_error("--guide-weight needs --guide curvature or --guide harmonic");
+  if (setup.guide == Field_setup::Guide::harmonic && !setup.directions.empty())
+    throw Usage_error("--guide harmonic comes from the sources and sinks alone; it cannot take --directions");
   if (args.has("directions")) read_directions(args.text("directions"), points, setup);
   return setup;
 }
@@ -115,27 +134,45 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
                                  : dirfield::build_neighborhood_graph(cloud.indices, np);
     report.count("radius", run.graph.radius());
     report.count("mean_neighbors", run.graph.mean_degree());
+    run.field = dirfield::make_direction_field(cloud.indices, run.graph, np.symmetry_order(setup.symmetry));
+    const dirfield::Guide* guide = nullptr;
+    if (setup.guide == Field_setup::Guide::harmonic) {
+      report.stage("harmonic_guidance");
+      run.harmonic = dirfield::harmonic_guidance(run.graph, run.field, params::discontinuities(setup.discontinuities));
+      report.count("harmonic_open_umbrellas", double(run.harmonic->open_umbrellas));
+      report.count("harmonic_residual", run.harmonic->residual);
+      guide = &run.harmonic->guide;
+    } else if (setup.guide == Field_setup::Guide::curvature) {
+      report.stage("principal_curvatures");
+      run.curvatures = dirfield::principal_curvatures(run.graph, run.field);
+      run.curvature_guide = run.curvatures->guide();
+      guide = &run.curvature_guide;
+    }
     report.stage("initial_directions");
-    run.field = dirfield::make_direction_field(cloud.indices, run.graph, np);
     std::vector<Vector> given(cloud.points.size(), Vector(0, 0, 0));
     std::vector<unsigned char> constrained(cloud.points.size(), 1);
     for (std::size_t i = 0; i != setup.directions.size(); ++i) {
       given[setup.directions[i].first] = setup.directions[i].second;
       constrained[setup.directions[i].first] = setup.free_direction[i] ? 0 : 1;
     }
-    const auto init = dirfield::initialize_directions(
-        cloud.indices, run.graph, run.field,
-        np.discontinuities(setup.discontinuities)
-            .direction_map(CGAL::make_property_map(given))
-            .point_is_constrained_map(CGAL::make_property_map(constrained))
-            .random_seed(setup.random_seed));
+    const auto initial = np.discontinuities(setup.discontinuities)
+                             .direction_map(CGAL::make_property_map(given))
+                             .point_is_constrained_map(CGAL::make_property_map(constrained))
+                             .random_seed(setup.random_seed);
+    const auto init = guide ? dirfield::initialize_directions(cloud.indices, run.graph, run.field, initial.guide(std::cref(*guide)))
+                            : dirfield::initialize_directions(cloud.indices, run.graph, run.field, initial);
     report.count("random_seeds", double(init.random_seeds));
+    report.count("directions_from_guide", double(init.from_guide));
     report.stage("wavefront");
     run.propagation = dirfield::propagate_directions(run.graph, run.field);
     report.count("wavefront_deferrals", double(run.propagation.deferrals));
     report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
     report.stage("relaxation");
-    run.relaxation = dirfield::relax_directions(run.graph, run.field, params::number_of_iterations(setup.passes));
+    const auto passes = params::number_of_iterations(setup.passes);
+    run.relaxation = guide ? dirfield::relax_directions(run.graph, run.field,
+                                                        passes.guide(std::cref(*guide)).guide_weight(setup.guide_weight))
+                           : dirfield::relax_directions(run.graph, run.field, passes);
+    if (guide) report.count("guide_discrepancy", dirfield::guide_discrepancy(run.field, *guide));
     report.count("energy_after_wavefront", run.relaxation.energy.front());
     report.count("energy_after_relaxation", run.relaxation.energy.back());
     report.stage("singularities");
@@ -158,6 +195,19 @@ Field_columns field_columns(const Field_run& run) {
     c.direction[i] = Vector(d.x(), d.y(), d.z());
     c.dist[i] = float(run.propagation.dist[v]);
     c.constrained[i] = run.field.is_constrained(v) ? 1 : 0;
+  }
+  if (run.curvatures) {
+    c.k1.resize(n);
+    c.k2.resize(n);
+    for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) {
+      c.k1[run.graph.input_index(v)] = float(run.curvatures->k1[v]);
+      c.k2[run.graph.input_index(v)] = float(run.curvatures->k2[v]);
+    }
+  }
+  if (run.harmonic) {
+    c.potential.resize(n);
+    for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v)
+      c.potential[run.graph.input_index(v)] = float(run.harmonic->potential[v]);
   }
   return c;
 }

@@ -1,5 +1,6 @@
 // The dirfield program: the field options every field-based command shares (--source, --sink, --directions,
-// --random-seed, --radius, --passes, --normals), and running the field pipeline on a point cloud.
+// --random-seed, --radius, --passes, --normals, --symmetry, --guide, --guide-weight), and running the field
+// pipeline on a point cloud.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_CLI_FIELD_OPTIONS_H
@@ -7,10 +8,14 @@
 
 #include "cli.h"
 
+#include <optional>
+
 #include <dirfield/Direction_field.h>
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_guidance.h>
+#include <dirfield/principal_curvatures.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
 
@@ -28,6 +33,9 @@ struct Field_setup {
   double radius = 0;  ///< 0: the default
   long passes = 10;
   bool estimate_normals = false;
+  int symmetry = 1;
+  enum class Guide { none, curvature, harmonic } guide = Guide::none;
+  double guide_weight = dirfield::default_guide_weight;
 };
 
 /// Parses the field options (Usage_error for malformed values; IO_error for an unreadable --directions file).
@@ -39,11 +47,14 @@ struct Field_run {
   dirfield::Direction_field field;
   dirfield::Propagation_result propagation;
   dirfield::Relaxation_result relaxation;
+  std::optional<dirfield::Harmonic_guidance> harmonic;      ///< with --guide harmonic
+  std::optional<dirfield::Principal_curvatures> curvatures;  ///< with --guide curvature
+  dirfield::Guide curvature_guide;
   std::vector<dirfield::Singularity> singularities;
   std::size_t spurious = 0;  ///< singularities not at a discontinuity (within its radius plus h)
 };
 
-/// Normals (estimated, or the input's), graph, initial directions, wavefront, relaxation, singularities;
+/// Normals (estimated, or the input's), graph, guide, initial directions, wavefront, relaxation, singularities;
 /// timings and counts go to `report`. The cloud's normals are updated.
 Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report);
 
@@ -52,6 +63,7 @@ struct Field_columns {
   std::vector<Vector> direction;
   std::vector<float> dist;
   std::vector<unsigned char> constrained;
+  std::vector<float> k1, k2, potential;  ///< with --guide curvature, --guide harmonic
 };
 Field_columns field_columns(const Field_run& run);
 

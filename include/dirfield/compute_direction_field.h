@@ -5,8 +5,9 @@
 //           .discontinuities({dirfield::Discontinuity::source(top, 0.1), dirfield::Discontinuity::sink(bottom, 0.1)}));
 //
 // Steps: normals (`prepare_normals`, or `estimate_normals` if no normal map is given), the neighborhood
-// graph, the initial directions, the wavefront, then `number_of_iterations` relaxation passes (default 10;
-// Gauss-Seidel ones run in the wavefront's conquest order). The directions are written through
+// graph, the guide asked for by `guidance` (`Guidance::none` by default; `harmonic` from the sources and sinks,
+// `curvature` the principal directions), the initial directions, the wavefront, then `number_of_iterations`
+// relaxation passes (default 10; Gauss-Seidel ones run in the wavefront's conquest order) following the guide. The directions are written through
 // `direction_map` if given; the result keeps the graph and the field for further algorithms. Every named
 // parameter of the steps is accepted.
 //
@@ -18,17 +19,27 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_guidance.h>
 #include <dirfield/initial_directions.h>
+#include <dirfield/principal_curvatures.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
 
 #include <CGAL/property_map.h>
 
+#include <optional>
+
 namespace dirfield {
+
+/// The guide `compute_direction_field` builds (named parameter `guidance`).
+enum class Guidance { none, curvature, harmonic };
 
 struct Direction_field_result {
   Neighborhood_graph graph;
   Direction_field field;
+  std::optional<Harmonic_guidance> harmonic;      ///< with Guidance::harmonic: the potential and its gradient
+  std::optional<Principal_curvatures> curvatures;  ///< with Guidance::curvature
+  Guide curvature_guide;                           ///< with Guidance::curvature: the guide followed
   Normal_estimation_result normals;
   Initialization_result initialization;
   Propagation_result propagation;
@@ -61,16 +72,34 @@ Direction_field_result compute_direction_field(PointRange& points,
     result.normals = estimate_normals<ConcurrencyTag>(indices, own);
     result.field = make_direction_field(indices, result.graph, own);
   }
-  result.initialization = initialize_directions(points, result.graph, result.field, np);
-  result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, np);
-  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
-    std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
-    for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
-    result.relaxation =
-        relax_directions<ConcurrencyTag>(result.graph, result.field, parameters::extend(np).update_order(std::cref(conquest)));
-  } else {
-    result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field, np);
+  const Guidance guidance = parameters::value_or(np, internal_np::guidance, Guidance::none);
+  const Guide* guide = nullptr;
+  if (guidance != Guidance::none && !parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value)
+    throw Invalid_input("compute_direction_field: give either a guide or a guidance, not both");
+  if (guidance == Guidance::harmonic) {
+    result.harmonic = harmonic_guidance<ConcurrencyTag>(result.graph, result.field, np);
+    guide = &result.harmonic->guide;
+  } else if (guidance == Guidance::curvature) {
+    result.curvatures = principal_curvatures<ConcurrencyTag>(result.graph, result.field, np);
+    result.curvature_guide = result.curvatures->guide();
+    guide = &result.curvature_guide;
   }
+  const auto steps = [&](const auto& steps_np) {
+    result.initialization = initialize_directions(points, result.graph, result.field, steps_np);
+    result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+    if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
+      std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
+      for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
+      result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field,
+                                                           parameters::extend(steps_np).update_order(std::cref(conquest)));
+    } else {
+      result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+    }
+  };
+  if (guide)
+    steps(parameters::extend(np).guide(std::cref(*guide)));
+  else
+    steps(np);
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::direction_map_t>::value)
     write_directions(points, result.graph, result.field, np);
   return result;

@@ -4,14 +4,14 @@
 // 1 - cos(N theta), theta the angle between a vertex's direction and its neighbor's brought into its tangent
 // plane (as the relaxation brings it); in [0, 2], 0 for a parallel field.
 //
-// `find_singularities(graph, field, np)`: for each vertex, a ring of its neighbors is taken in angle order in
-// its tangent plane (the farthest in each of 8 sectors), and the field's turning along that ring is summed
-// (neighbors' directions brought into the vertex's plane, angles multiplied by N, each step wrapped to
-// (-pi, pi]). A whole number k of turns gives the
-// index k / N. Vertices whose ring has a gap over 180 degrees (a border) or fewer than 3 neighbors are not
-// tested. Adjacent vertices with the same nonzero index are one singularity, reported at their centroid. On a
-// closed surface of genus g the indices sum to 2 - 2g (Poincare-Hopf); indices follow the right-hand rule
-// about the normals.
+// `find_singularities(graph, field, np)`: the field's turning around each point's umbrella ring (the ring of
+// the Delaunay triangulation of its neighbors projected onto its tangent plane, see local_triangulation.h) is
+// summed, directions brought into the point's tangent plane, angles multiplied by N, each step wrapped to
+// (-pi, pi]; the points around which it turns see a singularity in their umbrellas (about three see each one).
+// Adjacent such points make one singularity, whose index, k / N for k whole turns, is measured again on a
+// wider loop of points around them, clear of the noise at the singularity itself; indices follow the
+// right-hand rule about the normals. On a closed surface of genus g the indices sum to 2 - 2g (Poincare-Hopf)
+// when the sampling resolves the field; two opposite singularities closer than about a radius h cancel.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_FIELD_ANALYSIS_H
@@ -19,23 +19,28 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Discontinuity.h>
+#include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Planar_fit.h>
 #include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/local_triangulation.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <vector>
 
 namespace dirfield {
 
 struct Singularity {
-  internal::Point position;                   ///< the centroid of its vertices
+  internal::Point position;                   ///< where it lies: the centroid of the points that see it
   double index = 0;                           ///< a multiple of 1/N
-  Neighborhood_graph::Vertex vertex = 0;      ///< its vertex nearest the centroid
-  std::vector<Neighborhood_graph::Vertex> vertices;  ///< the adjacent vertices whose rings see it
+  Neighborhood_graph::Vertex vertex = 0;      ///< its point nearest that position
+  std::vector<Neighborhood_graph::Vertex> vertices;  ///< the adjacent points whose rings see it
+  bool measured_on_loop = false;  ///< whether the index was measured on a loop around it (else: on one ring)
 };
 
 namespace internal {
@@ -83,53 +88,6 @@ double smoothness_energy(const Neighborhood_graph& graph, const Direction_field&
   return sums.energy();
 }
 
-/// The index of the field around v's neighbor ring (0 if v is not tested). The ring is the farthest neighbor
-/// in each of 8 equal angular sectors about v, so that it surrounds v at about the graph's radius in every
-/// direction: a loop through the nearest neighbors alone can pass between v and a singularity next to it
-/// where the sampling has a hole.
-inline double ring_index(const Neighborhood_graph& graph, const Direction_field& field, Neighborhood_graph::Vertex v,
-                         double min_normal_cos, bool transport) {
-  constexpr int sectors = 8;
-  const Frame frame(field.normal(v));
-  const int N = field.symmetry();
-  struct Ring_member {
-    double angle = 0, field_angle = 0, distance2 = -1;
-  };
-  Ring_member ring[sectors];
-  for (const auto w : graph.neighbors(v)) {
-    if (field.normal(v) * field.normal(w) < min_normal_cos || !field.is_directed(w)) continue;
-    const Planar x = frame.coordinates(graph.point(w) - graph.point(v));
-    const double d2 = x.squared_length();
-    if (d2 == 0) continue;
-    const double angle = std::atan2(x.y, x.x);
-    Ring_member& slot = ring[std::min(sectors - 1, int((angle + M_PI) / (2 * M_PI) * sectors))];
-    if (d2 <= slot.distance2) continue;
-    const Planar z = neighbor_power(field, frame, v, w, {N, transport, false});
-    if (z.squared_length() == 0) continue;
-    slot = {angle, std::atan2(z.y, z.x), d2};
-  }
-  double previous_angle = 0, previous_field = 0, first_angle = 0, first_field = 0;
-  double turning = 0, largest_gap = 0;
-  int members = 0;
-  for (const Ring_member& m : ring) {  // sectors are in angle order
-    if (m.distance2 < 0) continue;
-    if (members++ == 0) {
-      first_angle = m.angle;
-      first_field = m.field_angle;
-    } else {
-      largest_gap = std::max(largest_gap, m.angle - previous_angle);
-      turning += wrap_angle(m.field_angle - previous_field);
-    }
-    previous_angle = m.angle;
-    previous_field = m.field_angle;
-  }
-  if (members < 3) return 0;
-  largest_gap = std::max(largest_gap, first_angle + 2 * M_PI - previous_angle);
-  turning += wrap_angle(first_field - previous_field);
-  if (largest_gap > M_PI) return 0;
-  return std::round(turning / (2 * M_PI)) / N;
-}
-
 }  // namespace internal
 
 /// The smoothness energy in [0, 2]. Named parameters: `transport_directions` (default true),
@@ -144,7 +102,7 @@ double smoothness_energy(const Neighborhood_graph& graph, const Direction_field&
                                                      parameters::value_or(np, internal_np::transport_directions, true));
 }
 
-/// The field's singularities, sorted by their first vertex. Named parameters as `smoothness_energy`.
+/// The field's singularities. Named parameters as `smoothness_energy`.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, const Direction_field& field,
@@ -152,23 +110,95 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   const double min_cos = internal::normal_agreement_cos(np);
-  const bool transport = parameters::value_or(np, internal_np::transport_directions, true);
-  std::vector<double> index(n, 0.);
-  internal::for_each_index<ConcurrencyTag>(n, [&](std::size_t v) {
-    if (field.is_directed(Vertex(v))) index[v] = internal::ring_index(graph, field, Vertex(v), min_cos, transport);
+  const internal::Estimate_options options{field.symmetry(), parameters::value_or(np, internal_np::transport_directions, true)};
+  const int N = field.symmetry();
+  const double h = graph.radius();
+
+  // The field's turning, in units of 1/N, along `loop` (points in counter-clockwise order about `center`),
+  // with every direction brought into the center's tangent plane; false if a point has no direction.
+  const auto turning_index = [&](Vertex center, const std::vector<Vertex>& loop, double& index) {
+    const internal::Frame frame(field.normal(center));
+    double turning = 0;
+    internal::Planar previous;
+    for (std::size_t i = 0; i <= loop.size(); ++i) {
+      const Vertex w = loop[i % loop.size()];
+      if (!field.is_directed(w)) return false;
+      const internal::Planar z = internal::neighbor_power(field, frame, center, w, options);
+      if (z.squared_length() == 0) return false;
+      if (i > 0) turning += internal::wrap_angle(std::atan2(z.y, z.x) - std::atan2(previous.y, previous.x));
+      previous = z;
+    }
+    index = std::round(turning / (2 * M_PI)) / N;
+    return true;
+  };
+
+  // The turning along the loop of points at distances in [inner, outer] from s.position, reached from s's
+  // points through the graph, in angular order about s.position; false if gaps wider than a quarter turn
+  // leave it open.
+  std::vector<std::size_t> visited(n, 0);
+  std::size_t visit = 0;  // marks the points reached by the current call
+  std::vector<Vertex> reached, loop;
+  std::vector<std::pair<double, Vertex>> angles;
+  const auto turning_on_loop = [&](const Singularity& s, double inner, double outer, double& index) {
+    ++visit;
+    const internal::Frame frame(field.normal(s.vertex));
+    reached.assign(s.vertices.begin(), s.vertices.end());
+    for (const Vertex v : reached) visited[v] = visit;
+    angles.clear();
+    for (std::size_t head = 0; head != reached.size(); ++head)
+      for (const Vertex w : graph.neighbors(reached[head])) {
+        if (visited[w] == visit || field.normal(s.vertex) * field.normal(w) < min_cos) continue;
+        visited[w] = visit;
+        const double d = std::sqrt(CGAL::squared_distance(graph.point(w), s.position));
+        if (d > outer) continue;
+        reached.push_back(w);
+        if (d < inner) continue;
+        const internal::Planar p = frame.coordinates(graph.point(w) - s.position);
+        angles.push_back({std::atan2(p.y, p.x), w});
+      }
+    if (angles.size() < 4) return false;
+    std::sort(angles.begin(), angles.end());
+    double widest_gap = angles.front().first + 2 * M_PI - angles.back().first;
+    for (std::size_t i = 1; i < angles.size(); ++i) widest_gap = std::max(widest_gap, angles[i].first - angles[i - 1].first);
+    if (widest_gap > M_PI / 2) return false;
+    loop.clear();
+    for (const auto& a : angles) loop.push_back(a.second);
+    return turning_index(s.vertex, loop, index);
+  };
+
+  // 1. Observers: the points whose umbrella's ring the field turns around.
+  std::vector<double> ring_index(n, 0.);
+  internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    internal::Umbrella_builder builder(min_cos);
+    std::vector<Vertex> ring;
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto v = Vertex(i);
+      if (!field.is_directed(v)) continue;
+      bool closed;
+      const auto& umbrella = builder.build(graph, field, v, closed);
+      if (!closed || umbrella.size() < 3) continue;  // a border of the cloud: not tested
+      ring.clear();
+      for (const auto& t : umbrella) ring.push_back(t.a);
+      double index;
+      if (turning_index(v, ring, index)) ring_index[v] = index;
+    }
   });
-  // Adjacent vertices with the same index are one singularity.
+
+  // 2. Observers joined by graph edges (normals agreeing) see one singularity, or a few within a radius:
+  // 3. its index is the turning along a loop of points around them all, between a quarter and three quarters
+  // of a radius beyond the farthest (the loop is then out of the noise at the singularity, and a pair of
+  // opposite ones closer than that cancels). Where no such loop closes (a border, a part of the shape
+  // thinner than the loop), the ring index of the observer nearest their centroid stands.
   std::vector<Singularity> out;
   std::vector<std::uint8_t> taken(n, 0);
   for (Vertex seed = 0; seed != n; ++seed) {
-    if (index[seed] == 0 || taken[seed]) continue;
+    if (ring_index[seed] == 0 || taken[seed]) continue;
     Singularity s;
-    s.index = index[seed];
     s.vertices.push_back(seed);
     taken[seed] = 1;
     for (std::size_t head = 0; head != s.vertices.size(); ++head)
       for (const Vertex w : graph.neighbors(s.vertices[head]))
-        if (!taken[w] && index[w] == s.index && field.normal(s.vertices[head]) * field.normal(w) >= min_cos) {
+        if (!taken[w] && ring_index[w] != 0 && field.normal(s.vertices[head]) * field.normal(w) >= min_cos) {
           taken[w] = 1;
           s.vertices.push_back(w);
         }
@@ -180,12 +210,41 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
     }
     const double m = double(s.vertices.size());
     s.position = internal::Point(x / m, y / m, z / m);
-    s.vertex = *std::min_element(s.vertices.begin(), s.vertices.end(), [&](Vertex a, Vertex b) {
-      return CGAL::squared_distance(graph.point(a), s.position) < CGAL::squared_distance(graph.point(b), s.position);
-    });
-    out.push_back(std::move(s));
+    const auto distance = [&](Vertex v) { return std::sqrt(CGAL::squared_distance(graph.point(v), s.position)); };
+    double extent = 0;
+    for (const Vertex v : s.vertices) extent = std::max(extent, distance(v));
+    s.vertex = *std::min_element(s.vertices.begin(), s.vertices.end(),
+                                 [&](Vertex p, Vertex q) { return distance(p) < distance(q); });
+    s.index = ring_index[s.vertex];
+
+    double loop_index;
+    s.measured_on_loop = turning_on_loop(s, extent + h / 4, extent + 3 * h / 4, loop_index) ||
+                         turning_on_loop(s, extent + h / 8, extent + 3 * h / 8, loop_index);
+    if (s.measured_on_loop) s.index = loop_index;
+    if (s.index != 0) out.push_back(std::move(s));
   }
   return out;
+}
+
+/// The discrepancy between the field and a guide: the mean over points with a guide direction, weighted by
+/// its confidence, of 1 - cos(N theta) (theta the angle between the field and the guide; for a line guide and
+/// a vector field, between the field and the nearer of the guide's two directions); in [0, 2].
+inline double guide_discrepancy(const Direction_field& field, const Guide& guide) {
+  double sum = 0, total = 0;
+  const int N = field.symmetry();
+  for (std::size_t v = 0; v != field.size(); ++v) {
+    const auto u = Neighborhood_graph::Vertex(v);
+    if (!guide.has_direction(v) || !field.is_directed(u)) continue;
+    const internal::Frame frame(field.normal(u));
+    const internal::Planar zd = internal::power(frame.coordinates(field.direction(u)), N);
+    const internal::Planar zg =
+        internal::power(frame.coordinates(internal::tangent_unit(guide.direction[v], field.normal(u))), N);
+    double c = zd.x * zg.x + zd.y * zg.y;
+    if (guide.symmetry == 2 && N == 1) c = std::abs(c);
+    sum += guide.confidence_of(v) * (1 - c);
+    total += guide.confidence_of(v);
+  }
+  return total > 0 ? std::max(0., sum / total) : 0;  // rounding can leave -1e-16 for a perfect fit
 }
 
 /// The sum of the singularities' indices.

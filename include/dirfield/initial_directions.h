@@ -7,7 +7,8 @@
 //     `Invalid_input` naming it.
 //  2. the user's directions (named parameter `direction_map`; a zero vector means none), constrained where
 //     `point_is_constrained_map` says so (default: all given directions are constrained).
-//  3. one random vertex, with a random tangent direction, in every connected component that has no
+//  3. the guide's direction (named parameter `guide`, see Guide.h) at every point with none yet;
+//  4. one random vertex, with a random tangent direction, in every connected component that has no
 //     direction yet (seeded by `random_seed`, default 0; components of the graph restricted to neighbors whose
 //     normals agree, see Edge_weights.h). These are not constrained.
 // After it, every component has at least one directed vertex, so the wavefront reaches every point.
@@ -18,6 +19,7 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Discontinuity.h>
+#include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Edge_weights.h>
 #include <dirfield/parameters.h>
@@ -33,6 +35,7 @@ struct Initialization_result {
   std::vector<std::size_t> inside_discontinuity;  ///< per discontinuity: points directed by it
   std::size_t undirectable_in_discontinuities = 0;  ///< inside one, but radial to their normal (left to the wavefront)
   std::size_t from_direction_map = 0;
+  std::size_t from_guide = 0;                       ///< points given the guide's direction
   std::size_t random_seeds = 0;                     ///< components seeded at a random vertex
   std::vector<Neighborhood_graph::Vertex> seeds;    ///< every directed vertex, in vertex order
 };
@@ -127,7 +130,17 @@ Initialization_result initialize_directions(const PointRange& points, const Neig
     }
   }
 
-  // 3. A random seed in every component with no direction.
+  // 3. The guide's direction, for every point with none yet (a line guide cannot orient a vector field).
+  if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value) {
+    const Guide& guide = CGAL::parameters::get_parameter_reference(np, internal_np::guide);
+    if (guide.direction.size() != n) throw Invalid_input("the guide and the graph differ in size");
+    if (guide.symmetry == 1 || field.symmetry() != 1)
+      for (Vertex v = 0; v != n; ++v)
+        if (!field.is_directed(v) && guide.has_direction(v) && field.set_direction(v, guide.direction[v]))
+          ++result.from_guide;
+  }
+
+  // 4. A random seed in every component with no direction.
   const Graph_components components =
       internal::agreeing_components(graph, field, internal::normal_agreement_cos(np));
   std::vector<std::uint8_t> has_direction(components.count(), 0);

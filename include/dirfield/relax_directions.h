@@ -13,7 +13,8 @@
 // (`relaxation_radii`, a std::vector<double>: the paper's growing h; a pass's neighbors are the graph's
 // within that radius; default: the graph's radius for every pass); a stop tolerance on the relative change of
 // the smoothness energy (`energy_tolerance`, default 0: run every pass); progress and cancellation through
-// CGAL's `callback`, called after each pass.
+// CGAL's `callback`, called after each pass. A `guide` (see Guide.h) adds its direction to every update with
+// weight `guide_weight` (default 0.25) times its confidence times the point's total neighbor weight.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_RELAX_DIRECTIONS_H
@@ -56,7 +57,14 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
     if (!(r > 0) || !std::isfinite(r)) throw Invalid_input("relaxation_radii must be positive and finite");
   const double tolerance = value_or(np, internal_np::energy_tolerance, 0.);
   const Relaxation_order relaxation_order = value_or(np, internal_np::relaxation_order, Relaxation_order::jacobi);
-  const internal::Estimate_options options{field.symmetry(), value_or(np, internal_np::transport_directions, true), false};
+  internal::Estimate_options options{field.symmetry(), value_or(np, internal_np::transport_directions, true), false};
+  if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value) {
+    options.guide = &CGAL::parameters::get_parameter_reference(np, internal_np::guide);
+    options.guide_weight = value_or(np, internal_np::guide_weight, default_guide_weight);
+    if (!(options.guide_weight >= 0) || !std::isfinite(options.guide_weight))
+      throw Invalid_input("guide_weight must be nonnegative and finite");
+    if (options.guide->direction.size() != n) throw Invalid_input("the guide and the graph differ in size");
+  }
   const double min_cos = internal::normal_agreement_cos(np);
   const std::function<bool(double)> callback =
       value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)

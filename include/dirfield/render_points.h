@@ -5,13 +5,15 @@
 // grid over the visible surface: dark at the head and light at the tail for a vector field (N = 1), plain
 // for line fields, crossed for cross fields. The camera is orthographic, looking at the bounding box from
 // the given azimuth (about the +y axis) and elevation; +y is up. The result is an RGB image
-// (`IO::write_PNG` saves it).
+// (`IO::write_PNG` saves it). `render_field(graph, field, options, values)` draws a field on its graph.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_RENDER_POINTS_H
 #define DIRFIELD_RENDER_POINTS_H
 
+#include <dirfield/Direction_field.h>
 #include <dirfield/IO/PNG.h>
+#include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/Point_tree.h>
 #include <dirfield/internal/kernel.h>
@@ -103,7 +105,7 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
   };
 
   // The spacing: the mean distance to the nearest neighbor; and each point's own splat radius, larger
-  // where the sampling is sparse (0.7 times the distance to its 4th nearest neighbor), so that no holes show.
+  // where the sampling is sparse (0.55 times the distance to its 4th nearest neighbor), so that no holes show.
   internal::Point_array copy(points.begin(), points.end());
   const internal::Point_tree tree(copy, CGAL::Sequential_tag());
   std::vector<double> local(n);
@@ -127,7 +129,7 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
   for (std::size_t i = 0; i != n; ++i) {
     double sx, sy, depth;
     screen(points[i], sx, sy, depth);
-    const double radius = options.splat_radius > 0 ? splat : std::max(splat, 0.7 * local[i]);
+    const double radius = options.splat_radius > 0 ? splat : std::max(splat, 0.55 * local[i]);
     const int radius_px = std::max(1, int(std::ceil(radius * scale)));
     const double shade = 0.3 + 0.7 * std::abs(normals[i] * light);
     const Color base = colors ? (*colors)[i] : Color{200, 200, 200};
@@ -178,6 +180,17 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
       }
   }
   return image;
+}
+
+/// A field on its graph's points, colored by `values` (one per vertex, graph order; see `colors_of`) if given.
+inline IO::Image render_field(const Neighborhood_graph& graph, const Direction_field& field, const Render_options& options,
+                              const std::vector<double>* values = nullptr) {
+  const std::vector<internal::Point> points(graph.points().begin(), graph.points().end());
+  const std::vector<internal::Vector> normals(field.normals().begin(), field.normals().end());
+  const std::vector<internal::Vector> directions(field.directions().begin(), field.directions().end());
+  if (!values) return render_points(points, normals, options, nullptr, &directions, field.symmetry());
+  const std::vector<Color> colors = colors_of(*values);
+  return render_points(points, normals, options, &colors, &directions, field.symmetry());
 }
 
 }  // namespace dirfield

@@ -16,6 +16,7 @@
 #define DIRFIELD_INTERNAL_DIRECTION_ESTIMATE_H
 
 #include <dirfield/Direction_field.h>
+#include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Edge_weights.h>
 #include <dirfield/internal/Planar_fit.h>
@@ -39,7 +40,19 @@ struct Estimate_options {
   bool transport = true;
   bool linear_fit = false;
   double trust_region = 1;  ///< how far (in standard deviations of the neighbors) the fit extrapolates
+  const Guide* guide = nullptr;
+  double guide_weight = 0;  ///< times the guide's confidence and the point's total neighbor weight
 };
+
+/// The guide's direction at v, signed to agree with v's current direction where the guide is a line and the
+/// field a vector field; zero if there is none to add.
+inline Vector guide_at(const Direction_field& field, const Estimate_options& options, Neighborhood_graph::Vertex v) {
+  if (!options.guide || options.guide_weight == 0 || !options.guide->has_direction(v)) return Vector(0, 0, 0);
+  const Vector& g = options.guide->direction[v];
+  if (options.guide->symmetry == 1 || options.symmetry != 1) return g;
+  if (!field.is_directed(v)) return Vector(0, 0, 0);
+  return g * field.direction(v) < 0 ? -g : g;
+}
 
 /// The neighbor w's direction at v, in v's frame, as a power z^N (unit for N > 1 or with transport).
 inline Planar neighbor_power(const Direction_field& field, const Frame& frame, Neighborhood_graph::Vertex v,
@@ -82,6 +95,8 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
     Estimate out;
     out.weight = sw;
     out.alignment = directed ? field.direction(v) * sum : 0;
+    const Vector g = guide_at(field, options, v);
+    if (g != CGAL::NULL_VECTOR) sum = sum + g * (options.guide_weight * options.guide->confidence_of(v) * sw);
     out.direction = tangent_unit(directed ? sum + field.direction(v) * self_weight : sum, nv);
     return out;
   }
@@ -109,6 +124,11 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
       sw += self_weight;
       sz += zv * self_weight;
     }
+  }
+  if (const Vector g = guide_at(field, options, v); g != CGAL::NULL_VECTOR) {
+    const double weight = options.guide_weight * options.guide->confidence_of(v) * out.weight;
+    sz += power(frame.coordinates(g), options.symmetry) * weight;
+    sw += weight;
   }
   if (!(sw > 0)) return out;
   Planar result = sz * (1 / sw);

@@ -25,3 +25,10 @@ DIRFIELD_add_named_parameter(relaxation_order_t, relaxation_order, relaxation_or
 DIRFIELD_add_named_parameter(relaxation_radii_t, relaxation_radii, relaxation_radii)
 DIRFIELD_add_named_parameter(energy_tolerance_t, energy_tolerance, energy_tolerance)
 DIRFIELD_add_named_parameter(update_order_t, update_order, update_order)
+
+// guides
+DIRFIELD_add_named_parameter(guide_t, guide, guide)
+DIRFIELD_add_named_parameter(guide_weight_t, guide_weight, guide_weight)
+DIRFIELD_add_named_parameter(harmonic_solver_t, harmonic_solver, harmonic_solver)
+DIRFIELD_add_named_parameter(curvature_neighbors_t, curvature_neighbors, curvature_neighbors)
+DIRFIELD_add_named_parameter(guidance_t, guidance, guidance)

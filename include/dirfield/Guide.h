@@ -1,0 +1,42 @@
+// dirfield: a guide field, "the discrepancy to user defined or surface features" of the paper.
+//
+// A guide is a direction per vertex (graph order; zero where it has none), a confidence per vertex in [0, 1]
+// and its own symmetry: 1 for a vector guide (harmonic guidance), 2 for a line guide (principal curvature
+// directions, which have no sign). It is used twice:
+//  - `initialize_directions(..., np.guide(g))` gives every point with no direction yet the guide's (the
+//    wavefront then has nothing left to do). A line guide cannot orient a vector field (N = 1): there it only
+//    acts in relaxation.
+//  - `relax_directions(..., np.guide(g).guide_weight(w))` adds to every update the guide's direction with
+//    weight w times the confidence times the point's total neighbor weight, so that w is a dial between
+//    smoothness (w = 0) and following the guide (w large).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_GUIDE_H
+#define DIRFIELD_GUIDE_H
+
+#include <dirfield/internal/kernel.h>
+
+namespace dirfield {
+
+struct Guide {
+  internal::Vector_array direction;          ///< per vertex: a unit tangent vector, or zero
+  internal::Large_vector<float> confidence;  ///< per vertex in [0, 1]; empty means 1 everywhere
+  int symmetry = 1;                          ///< 1: a vector guide; 2: a line guide
+
+  Guide() = default;
+  // Move-only: as a named parameter a guide is then held by reference, never copied along the chain.
+  Guide(Guide&&) = default;
+  Guide& operator=(Guide&&) = default;
+  Guide(const Guide&) = delete;
+  Guide& operator=(const Guide&) = delete;
+
+  double confidence_of(std::size_t v) const { return confidence.empty() ? 1. : double(confidence[v]); }
+  bool has_direction(std::size_t v) const { return direction[v] != CGAL::NULL_VECTOR; }
+};
+
+/// The default guide weight of relaxation.
+constexpr double default_guide_weight = 0.25;
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_GUIDE_H

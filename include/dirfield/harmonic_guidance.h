@@ -1,0 +1,238 @@
+// dirfield: harmonic guidance (beyond the paper). A direction field whose only singularities are the
+// user's sources and sinks.
+//
+// `harmonic_guidance(graph, field, np)` solves for the potential u that is 0 at the points inside the sources,
+// 1 inside the sinks and harmonic elsewhere, L u = 0, and returns u with its normalized tangential gradient as a
+// `Guide`. The Laplacian is built for point clouds: each point's umbrella (the Delaunay triangulation of its
+// graph neighbors projected onto its tangent plane) gives cotangent weights, symmetrized between the two ends
+// of every edge and clamped at 0, so every weight is nonnegative and the discrete maximum principle holds: u has
+// no interior extremum. The gradient is the area-weighted mean of the piecewise-linear gradients over the same
+// umbrella, consistent with the Laplacian. On a closed genus-0 cloud with one source and one sink the gradient
+// therefore has no singularity but those two, whatever protrusions the shape has.
+//
+// Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 300,000 free
+// points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10).
+// Components of the Laplacian with no source and no sink get u = 0.5 and no direction (the result counts them);
+// at least one source and one sink are required.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_HARMONIC_GUIDANCE_H
+#define DIRFIELD_HARMONIC_GUIDANCE_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Discontinuity.h>
+#include <dirfield/Guide.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/local_triangulation.h>
+#include <dirfield/internal/parallel.h>
+#include <dirfield/parameters.h>
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+
+#include <limits>
+#include <vector>
+
+namespace dirfield {
+
+enum class Harmonic_solver { automatic, direct, iterative };
+
+struct Harmonic_guidance {
+  internal::Large_vector<double> potential;  ///< per vertex: 0 at sources, 1 at sinks
+  Guide guide;                               ///< the potential's normalized tangential gradient (symmetry 1)
+  std::size_t boundary_points = 0;           ///< points inside a source or a sink
+  std::size_t components_without_boundary = 0;
+  std::size_t open_umbrellas = 0;            ///< points on the border of their own neighborhood
+  bool direct = true;                        ///< solved by Cholesky (else conjugate gradients)
+  std::size_t iterations = 0;                ///< conjugate-gradient iterations
+  double residual = 0;                       ///< relative residual of the solve
+};
+
+namespace internal {
+
+/// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas.
+template <class ConcurrencyTag>
+Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Direction_field& field, double min_cos,
+                                      std::size_t& open_umbrellas) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  Large_vector<double> local(graph.number_of_edges(), 0.);
+  std::vector<std::uint8_t> open(n, 0);
+  auto edge = [&](Vertex v, Vertex w) {  // the index of edge (v, w): neighbor lists are sorted
+    const auto list = graph.neighbors(v);
+    return graph.first_edge(v) + std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
+  };
+  for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    Umbrella_builder builder(min_cos);
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto v = Vertex(i);
+      bool closed;
+      for (const Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
+        const Planar origin{0, 0};
+        local[edge(v, t.a)] += 0.5 * cotangent(origin, t.pa, t.pb);  // angle at b, opposite edge (v, a)
+        local[edge(v, t.b)] += 0.5 * cotangent(origin, t.pb, t.pa);  // angle at a, opposite edge (v, b)
+      }
+      open[v] = !closed;
+    }
+  });
+  open_umbrellas = std::size_t(std::count(open.begin(), open.end(), std::uint8_t(1)));
+  Large_vector<double> symmetric(local.size(), 0.);
+  for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
+    const auto v = Vertex(i);
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      const double both = 0.5 * (local[e] + local[edge(w, v)]);
+      symmetric[e++] = std::max(0., both);
+    }
+  });
+  return symmetric;
+}
+
+}  // namespace internal
+
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
+Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direction_field& field,
+                                    const NamedParameters& np = parameters::default_values()) {
+  using Vertex = Neighborhood_graph::Vertex;
+  using internal::Planar;
+  const std::size_t n = graph.number_of_vertices();
+  if (field.size() != n) throw Invalid_input("harmonic_guidance: the graph and the field differ in size");
+  const std::vector<Discontinuity> discontinuities =
+      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
+  const double min_cos = internal::normal_agreement_cos(np);
+  Harmonic_guidance result;
+
+  // Boundary values: 0 inside a source, 1 inside a sink (the nearest center wins where they overlap).
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> fixed(n, none);
+  std::size_t sources = 0, sinks = 0;
+  for (Vertex v = 0; v != n; ++v) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const Discontinuity& d : discontinuities) {
+      const double d2 = CGAL::squared_distance(graph.point(v), d.center);
+      if (d2 <= d.radius * d.radius && d2 < nearest) {
+        nearest = d2;
+        fixed[v] = d.kind == Discontinuity::Kind::source ? 0. : 1.;
+      }
+    }
+    if (!std::isnan(fixed[v])) {
+      ++result.boundary_points;
+      (fixed[v] == 0 ? sources : sinks)++;
+    }
+  }
+  if (sources == 0 || sinks == 0)
+    throw Invalid_input("harmonic guidance needs points inside at least one source and one sink (found " +
+                        std::to_string(sources) + " in sources, " + std::to_string(sinks) + " in sinks)");
+
+  const internal::Large_vector<double> weight =
+      internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, result.open_umbrellas);
+
+  // Components of the Laplacian (edges of positive weight) with no boundary point keep u = 0.5.
+  std::vector<std::uint32_t> component(n, std::numeric_limits<std::uint32_t>::max());
+  std::vector<std::uint8_t> component_has_boundary;
+  std::vector<Vertex> queue;
+  for (Vertex seed = 0; seed != n; ++seed) {
+    if (component[seed] != std::numeric_limits<std::uint32_t>::max()) continue;
+    const auto id = std::uint32_t(component_has_boundary.size());
+    bool boundary = false;
+    queue.assign(1, seed);
+    component[seed] = id;
+    for (std::size_t head = 0; head != queue.size(); ++head) {
+      const Vertex u = queue[head];
+      boundary |= !std::isnan(fixed[u]);
+      std::size_t e = graph.first_edge(u);
+      for (const Vertex w : graph.neighbors(u))
+        if (weight[e++] > 0 && component[w] == std::numeric_limits<std::uint32_t>::max()) {
+          component[w] = id;
+          queue.push_back(w);
+        }
+    }
+    component_has_boundary.push_back(boundary);
+    result.components_without_boundary += !boundary;
+  }
+
+  // The system for the free points (the unknowns): L_ff u_f = -L_fb u_b.
+  std::vector<std::int64_t> row(n, -1);
+  std::size_t unknowns = 0;
+  for (Vertex v = 0; v != n; ++v)
+    if (std::isnan(fixed[v]) && component_has_boundary[component[v]]) row[v] = std::int64_t(unknowns++);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(graph.number_of_edges() / 2 + unknowns);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(unknowns));
+  for (Vertex v = 0; v != n; ++v) {
+    if (row[v] < 0) continue;
+    double diagonal = 0;
+    std::size_t e = graph.first_edge(v);
+    for (const Vertex w : graph.neighbors(v)) {
+      const double wvw = weight[e++];
+      if (wvw == 0) continue;
+      diagonal += wvw;
+      if (row[w] >= 0) {
+        if (row[w] < row[v]) entries.emplace_back(row[v], row[w], -wvw);  // the lower triangle
+      } else if (!std::isnan(fixed[w])) {
+        rhs[row[v]] += wvw * fixed[w];
+      }
+    }
+    entries.emplace_back(row[v], row[v], diagonal);
+  }
+  Eigen::SparseMatrix<double> matrix{Eigen::Index(unknowns), Eigen::Index(unknowns)};
+  matrix.setFromTriplets(entries.begin(), entries.end());
+  entries = {};
+
+  const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
+  result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 300000);
+  Eigen::VectorXd u{Eigen::Index(unknowns)};
+  if (unknowns > 0) {
+    if (result.direct) {
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver(matrix);
+      if (solver.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
+      u = solver.solve(rhs);
+    } else {
+      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> solver;
+      solver.setTolerance(1e-10);
+      solver.setMaxIterations(20000);
+      solver.compute(matrix);
+      u = solver.solve(rhs);
+      result.iterations = std::size_t(solver.iterations());
+    }
+    const Eigen::VectorXd full = matrix.selfadjointView<Eigen::Lower>() * u;
+    result.residual = rhs.norm() > 0 ? (full - rhs).norm() / rhs.norm() : 0;
+  }
+  result.potential.resize(n);
+  for (Vertex v = 0; v != n; ++v)
+    result.potential[v] = row[v] >= 0 ? u[row[v]] : !std::isnan(fixed[v]) ? fixed[v] : 0.5;
+
+  // The gradient at every unknowns point, over its umbrella; none inside the discontinuities.
+  result.guide.direction.assign(n, internal::Vector(0, 0, 0));
+  result.guide.symmetry = 1;
+  const auto& potential = result.potential;
+  internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    internal::Umbrella_builder builder(min_cos);
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto v = Vertex(i);
+      if (row[v] < 0) continue;
+      bool closed;
+      Planar sum;
+      double total = 0;
+      for (const internal::Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
+        const double da = potential[t.a] - potential[v], db = potential[t.b] - potential[v];
+        const double det = t.pa.x * t.pb.y - t.pa.y * t.pb.x;  // twice the area
+        if (!(det > 0)) continue;
+        // The triangle's gradient times twice its area: area-weighted, the areas cancel.
+        sum += Planar{t.pb.y * da - t.pa.y * db, -t.pb.x * da + t.pa.x * db};
+        total += det;
+      }
+      if (!(total > 0) || !(sum.squared_length() > 0)) continue;
+      const internal::Frame frame(field.normal(v));
+      result.guide.direction[v] = internal::tangent_unit(frame.vector(sum), field.normal(v));
+    }
+  });
+  return result;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_HARMONIC_GUIDANCE_H

@@ -1,0 +1,285 @@
+// Guides and symmetry: harmonic guidance against the sphere's meridians and its analytic potential, the
+// singularities of guided fields on the bunny and the hand, principal curvatures on a cylinder, line and
+// cross fields (Poincare-Hopf), and the guide weight as a dial between smoothness and the guide.
+#include "field_support.h"
+
+#include <dirfield/estimate_normals.h>
+#include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_guidance.h>
+#include <dirfield/initial_directions.h>
+#include <dirfield/principal_curvatures.h>
+#include <dirfield/propagate_directions.h>
+#include <dirfield/relax_directions.h>
+
+#include <CGAL/property_map.h>
+
+using test::Point_with_normal;
+using Vertex = dirfield::Neighborhood_graph::Vertex;
+namespace params = dirfield::parameters;
+
+namespace {
+
+const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
+const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
+
+/// A cloud with its graph and field, directions from a harmonic guide, then relaxed with it.
+struct Guided {
+  dirfield::Neighborhood_graph graph;
+  dirfield::Direction_field field;
+  dirfield::Harmonic_guidance harmonic;
+  std::vector<dirfield::Singularity> before, after;  ///< of the plain gradient, and after relaxation
+};
+
+template <class NP>
+Guided harmonic_field(const std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds,
+                      const NP& np) {
+  Guided g;
+  g.graph = dirfield::build_neighborhood_graph(points, params::point_map(pm));
+  g.field = dirfield::make_direction_field(points, g.graph, params::point_map(pm).normal_map(nm));
+  g.harmonic = dirfield::harmonic_guidance(g.graph, g.field, np.discontinuities(ds));
+  dirfield::initialize_directions(points, g.graph, g.field, np.discontinuities(ds).guide(std::cref(g.harmonic.guide)));
+  std::size_t directed = 0;
+  for (Vertex v = 0; v != g.graph.number_of_vertices(); ++v) directed += g.field.is_directed(v);
+  CHECK(directed == points.size());  // the wavefront has nothing left to do
+  g.before = dirfield::find_singularities(g.graph, g.field, np);
+  dirfield::relax_directions(g.graph, g.field, np.guide(std::cref(g.harmonic.guide)));
+  g.after = dirfield::find_singularities(g.graph, g.field, np);
+  return g;
+}
+
+/// The singularities the paper's method alone leaves (averaging estimator, graph-distance order, Jacobi).
+std::size_t paper_spurious(const std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds) {
+  const auto graph = dirfield::build_neighborhood_graph(points, params::point_map(pm));
+  auto field = dirfield::make_direction_field(points, graph, params::point_map(pm).normal_map(nm));
+  dirfield::initialize_directions(points, graph, field, params::discontinuities(ds));
+  dirfield::propagate_directions(graph, field, params::direction_estimator(dirfield::Direction_estimator::average)
+                                                   .wavefront_order(dirfield::Wavefront_order::graph_distance));
+  dirfield::relax_directions(graph, field);
+  return dirfield::count_spurious(dirfield::find_singularities(graph, field), ds, graph.radius());
+}
+
+std::string describe(const std::vector<dirfield::Singularity>& singularities, const std::vector<dirfield::Discontinuity>& ds,
+                     double margin) {
+  std::ostringstream out;
+  for (const auto& s : singularities)
+    out << " [" << s.position << " index " << s.index << (s.measured_on_loop ? "" : ", one ring only")
+        << (dirfield::at_discontinuity(s, ds, margin) ? ", at a discontinuity" : "") << "]";
+  return out.str();
+}
+
+std::vector<Point_with_normal> bunny_with_estimated_normals() {
+  auto bunny = test::mesh_with_normals(dirfield_data::file("meshes/bunny00.off"));
+  for (auto& p : bunny) p.second = CGAL::NULL_VECTOR;
+  dirfield::estimate_normals(bunny, params::point_map(pm).normal_map(nm));
+  return bunny;
+}
+
+const std::vector<dirfield::Discontinuity> bunny_head_to_feet = {
+    dirfield::Discontinuity::source(test::Point(-0.33, 0.296, 0.13), 0.05),
+    dirfield::Discontinuity::sink(test::Point(-0.26, -0.49, 0.0), 0.05)};
+
+}  // namespace
+
+TEST_CASE("guides: harmonic guidance on the unit sphere follows the meridians", "[guides][sphere]") {
+  const auto samples = test::sphere_samples(20000, 20);
+  const auto g = harmonic_field(samples, test::poles(0.1), params::default_values());
+  CHECK(g.harmonic.direct);
+  CHECK(g.harmonic.components_without_boundary == 0);
+
+  // The continuous potential, harmonic between two caps of angular radius a, is
+  // u = log(tan(theta / 2) / tan(a / 2)) / log(tan((pi - a) / 2) / tan(a / 2)), theta the colatitude: affine in
+  // log(tan(theta / 2)). The samples' caps are ragged at the scale of a spacing, which shifts the effective a,
+  // so the test fits u = alpha + beta log(tan(theta / 2)) and checks the fit, then reports the distance to
+  // the continuous u with the nominal a.
+  const double a = 2 * std::asin(0.05);
+  const double nominal_beta = 1 / std::log(std::tan((M_PI - a) / 2) / std::tan(a / 2));
+  double lowest = 1, highest = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+  std::vector<std::pair<double, double>> free_points;  // (log tan(theta / 2), u)
+  for (Vertex v = 0; v != g.graph.number_of_vertices(); ++v) {
+    const double theta = std::acos(std::clamp(g.graph.point(v).z(), -1., 1.)), u = g.harmonic.potential[v];
+    lowest = std::min(lowest, u);
+    highest = std::max(highest, u);
+    if (theta < a + 0.05 || theta > M_PI - a - 0.05) continue;
+    const double x = std::log(std::tan(theta / 2));
+    free_points.push_back({x, u});
+    sx += x, sy += u, sxx += x * x, sxy += x * u, m += 1;
+  }
+  CHECK(lowest == 0);  // the maximum principle: no value outside the boundary's
+  CHECK(highest == 1);
+  const double beta = (m * sxy - sx * sy) / (m * sxx - sx * sx), alpha = (sy - beta * sx) / m;
+  double fit_error = 0, nominal_error = 0;
+  for (const auto& [x, u] : free_points) {
+    fit_error = std::max(fit_error, std::abs(u - (alpha + beta * x)));
+    nominal_error = std::max(nominal_error, std::abs(u - (0.5 + nominal_beta * x)));
+  }
+  CHECK(fit_error < 0.01);
+  CHECK(beta == Approx(nominal_beta).epsilon(0.05));
+
+  dirfield::Direction_field gradient = g.field;
+  for (Vertex v = 0; v != g.graph.number_of_vertices(); ++v)
+    if (!gradient.is_constrained(v)) gradient.set_direction(v, g.harmonic.guide.direction[v]);
+  const auto raw = test::meridian_deviation(g.graph, gradient);
+  const auto relaxed = test::meridian_deviation(g.graph, g.field);
+  WARN("sphere 20k, harmonic guidance: potential within " << fit_error << " of a + b log tan(theta/2) (b = " << beta
+       << ", continuous " << nominal_beta << "), within " << nominal_error << " of the continuous one; gradient mean "
+       << test::mean(raw) << " deg, p99 " << test::quantile(raw, 0.99) << "; after 10 guided passes mean "
+       << test::mean(relaxed) << " deg, p99 " << test::quantile(relaxed, 0.99));
+  CHECK(test::mean(relaxed) <= 1.5);
+  CHECK(test::quantile(relaxed, 0.99) <= 5);
+  CHECK(g.before.size() == 2);
+  CHECK(g.after.size() == 2);
+  CHECK(dirfield::count_spurious(g.after, test::poles(0.1), g.graph.radius()) == 0);
+}
+
+TEST_CASE("guides: the bunny with harmonic guidance has no singularity but the source and the sink",
+          "[guides][data]") {
+  DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
+  const auto bunny = bunny_with_estimated_normals();
+  const auto& ds = bunny_head_to_feet;
+  const auto g = harmonic_field(bunny, ds, params::default_values());
+  INFO("gradient:" << describe(g.before, ds, g.graph.radius()) << "\nrelaxed:" << describe(g.after, ds, g.graph.radius()));
+  for (const auto* found : {&g.before, &g.after}) {
+    CHECK(found->size() == 2);  // so none beside a discontinuity either
+    CHECK(dirfield::count_spurious(*found, ds, g.graph.radius()) == 0);
+    for (const auto& s : *found) CHECK(s.index == 1);
+  }
+  WARN("bunny, source on the head, sink under the feet: the paper's method leaves "
+       << paper_spurious(bunny, ds) << " spurious singularities; harmonic guidance " << g.after.size() - 2);
+}
+
+TEST_CASE("guides: the hand, from the wrist to a fingertip", "[guides][data]") {
+  DIRFIELD_REQUIRE_DATA("meshes/hand.off");
+  const auto mesh = test::mesh_with_normals(dirfield_data::file("meshes/hand.off"));
+  REQUIRE(mesh.size() == 1197);
+  auto estimated = mesh;
+  for (auto& p : estimated) p.second = CGAL::NULL_VECTOR;
+  dirfield::estimate_normals(estimated, params::point_map(pm).normal_map(nm));
+  const std::vector<dirfield::Discontinuity> ds = {
+      dirfield::Discontinuity::source(test::Point(-0.244, -0.02, -0.5), 0.1),
+      dirfield::Discontinuity::sink(test::Point(0.0605, -0.399, 0.162), 0.08)};
+
+  // With the mesh's own normals: only the two.
+  const auto exact = harmonic_field(mesh, ds, params::default_values());
+  INFO("mesh normals, relaxed:" << describe(exact.after, ds, exact.graph.radius()));
+  CHECK(dirfield::count_spurious(exact.after, ds, exact.graph.radius()) == 0);
+  CHECK(exact.after.size() == 2);
+
+  // With estimated normals, and with the normal-agreement rule (60 degrees) and without it.
+  const auto agreeing = harmonic_field(estimated, ds, params::default_values());
+  const auto all = harmonic_field(estimated, ds, params::normal_agreement_angle(180.));
+  const double h = agreeing.graph.radius();
+  const auto at_sink = [&](const std::vector<dirfield::Singularity>& found) {
+    return std::count_if(found.begin(), found.end(), [&](const dirfield::Singularity& s) {
+      return dirfield::at_discontinuity(s, {ds[1]}, h) && s.index == 1;
+    });
+  };
+  WARN("hand, estimated normals: " << dirfield::count_spurious(agreeing.after, ds, h)
+       << " spurious singularities with the normal-agreement rule:" << describe(agreeing.after, ds, h)
+       << "\nwithout it: " << dirfield::count_spurious(all.after, ds, h) << ":" << describe(all.after, ds, h)
+       << "\npaper's method: " << paper_spurious(estimated, ds) << " spurious");
+  // With the rule the sink is a singularity of index 1 and any spurious one is not confirmed on a loop;
+  // without it, the field runs across the touching fingers and the sink's index is lost.
+  CHECK(at_sink(agreeing.after) == 1);
+  for (const auto& s : agreeing.after)
+    if (!dirfield::at_discontinuity(s, ds, h)) CHECK_FALSE(s.measured_on_loop);
+  CHECK(at_sink(all.after) == 0);
+}
+
+TEST_CASE("guides: principal curvatures of a cylinder", "[guides][curvature]") {
+  // Radius 0.5 around the z axis, 1 long, uniform samples with exact outward normals.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Point_with_normal> cylinder;
+  for (int i = 0; i != 8000; ++i) {
+    const double t = 2 * M_PI * u(rng), z = u(rng);
+    cylinder.emplace_back(test::Point(0.5 * std::cos(t), 0.5 * std::sin(t), z), test::Vector(std::cos(t), std::sin(t), 0));
+  }
+  const auto graph = dirfield::build_neighborhood_graph(cylinder, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(cylinder, graph, params::point_map(pm).normal_map(nm));
+  const auto curvatures = dirfield::principal_curvatures(graph, field);
+  const auto guide = curvatures.guide();
+  CHECK(guide.symmetry == 2);
+  std::vector<double> k_error, angle, confidence;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const auto& p = graph.point(v);
+    if (p.z() < 0.15 || p.z() > 0.85) continue;  // away from the open ends
+    // Bending away from the outward normal: k2 = -2 around, k1 = 0 along the axis.
+    k_error.push_back(std::max(std::abs(curvatures.k1[v]), std::abs(curvatures.k2[v] + 2)));
+    const test::Vector around(-p.y(), p.x(), 0);
+    const auto& d = guide.direction[v];
+    angle.push_back(std::min(test::angle_degrees(test::Vector(d.x(), d.y(), d.z()), around),
+                             test::angle_degrees(test::Vector(-d.x(), -d.y(), -d.z()), around)));
+    confidence.push_back(guide.confidence_of(v));
+  }
+  INFO("curvature error p99 " << test::quantile(k_error, 0.99) << ", direction p99 " << test::quantile(angle, 0.99)
+       << " deg, confidence p1 " << test::quantile(confidence, 0.01));
+  CHECK(test::quantile(k_error, 0.99) < 0.05);
+  CHECK(test::quantile(angle, 0.99) < 2);
+  CHECK(test::quantile(confidence, 0.01) > 0.95);
+}
+
+TEST_CASE("guides: line and cross fields on the sphere have indices in 1/N summing to 2", "[guides][symmetry]") {
+  const auto samples = test::sphere_samples(20000, 3);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  for (const int N : {2, 4}) {
+    auto field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm).symmetry_order(N));
+    dirfield::initialize_directions(samples, graph, field, params::random_seed(1u));
+    dirfield::propagate_directions(graph, field);
+    dirfield::relax_directions(graph, field, params::number_of_iterations(50));
+    const auto found = dirfield::find_singularities(graph, field);
+    INFO("N = " << N << ":" << describe(found, {}, graph.radius()));
+    CHECK(dirfield::index_sum(found) == 2);
+    // A smooth N-field on the sphere: 2N singularities of index 1/N.
+    CHECK(found.size() == std::size_t(2 * N));
+    for (const auto& s : found) CHECK(s.index == 1. / N);
+    // all_directions: N unit tangent directions, 2 pi / N apart, the representative first.
+    const auto all = field.all_directions(0);
+    REQUIRE(all.size() == std::size_t(N));
+    CHECK(all[0] == field.direction(0));
+    for (int k = 1; k != N; ++k) {
+      CHECK(all[k] * field.normal(0) == Approx(0).margin(1e-12));
+      CHECK(std::acos(std::clamp(all[k] * all[0], -1., 1.)) == Approx(2 * M_PI * k / N > M_PI ? 2 * M_PI - 2 * M_PI * k / N : 2 * M_PI * k / N));
+    }
+  }
+}
+
+TEST_CASE("guides: the guide weight is a dial between smoothness and the bunny's curvature lines",
+          "[guides][data][curvature]") {
+  DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
+  const auto bunny = bunny_with_estimated_normals();
+  const auto graph = dirfield::build_neighborhood_graph(bunny, params::point_map(pm));
+  auto field = dirfield::make_direction_field(bunny, graph, params::point_map(pm).normal_map(nm).symmetry_order(2));
+  const auto curvatures = dirfield::principal_curvatures(graph, field);
+  const auto guide = curvatures.guide();
+  const auto init = dirfield::initialize_directions(bunny, graph, field, params::guide(std::cref(guide)));
+  CHECK(init.from_guide == bunny.size());
+  std::vector<double> energy, discrepancy;
+  std::ostringstream report;
+  for (const double weight : {0.1, 1., 10.}) {
+    auto relaxed = field;
+    dirfield::relax_directions(graph, relaxed, params::guide(std::cref(guide)).guide_weight(weight).number_of_iterations(20));
+    energy.push_back(dirfield::smoothness_energy(graph, relaxed));
+    discrepancy.push_back(dirfield::guide_discrepancy(relaxed, guide));
+    report << " weight " << weight << ": energy " << energy.back() << ", discrepancy " << discrepancy.back() << ";";
+  }
+  WARN("bunny curvature line field (N = 2, 20 passes):" << report.str());
+  CHECK(energy[0] < energy[1]);
+  CHECK(energy[1] < energy[2]);
+  CHECK(discrepancy[0] > discrepancy[1]);
+  CHECK(discrepancy[1] > discrepancy[2]);
+}
+
+TEST_CASE("guides: bad input gets a clear error", "[guides][errors]") {
+  const auto samples = test::sphere_samples(500, 1);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  auto field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+  const std::vector<dirfield::Discontinuity> source_only = {dirfield::Discontinuity::source(test::Point(0, 0, 1), 0.2)};
+  CHECK_THROWS_WITH(dirfield::harmonic_guidance(graph, field, params::discontinuities(source_only)),
+                    Catch::Contains("at least one source and one sink"));
+  const auto harmonic = dirfield::harmonic_guidance(graph, field, params::discontinuities(test::poles(0.2)));
+  CHECK_THROWS_WITH(dirfield::relax_directions(graph, field, params::guide(std::cref(harmonic.guide)).guide_weight(-1.)),
+                    Catch::Contains("guide_weight"));
+  const auto other = dirfield::build_neighborhood_graph(test::sphere_samples(400, 2), params::point_map(pm));
+  CHECK_THROWS_WITH(dirfield::relax_directions(other, field, params::guide(std::cref(harmonic.guide))),
+                    Catch::Contains("differ"));
+}
