@@ -1,6 +1,7 @@
 // Example: fields with symmetry. A line field (N = 2) on the Stanford bunny that follows its principal
 // curvature directions, and a cross field (N = 4) on a sphere grown from one random direction, whose
-// 8 singularities of index 1/4 sum to 2. Renders both (bunny_lines.png, sphere_cross.png).
+// 8 singularities of index 1/4 sum to 2. Renders both, singularities marked (red: positive index, blue:
+// negative): bunny_lines.png, sphere_cross.png.
 //
 //   line_and_cross_fields [OUT_FOLDER]      (default: the current folder)
 //
@@ -61,8 +62,8 @@ int main(int argc, char** argv) {
     dirfield::Render_options view;
     view.azimuth = 30;
     view.elevation = 15;
-    const std::vector<double> confidence(guide.confidence.begin(), guide.confidence.end());
-    dirfield::IO::write_PNG(out + "bunny_lines.png", dirfield::render_field(graph, lines, view, &confidence));
+    view.markers = dirfield::singularity_markers(dirfield::find_singularities(graph, lines));
+    dirfield::IO::write_PNG(out + "bunny_lines.png", dirfield::render_field(graph, lines, view));
 
     // A cross field on 20,000 random points of the unit sphere.
     std::vector<Point_with_normal> sphere;
@@ -79,10 +80,11 @@ int main(int argc, char** argv) {
     dirfield::propagate_directions(sphere_graph, cross);
     dirfield::relax_directions(sphere_graph, cross, params::number_of_iterations(50));
     print("sphere cross field (50 passes)", sphere_graph, cross);
-    for (const auto& s : dirfield::find_singularities(sphere_graph, cross))
-      std::cout << "  index " << s.index << " at " << s.position << "\n";
-    view.azimuth = 20;
-    view.elevation = 30;
+    const auto singularities = dirfield::find_singularities(sphere_graph, cross);
+    for (const auto& s : singularities) std::cout << "  index " << s.index << " at " << s.position << "\n";
+    view.markers = dirfield::singularity_markers(singularities);
+    view.azimuth = -70;  // toward the singularities, which 50 passes leave on the -x side
+    view.elevation = 10;
     dirfield::IO::write_PNG(out + "sphere_cross.png", dirfield::render_field(sphere_graph, cross, view));
     std::cout << "wrote " << out << "bunny_lines.png and " << out << "sphere_cross.png\n";
   } catch (const std::exception& e) {

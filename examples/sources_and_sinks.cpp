@@ -1,7 +1,7 @@
 // Example: the direction field of the Stanford bunny from a source on top of its head and a sink under its
 // front feet, step by step: normals, graph, initial directions, wavefront, relaxation, singularities. Then
 // the same with harmonic guidance, which leaves no singularity but the source and the sink. Writes the
-// paper's field as PLY and renders both (bunny_field.png, bunny_field_guided.png).
+// paper's field as PLY and renders both with their singularities (bunny_field.png, bunny_field_guided.png).
 //
 //   sources_and_sinks [OUT_FOLDER]      (default: the current folder)
 //
@@ -93,7 +93,9 @@ int main(int argc, char** argv) {
     view.azimuth = 30;
     view.elevation = 15;
     const std::vector<double> dist(wave.dist.begin(), wave.dist.end());
+    view.markers = dirfield::singularity_markers(dirfield::find_singularities(graph, field));
     dirfield::IO::write_PNG(out + "bunny_field.png", dirfield::render_field(graph, field, view, &dist));
+    view.markers = dirfield::singularity_markers(dirfield::find_singularities(graph, guided));
     const std::vector<double> potential(harmonic.potential.begin(), harmonic.potential.end());
     dirfield::IO::write_PNG(out + "bunny_field_guided.png", dirfield::render_field(graph, guided, view, &potential));
     std::cout << "wrote " << out << "bunny_field.ply, " << out << "bunny_field.png and " << out

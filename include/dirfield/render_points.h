@@ -1,11 +1,12 @@
 // dirfield: a headless picture of a point set and its direction field.
 //
 // `render_points(points, normals, options, colors, directions, symmetry)` draws every point as a shaded disc
-// (splat) facing the camera, with a depth buffer, and the field as short streaks drawn on a regular screen
+// (splat) in its tangent plane, with a per-pixel depth buffer, and the field as short streaks drawn on a regular screen
 // grid over the visible surface: dark at the head and light at the tail for a vector field (N = 1), plain
 // for line fields, crossed for cross fields. The camera is orthographic, looking at the bounding box from
 // the given azimuth (about the +y axis) and elevation; +y is up. The result is an RGB image
-// (`IO::write_PNG` saves it). `render_field(graph, field, options, values)` draws a field on its graph.
+// (`IO::write_PNG` saves it). `render_field(graph, field, options, values)` draws a field on its graph;
+// `options.markers` adds dots, for instance `singularity_markers(find_singularities(graph, field))`.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_RENDER_POINTS_H
@@ -26,15 +27,22 @@
 
 namespace dirfield {
 
+using Color = std::array<std::uint8_t, 3>;
+
+/// A dot drawn over the picture where visible, for instance at a singularity.
+struct Marker {
+  internal::Point position;
+  Color color{220, 30, 30};
+};
+
 struct Render_options {
   int width = 900, height = 900;
   double azimuth = 0, elevation = 0;  ///< degrees; azimuth 0 looks along -z, elevation 90 from above
   double splat_radius = 0;            ///< world units; 0: from the points' spacing
   double streak_length = 0;           ///< world units; 0: from the spacing; negative: no streaks
   int streak_spacing = 14;            ///< pixels between streaks
+  std::vector<Marker> markers;        ///< drawn as dots of 5 pixels' radius
 };
-
-using Color = std::array<std::uint8_t, 3>;
 
 /// A perceptually ordered colormap (viridis-like) for t in [0, 1].
 inline Color colormap(double t) {
@@ -105,7 +113,7 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
   };
 
   // The spacing: the mean distance to the nearest neighbor; and each point's own splat radius, larger
-  // where the sampling is sparse (0.55 times the distance to its 4th nearest neighbor), so that no holes show.
+  // where the sampling is sparse (1.25 times the distance to its 4th nearest neighbor), so that no holes show.
   internal::Point_array copy(points.begin(), points.end());
   const internal::Point_tree tree(copy, CGAL::Sequential_tag());
   std::vector<double> local(n);
@@ -129,18 +137,23 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
   for (std::size_t i = 0; i != n; ++i) {
     double sx, sy, depth;
     screen(points[i], sx, sy, depth);
-    const double radius = options.splat_radius > 0 ? splat : std::max(splat, 0.55 * local[i]);
+    const double radius = options.splat_radius > 0 ? splat : std::max(splat, 1.25 * local[i]);
     const int radius_px = std::max(1, int(std::ceil(radius * scale)));
     const double shade = 0.3 + 0.7 * std::abs(normals[i] * light);
     const Color base = colors ? (*colors)[i] : Color{200, 200, 200};
+    // The splat is the point's tangent disc: each pixel takes the depth of the tangent plane under it, and
+    // belongs to the disc if that plane point is within the radius (an ellipse on screen).
+    const double nr = normals[i] * right, nu = normals[i] * up, nt_raw = normals[i] * toward;
+    const double nt = std::abs(nt_raw) < 0.25 ? (nt_raw < 0 ? -0.25 : 0.25) : nt_raw;  // grazing: thickened
     for (int dy = -radius_px; dy <= radius_px; ++dy)
       for (int dx = -radius_px; dx <= radius_px; ++dx) {
-        if (dx * dx + dy * dy > radius_px * radius_px) continue;
+        const double ux = dx / scale, uy = -dy / scale, t = -(nr * ux + nu * uy) / nt;
+        if (ux * ux + uy * uy + t * t > radius * radius) continue;
         const int x = int(sx) + dx, y = int(sy) + dy;
         if (x < 0 || y < 0 || x >= options.width || y >= options.height) continue;
         const std::size_t k = std::size_t(y) * std::size_t(options.width) + std::size_t(x);
-        if (float(depth) <= zbuffer[k]) continue;
-        zbuffer[k] = float(depth);
+        if (float(depth + t) <= zbuffer[k]) continue;
+        zbuffer[k] = float(depth + t);
         owner[k] = std::uint32_t(i);
         std::uint8_t* px = image.pixel(x, y);
         for (int c = 0; c != 3; ++c) px[c] = std::uint8_t(std::min(255., base[c] * shade));
@@ -179,7 +192,30 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
         }
       }
   }
+
+  const double marker_tolerance = 3 * splat;
+  for (const Marker& marker : options.markers) {
+    double mx, my, depth;
+    screen(marker.position, mx, my, depth);
+    for (int dy = -5; dy <= 5; ++dy)
+      for (int dx = -5; dx <= 5; ++dx) {
+        const int x = int(mx) + dx, y = int(my) + dy;
+        if (dx * dx + dy * dy > 25 || x < 0 || y < 0 || x >= options.width || y >= options.height) continue;
+        if (depth < zbuffer[std::size_t(y) * std::size_t(options.width) + std::size_t(x)] - marker_tolerance) continue;
+        std::uint8_t* px = image.pixel(x, y);
+        const bool rim = dx * dx + dy * dy > 12;
+        for (int c = 0; c != 3; ++c) px[c] = rim ? 0 : marker.color[c];
+      }
+  }
   return image;
+}
+
+/// Markers at singularities: red for positive indices, blue for negative ones.
+template <class SingularityRange>
+std::vector<Marker> singularity_markers(const SingularityRange& singularities) {
+  std::vector<Marker> out;
+  for (const auto& s : singularities) out.push_back({s.position, s.index > 0 ? Color{220, 30, 30} : Color{30, 80, 230}});
+  return out;
 }
 
 /// A field on its graph's points, colored by `values` (one per vertex, graph order; see `colors_of`) if given.
