@@ -1,5 +1,6 @@
-// Benchmark: the direction field's stages (initial directions, the wavefront, 10 relaxation passes), with
-// the graph build and CGAL's plain k-nearest queries over the same points for scale.
+// Benchmark: the direction field's stages (initial directions, the wavefront, 10 relaxation passes, harmonic
+// guidance, principal curvatures), with the graph build and CGAL's plain k-nearest queries over the same
+// points for scale.
 //
 //   field [--quick]     one JSON object per line: one per input and radius
 //
@@ -12,6 +13,8 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/initial_directions.h>
+#include <dirfield/harmonic_guidance.h>
+#include <dirfield/principal_curvatures.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
 
@@ -48,6 +51,12 @@ void run(const std::string& name, const std::vector<Point>& points, const std::v
   const auto wavefront = bench::measure(1, [&] { wave = dirfield::propagate_directions(*graph, *field); });
   dirfield::Relaxation_result relaxed;
   const auto relaxation = bench::measure(1, [&] { relaxed = dirfield::relax_directions(*graph, *field); });
+  std::optional<dirfield::Harmonic_guidance> harmonic;
+  const auto harmonic_time = bench::measure(1, [&] {
+    harmonic = dirfield::harmonic_guidance(*graph, *field, params::discontinuities(discontinuities));
+  });
+  std::optional<dirfield::Principal_curvatures> curvatures;
+  const auto curvature_time = bench::measure(1, [&] { curvatures = dirfield::principal_curvatures(*graph, *field); });
   const double knn = bench::plain_knn_seconds(points, unsigned(std::lround(graph->mean_degree())));
   const double n = double(points.size());
   std::cout << bench::Json()
@@ -63,6 +72,11 @@ void run(const std::string& name, const std::vector<Point>& points, const std::v
                    .field("wavefront_peak_rise_bytes_per_point", wavefront.peak_rise_bytes / n)
                    .field("relaxation_peak_rise_bytes_per_point", relaxation.peak_rise_bytes / n)
                    .field("field_bytes_per_point", double(field->size()) * (2 * sizeof(Vector) + 1) / n)
+                   .field("harmonic_guidance_seconds", harmonic_time.seconds)
+                   .field("harmonic_solver", harmonic->direct ? "cholesky" : "conjugate gradients")
+                   .field("harmonic_iterations", double(harmonic->iterations))
+                   .field("harmonic_peak_rise_bytes_per_point", harmonic_time.peak_rise_bytes / n)
+                   .field("principal_curvatures_seconds", curvature_time.seconds)
                    .field("energy_after_wavefront", relaxed.energy.front())
                    .field("energy_after_relaxation", relaxed.energy.back())
                    .field("cgal_knn_seconds", knn)

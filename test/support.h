@@ -5,6 +5,7 @@
 #include <dirfield_data.h>
 
 #include <CGAL/Simple_cartesian.h>
+#include <CGAL/property_map.h>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -21,6 +22,10 @@ using K = CGAL::Simple_cartesian<double>;
 using Point = K::Point_3;
 using Vector = K::Vector_3;
 using Point_with_normal = std::pair<Point, Vector>;
+
+/// The maps of a Point_with_normal.
+inline const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
+inline const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
 
 /// Tests that need the real data skip (with a message) only when the data folder is missing.
 #define DIRFIELD_REQUIRE_DATA(relative)                                                              \

@@ -30,6 +30,15 @@ Run run(const std::string& arguments, const std::string& dir) {
 
 std::size_t lines(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
 
+/// n unit-sphere samples with their normals, as an xyz file.
+void write_sphere_xyz(const std::string& file, std::size_t n, unsigned seed) {
+  std::string xyz;
+  for (const auto& [p, normal] : test::sphere_samples(n, seed))
+    xyz += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + " " +
+           std::to_string(normal.x()) + " " + std::to_string(normal.y()) + " " + std::to_string(normal.z()) + "\n";
+  test::write_text(file, xyz);
+}
+
 }  // namespace
 
 TEST_CASE("cli: info and normals on real data, with reports", "[cli][data]") {
@@ -161,11 +170,7 @@ TEST_CASE("cli: field and render on the bunny", "[cli][data]") {
 
 TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
   const std::string dir = test::scratch_folder("cli_guides");
-  std::string xyz;
-  for (const auto& [p, n] : test::sphere_samples(4000, 9))
-    xyz += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + " " +
-           std::to_string(n.x()) + " " + std::to_string(n.y()) + " " + std::to_string(n.z()) + "\n";
-  test::write_text(dir + "/sphere.xyz", xyz);
+  write_sphere_xyz(dir + "/sphere.xyz", 4000, 9);
   const std::string in = dir + "/sphere.xyz";
   const std::string common = "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 4000\n"
                              "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
@@ -197,12 +202,7 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
 
 TEST_CASE("cli: field options and their errors", "[cli][errors]") {
   const std::string dir = test::scratch_folder("cli_field_bad");
-  // A small sphere, with normals.
-  std::string xyz;
-  for (const auto& [p, n] : test::sphere_samples(3000, 8))
-    xyz += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + " " +
-           std::to_string(n.x()) + " " + std::to_string(n.y()) + " " + std::to_string(n.z()) + "\n";
-  test::write_text(dir + "/sphere.xyz", xyz);
+  write_sphere_xyz(dir + "/sphere.xyz", 3000, 8);  // a small sphere, with normals
   test::write_text(dir + "/good.txt", "# index dx dy dz\n0 1 0 0\n7 0 1 0 free\n");
   test::write_text(dir + "/bad_index.txt", "3000 1 0 0\n");
   test::write_text(dir + "/bad_words.txt", "0 1 zero 0\n");

@@ -27,8 +27,8 @@ namespace params = dirfield::parameters;
 
 namespace {
 
-const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
-const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
+using test::nm;
+using test::pm;
 
 /// Points with per-point vectors, addressed by index: the maps are keyed by the range's elements, indices.
 struct Indexed {

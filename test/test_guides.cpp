@@ -19,8 +19,8 @@ namespace params = dirfield::parameters;
 
 namespace {
 
-const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
-const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
+using test::nm;
+using test::pm;
 
 /// A cloud with its graph and field, directions from a harmonic guide, then relaxed with it.
 struct Guided {

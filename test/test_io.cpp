@@ -17,8 +17,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
-const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
+using test::nm;
+using test::pm;
 
 std::vector<Point_with_normal> read(const std::string& file, dirfield::IO::Point_file_info* info = nullptr) {
   std::vector<Point_with_normal> points;

@@ -13,8 +13,8 @@ namespace params = dirfield::parameters;
 
 namespace {
 
-const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
-const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
+using test::nm;
+using test::pm;
 
 /// Angles (degrees) between the normals in `points` and `reference`.
 std::vector<double> angles(const std::vector<Point_with_normal>& points, const std::vector<test::Vector>& reference) {

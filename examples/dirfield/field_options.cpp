@@ -188,7 +188,10 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
 
 Field_columns field_columns(const Field_run& run) {
   const std::size_t n = run.graph.number_of_vertices();
-  Field_columns c{std::vector<Vector>(n), std::vector<float>(n), std::vector<unsigned char>(n)};
+  Field_columns c;
+  c.direction.resize(n);
+  c.dist.resize(n);
+  c.constrained.resize(n);
   for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) {
     const std::size_t i = run.graph.input_index(v);
     const auto& d = run.field.direction(v);

@@ -10,7 +10,7 @@
 // umbrella, consistent with the Laplacian. On a closed genus-0 cloud with one source and one sink the gradient
 // therefore has no singularity but those two, whatever protrusions the shape has.
 //
-// Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 300,000 free
+// Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 4,000,000 free
 // points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10).
 // Components of the Laplacian with no source and no sink get u = 0.5 and no direction (the result counts them);
 // at least one source and one sink are required.
@@ -183,7 +183,7 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
   entries = {};
 
   const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
-  result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 300000);
+  result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 4000000);
   Eigen::VectorXd u{Eigen::Index(unknowns)};
   if (unknowns > 0) {
     if (result.direct) {
