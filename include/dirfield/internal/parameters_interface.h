@@ -32,3 +32,10 @@ DIRFIELD_add_named_parameter(guide_weight_t, guide_weight, guide_weight)
 DIRFIELD_add_named_parameter(harmonic_solver_t, harmonic_solver, harmonic_solver)
 DIRFIELD_add_named_parameter(curvature_neighbors_t, curvature_neighbors, curvature_neighbors)
 DIRFIELD_add_named_parameter(guidance_t, guidance, guidance)
+
+// surfaces and streamlines
+DIRFIELD_add_named_parameter(vanishing_fraction_t, vanishing_fraction, vanishing_fraction)
+DIRFIELD_add_named_parameter(step_length_t, step_length, step_length)
+DIRFIELD_add_named_parameter(integrator_t, integrator, integrator)
+DIRFIELD_add_named_parameter(backward_t, backward, backward)
+DIRFIELD_add_named_parameter(maximum_length_t, maximum_length, maximum_length)

@@ -1,0 +1,112 @@
+// dirfield: the direction field anywhere near the surface (a model of FieldSampler, see trace_streamline.h).
+//
+//   dirfield::Field_sampler sample(graph, field, np);
+//   Vector d = sample(x, n, along);     // x on the surface, n its unit normal
+//
+// The field at x is the paper's Eq. 2 evaluated there: the samples' directions within `neighbor_radius`
+// (default: the graph's radius h) of x, weighted by exp(-|p_i - x|^2 / h^2), each brought into x's tangent
+// plane by the smallest rotation between the normals (or projected, `transport_directions(false)`), summed and
+// normalized. For a line or cross field (N > 1) each sample's direction is first turned to the one of its N
+// rotations nearest `along` (the direction of travel; where it is zero, nearest the nearest sample's). Samples
+// whose normals disagree with n by more than `normal_agreement_angle` (default 60 degrees) are left out. The
+// result is zero where the sum nearly cancels (less than `vanishing_fraction`, default 0.05, of the total
+// weight: at a singularity) or where no sample lies within the radius.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_FIELD_SAMPLER_H
+#define DIRFIELD_FIELD_SAMPLER_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/errors.h>
+#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/tangent.h>
+#include <dirfield/parameters.h>
+
+#include <cmath>
+#include <vector>
+
+namespace dirfield {
+
+class Field_sampler {
+ public:
+  using Point = internal::Point;
+  using Vector = internal::Vector;
+
+  /// The graph and the field must outlive the sampler.
+  template <class NamedParameters = parameters::Default_named_parameters>
+  Field_sampler(const Neighborhood_graph& graph, const Direction_field& field,
+                const NamedParameters& np = parameters::default_values())
+      : graph_(&graph), field_(&field), tree_(graph.points(), CGAL::Sequential_tag()) {
+    if (field.size() != graph.number_of_vertices()) throw Invalid_input("Field_sampler: the graph and the field differ in size");
+    radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
+    transport_ = parameters::value_or(np, internal_np::transport_directions, true);
+    min_cos_ = internal::normal_agreement_cos(np);
+    vanishing_ = parameters::value_or(np, internal_np::vanishing_fraction, 0.05);
+    if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("Field_sampler: the radius must be positive");
+    if (!(vanishing_ >= 0 && vanishing_ < 1)) throw Invalid_input("Field_sampler: vanishing_fraction must be in [0, 1)");
+  }
+
+  double radius() const { return radius_; }
+  int symmetry() const { return field_->symmetry(); }
+
+  /// The unit field direction at x (normal n), or zero.
+  Vector operator()(const Point& x, const Vector& n, const Vector& along = CGAL::NULL_VECTOR) const {
+    std::vector<std::uint32_t> found;
+    tree_.points_in_ball(x, radius_, found);
+    const int N = field_->symmetry();
+    const internal::Frame frame(n);
+    internal::Planar reference = frame.coordinates(along);
+    if (N > 1 && reference.squared_length() == 0) {  // no travel direction: the nearest sample's
+      double nearest = radius_ * radius_ * 1.000001;
+      for (const auto i : found) {
+        const double d2 = CGAL::squared_distance(graph_->point(i), x);
+        if (d2 < nearest && field_->is_directed(i) && field_->normal(i) * n >= min_cos_) {
+          nearest = d2;
+          reference = frame.coordinates(internal::bring(field_->direction(i), field_->normal(i), n, transport_));
+        }
+      }
+    }
+    internal::Planar sum;
+    double total = 0;
+    for (const auto i : found) {
+      const double d2 = CGAL::squared_distance(graph_->point(i), x);
+      if (d2 > radius_ * radius_ || !field_->is_directed(i) || field_->normal(i) * n < min_cos_) continue;
+      internal::Planar z = frame.coordinates(internal::bring(field_->direction(i), field_->normal(i), n, transport_));
+      const double length = std::sqrt(z.squared_length());
+      if (!(length > 0)) continue;
+      z = z * (1 / length);
+      if (N > 1) z = nearest_rotation(z, reference, N);
+      const double w = std::exp(-d2 / (radius_ * radius_));
+      sum += z * w;
+      total += w;
+    }
+    if (!(total > 0) || sum.squared_length() <= vanishing_ * vanishing_ * total * total) return CGAL::NULL_VECTOR;
+    return frame.vector(sum * (1 / std::sqrt(sum.squared_length())));
+  }
+
+ private:
+  /// The rotation of z by a multiple of 2 pi / N nearest the reference (z itself if the reference is zero).
+  static internal::Planar nearest_rotation(const internal::Planar& z, const internal::Planar& reference, int N) {
+    internal::Planar best = z, current = z;
+    double best_dot = z.x * reference.x + z.y * reference.y;
+    const internal::Planar step{std::cos(2 * M_PI / N), std::sin(2 * M_PI / N)};
+    for (int k = 1; k < N; ++k) {
+      current = internal::complex_product(current, step);
+      const double dot = current.x * reference.x + current.y * reference.y;
+      if (dot > best_dot) best_dot = dot, best = current;
+    }
+    return best;
+  }
+
+  const Neighborhood_graph* graph_;
+  const Direction_field* field_;
+  internal::Point_tree tree_;
+  double radius_ = 0, min_cos_ = 0.5, vanishing_ = 0.05;
+  bool transport_ = true;
+};
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_FIELD_SAMPLER_H

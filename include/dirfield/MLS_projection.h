@@ -1,0 +1,174 @@
+// dirfield: Levin's moving-least-squares projection onto a point-set surface (a model of SurfaceProjection,
+// see Surface_projection.h), as in Alexa, Behr, Cohen-Or, Fleishman, Levin, Silva, "Point Set Surfaces" (2001).
+//
+//   dirfield::MLS_projection project(graph, field.normals(), np);
+//   std::optional<dirfield::Surface_point> s = project(q);
+//
+// 1. The local reference plane H = {x : n . x = n . q + t}: the minimum over n and t of
+//    sum_i (n . (p_i - q) - t)^2 theta(|p_i - (q + t n)|), theta(d) = exp(-d^2 / sigma^2). With the weights
+//    fixed the minimum is the plane through the weighted centroid normal to the weighted covariance's least
+//    eigenvector; the weights are then recomputed at the new q + t n, until t settles (as Alexa et al. do).
+// 2. A weighted least-squares bivariate polynomial g of degree `degree_fitting` (default 2) over H, around
+//    its origin q + t n, with the same weights.
+// 3. The foot is q + (t + g(0, 0)) n and the normal is that of the graph of g there.
+// The samples used are those within `neighbor_radius` (default: the graph's radius h) of q; sigma is half of
+// it. Fewer than 3 samples within it: no surface (nothing returned); fewer than the polynomial needs: the
+// degree drops. Normals are oriented like the cloud's nearby normals.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_MLS_PROJECTION_H
+#define DIRFIELD_MLS_PROJECTION_H
+
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/Surface_projection.h>
+#include <dirfield/errors.h>
+#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/tangent.h>
+#include <dirfield/parameters.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <optional>
+#include <vector>
+
+namespace dirfield {
+namespace internal {
+
+/// The weighted least-squares polynomial of degree 0 to 4 z = g(x, y) through samples (x, y, z): its value
+/// and gradient at (0, 0). The degree drops while the samples are too few or too flat for it.
+class Height_fit {
+ public:
+  explicit Height_fit(int degree) : degree_(degree) {}
+  void clear() { samples_.clear(); }
+  void add(double weight, double x, double y, double z) { samples_.push_back({weight, x, y, z}); }
+
+  /// The fitted height g(0, 0) and gradient (g_x, g_y) at the origin; false if nothing could be fitted.
+  bool solve(double& height, double& gx, double& gy) const {
+    for (int degree = degree_; degree >= 0; --degree) {
+      const int terms = (degree + 1) * (degree + 2) / 2;
+      if (int(samples_.size()) < terms) continue;
+      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(terms, terms);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(terms);
+      Eigen::VectorXd row(terms);
+      double scale = 0;  // monomials are taken in units of the samples' spread, for conditioning
+      for (const auto& s : samples_) scale = std::max(scale, std::max(std::abs(s.x), std::abs(s.y)));
+      if (!(scale > 0)) scale = 1;
+      for (const auto& s : samples_) {
+        int k = 0;
+        for (int d = 0; d <= degree; ++d)
+          for (int i = 0; i <= d; ++i) row[k++] = std::pow(s.x / scale, d - i) * std::pow(s.y / scale, i);
+        normal.noalias() += s.weight * row * row.transpose();
+        rhs += s.weight * s.z * row;
+      }
+      const Eigen::LDLT<Eigen::MatrixXd> solver(normal);
+      if (solver.info() != Eigen::Success || !(solver.rcond() > 1e-10)) continue;
+      const Eigen::VectorXd c = solver.solve(rhs);
+      if (!c.allFinite()) continue;
+      height = c[0];
+      gx = degree >= 1 ? c[1] / scale : 0;  // terms in order 1, x, y, x^2, xy, y^2, ...
+      gy = degree >= 1 ? c[2] / scale : 0;
+      return true;
+    }
+    return false;
+  }
+
+ private:
+  struct Sample {
+    double weight, x, y, z;
+  };
+  int degree_;
+  std::vector<Sample> samples_;
+};
+
+}  // namespace internal
+
+class MLS_projection {
+ public:
+  using Point = internal::Point;
+  using Vector = internal::Vector;
+
+  /// `normals`: one per graph vertex (for instance `field.normals()`); both must outlive the projection.
+  template <class NamedParameters = parameters::Default_named_parameters>
+  MLS_projection(const Neighborhood_graph& graph, const internal::Vector_array& normals,
+                 const NamedParameters& np = parameters::default_values())
+      : graph_(&graph), normals_(&normals), tree_(graph.points(), CGAL::Sequential_tag()) {
+    if (normals.size() != graph.number_of_vertices()) throw Invalid_input("MLS_projection: one normal per point is needed");
+    radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
+    degree_ = int(parameters::value_or(np, CGAL::internal_np::degree_fitting, 2));
+    if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("MLS_projection: the radius must be positive");
+    if (degree_ < 1 || degree_ > 4) throw Invalid_input("MLS_projection: degree_fitting must be 1 to 4");
+  }
+
+  double radius() const { return radius_; }
+
+  std::optional<Surface_point> operator()(const Point& q) const {
+    if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
+    std::vector<std::uint32_t> found;
+    tree_.points_in_ball(q, radius_, found);
+    std::vector<std::uint32_t> near;
+    Vector orientation(0, 0, 0);
+    for (const auto i : found)
+      if (CGAL::squared_distance(graph_->point(i), q) <= radius_ * radius_) {
+        near.push_back(i);
+        orientation = orientation + (*normals_)[i];
+      }
+    if (near.size() < 3) return std::nullopt;
+    const double sigma2 = radius_ * radius_ / 4;
+    const auto theta = [&](const Point& p, const Point& center) { return std::exp(-CGAL::squared_distance(p, center) / sigma2); };
+
+    // 1. The reference plane, by alternating the weights and the weighted fit.
+    Vector n(0, 0, 0);
+    double t = 0;
+    for (int iteration = 0; iteration != 30; ++iteration) {
+      const Point center = q + n * t;
+      double w = 0, cx = 0, cy = 0, cz = 0;
+      for (const auto i : near) {
+        const double wi = theta(graph_->point(i), center);
+        const Point& p = graph_->point(i);
+        w += wi, cx += wi * p.x(), cy += wi * p.y(), cz += wi * p.z();
+      }
+      if (!(w > 1e-300)) return std::nullopt;
+      const Point centroid(cx / w, cy / w, cz / w);
+      Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
+      for (const auto i : near) {
+        const Vector d = graph_->point(i) - centroid;
+        const Eigen::Vector3d e(d.x(), d.y(), d.z());
+        covariance.noalias() += theta(graph_->point(i), center) * e * e.transpose();
+      }
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
+      const Eigen::Vector3d least = eigen.eigenvectors().col(0);
+      Vector next(least.x(), least.y(), least.z());
+      if (next * orientation < 0) next = -next;
+      const double next_t = next * (centroid - q);
+      const bool settled = iteration > 0 && std::abs(next_t - t) < 1e-9 * radius_ && next * n > 1 - 1e-12;
+      n = next;
+      t = next_t;
+      if (settled) break;
+    }
+
+    // 2. The polynomial over the plane, around its origin.
+    const Point origin = q + n * t;
+    const internal::Frame frame(n);
+    internal::Height_fit fit(degree_);
+    for (const auto i : near) {
+      const Vector d = graph_->point(i) - origin;
+      fit.add(theta(graph_->point(i), origin), d * frame.e1, d * frame.e2, d * n);
+    }
+    double height, gx, gy;
+    if (!fit.solve(height, gx, gy)) return std::nullopt;
+    const Vector normal = n - frame.e1 * gx - frame.e2 * gy;
+    return Surface_point{origin + n * height, normal / std::sqrt(normal.squared_length())};
+  }
+
+ private:
+  const Neighborhood_graph* graph_;
+  const internal::Vector_array* normals_;
+  internal::Point_tree tree_;
+  double radius_ = 0;
+  int degree_ = 2;
+};
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_MLS_PROJECTION_H
