@@ -20,7 +20,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/Sample_search.h>
 #include <dirfield/internal/tangent.h>
 #include <dirfield/parameters.h>
 
@@ -38,8 +38,7 @@ class Field_sampler {
   template <class NamedParameters = parameters::Default_named_parameters>
   Field_sampler(const Neighborhood_graph& graph, const Direction_field& field,
                 const NamedParameters& np = parameters::default_values())
-      : graph_(&graph), field_(&field), tree_(graph.points(), CGAL::Sequential_tag()) {
-    if (field.size() != graph.number_of_vertices()) throw Invalid_input("Field_sampler: the graph and the field differ in size");
+      : field_(&field), samples_(graph, field.normals(), "Field_sampler") {
     radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
     transport_ = parameters::value_or(np, internal_np::transport_directions, true);
     min_cos_ = internal::normal_agreement_cos(np);
@@ -54,14 +53,14 @@ class Field_sampler {
   /// The unit field direction at x (normal n), or zero.
   Vector operator()(const Point& x, const Vector& n, const Vector& along = CGAL::NULL_VECTOR) const {
     std::vector<std::uint32_t> found;
-    tree_.points_in_ball(x, radius_, found);
+    samples_.tree.points_in_ball(x, radius_, found);
     const int N = field_->symmetry();
     const internal::Frame frame(n);
     internal::Planar reference = frame.coordinates(along);
     if (N > 1 && reference.squared_length() == 0) {  // no travel direction: the nearest sample's
       double nearest = radius_ * radius_ * 1.000001;
       for (const auto i : found) {
-        const double d2 = CGAL::squared_distance(graph_->point(i), x);
+        const double d2 = CGAL::squared_distance(samples_.point(i), x);
         if (d2 < nearest && field_->is_directed(i) && field_->normal(i) * n >= min_cos_) {
           nearest = d2;
           reference = frame.coordinates(internal::bring(field_->direction(i), field_->normal(i), n, transport_));
@@ -71,7 +70,7 @@ class Field_sampler {
     internal::Planar sum;
     double total = 0;
     for (const auto i : found) {
-      const double d2 = CGAL::squared_distance(graph_->point(i), x);
+      const double d2 = CGAL::squared_distance(samples_.point(i), x);
       if (d2 > radius_ * radius_ || !field_->is_directed(i) || field_->normal(i) * n < min_cos_) continue;
       internal::Planar z = frame.coordinates(internal::bring(field_->direction(i), field_->normal(i), n, transport_));
       const double length = std::sqrt(z.squared_length());
@@ -100,9 +99,8 @@ class Field_sampler {
     return best;
   }
 
-  const Neighborhood_graph* graph_;
   const Direction_field* field_;
-  internal::Point_tree tree_;
+  internal::Sample_search samples_;
   double radius_ = 0, min_cos_ = 0.5, vanishing_ = 0.05;
   bool transport_ = true;
 };

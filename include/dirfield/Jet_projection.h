@@ -20,7 +20,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/Surface_projection.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/Sample_search.h>
 #include <dirfield/parameters.h>
 
 #include <CGAL/Monge_via_jet_fitting.h>
@@ -41,8 +41,7 @@ class Jet_projection {
   template <class NamedParameters = parameters::Default_named_parameters>
   Jet_projection(const Neighborhood_graph& graph, const internal::Vector_array& normals,
                  const NamedParameters& np = parameters::default_values())
-      : graph_(&graph), normals_(&normals), tree_(graph.points(), CGAL::Sequential_tag()) {
-    if (normals.size() != graph.number_of_vertices()) throw Invalid_input("Jet_projection: one normal per point is needed");
+      : samples_(graph, normals, "Jet_projection") {
     degree_ = unsigned(parameters::value_or(np, CGAL::internal_np::degree_fitting, 2));
     if (degree_ < 2 || degree_ > 4) throw Invalid_input("Jet_projection: degree_fitting must be 2, 3 or 4");
     const unsigned needed = (degree_ + 1) * (degree_ + 2) / 2;
@@ -54,14 +53,14 @@ class Jet_projection {
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
     std::vector<std::pair<std::uint32_t, double>> near;
-    tree_.nearest(q, k_, near);
-    if (near.empty() || near.front().second > graph_->radius() * graph_->radius()) return std::nullopt;
+    samples_.tree.nearest(q, k_, near);
+    if (near.empty() || near.front().second > samples_.graph->radius() * samples_.graph->radius()) return std::nullopt;
     std::vector<Point> patch;
-    for (const auto& [i, d2] : near) patch.push_back(graph_->point(i));
+    for (const auto& [i, d2] : near) patch.push_back(samples_.point(i));
     using Monge = CGAL::Monge_via_jet_fitting<internal::Work_kernel>;
     Monge fitter;
     Monge::Monge_form form = fitter(patch.begin(), patch.end(), degree_, degree_);
-    form.comply_wrt_given_normal((*normals_)[near.front().first]);
+    form.comply_wrt_given_normal(samples_.normal(near.front().first));
     const Point o = form.origin();
     const Vector d1 = form.maximal_principal_direction(), d2 = form.minimal_principal_direction(),
                  n = form.normal_direction();
@@ -92,7 +91,7 @@ class Jet_projection {
       const double dx = (d * (r * sx) - b * (r * sy)) / det, dy = (a * (r * sy) - b * (r * sx)) / det;
       x += dx, y += dy;
       z = jet(x, y, zx, zy);
-      if (std::abs(dx) + std::abs(dy) < 1e-12 * graph_->radius()) break;
+      if (std::abs(dx) + std::abs(dy) < 1e-12 * samples_.graph->radius()) break;
     }
     const Vector normal = n - d1 * zx - d2 * zy;
     const Point foot = o + d1 * x + d2 * y + n * z;
@@ -101,9 +100,7 @@ class Jet_projection {
   }
 
  private:
-  const Neighborhood_graph* graph_;
-  const internal::Vector_array* normals_;
-  internal::Point_tree tree_;
+  internal::Sample_search samples_;
   unsigned degree_ = 2, k_ = 40;
 };
 

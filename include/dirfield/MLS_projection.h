@@ -22,7 +22,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/Surface_projection.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/Sample_search.h>
 #include <dirfield/internal/tangent.h>
 #include <dirfield/parameters.h>
 
@@ -92,8 +92,7 @@ class MLS_projection {
   template <class NamedParameters = parameters::Default_named_parameters>
   MLS_projection(const Neighborhood_graph& graph, const internal::Vector_array& normals,
                  const NamedParameters& np = parameters::default_values())
-      : graph_(&graph), normals_(&normals), tree_(graph.points(), CGAL::Sequential_tag()) {
-    if (normals.size() != graph.number_of_vertices()) throw Invalid_input("MLS_projection: one normal per point is needed");
+      : samples_(graph, normals, "MLS_projection") {
     radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
     degree_ = int(parameters::value_or(np, CGAL::internal_np::degree_fitting, 2));
     if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("MLS_projection: the radius must be positive");
@@ -105,13 +104,13 @@ class MLS_projection {
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
     std::vector<std::uint32_t> found;
-    tree_.points_in_ball(q, radius_, found);
+    samples_.tree.points_in_ball(q, radius_, found);
     std::vector<std::uint32_t> near;
     Vector orientation(0, 0, 0);
     for (const auto i : found)
-      if (CGAL::squared_distance(graph_->point(i), q) <= radius_ * radius_) {
+      if (CGAL::squared_distance(samples_.point(i), q) <= radius_ * radius_) {
         near.push_back(i);
-        orientation = orientation + (*normals_)[i];
+        orientation = orientation + samples_.normal(i);
       }
     if (near.size() < 3) return std::nullopt;
     const double sigma2 = radius_ * radius_ / 4;
@@ -124,17 +123,17 @@ class MLS_projection {
       const Point center = q + n * t;
       double w = 0, cx = 0, cy = 0, cz = 0;
       for (const auto i : near) {
-        const double wi = theta(graph_->point(i), center);
-        const Point& p = graph_->point(i);
+        const double wi = theta(samples_.point(i), center);
+        const Point& p = samples_.point(i);
         w += wi, cx += wi * p.x(), cy += wi * p.y(), cz += wi * p.z();
       }
       if (!(w > 1e-300)) return std::nullopt;
       const Point centroid(cx / w, cy / w, cz / w);
       Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
       for (const auto i : near) {
-        const Vector d = graph_->point(i) - centroid;
+        const Vector d = samples_.point(i) - centroid;
         const Eigen::Vector3d e(d.x(), d.y(), d.z());
-        covariance.noalias() += theta(graph_->point(i), center) * e * e.transpose();
+        covariance.noalias() += theta(samples_.point(i), center) * e * e.transpose();
       }
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(covariance);
       const Eigen::Vector3d least = eigen.eigenvectors().col(0);
@@ -152,8 +151,8 @@ class MLS_projection {
     const internal::Frame frame(n);
     internal::Height_fit fit(degree_);
     for (const auto i : near) {
-      const Vector d = graph_->point(i) - origin;
-      fit.add(theta(graph_->point(i), origin), d * frame.e1, d * frame.e2, d * n);
+      const Vector d = samples_.point(i) - origin;
+      fit.add(theta(samples_.point(i), origin), d * frame.e1, d * frame.e2, d * n);
     }
     double height, gx, gy;
     if (!fit.solve(height, gx, gy)) return std::nullopt;
@@ -162,9 +161,7 @@ class MLS_projection {
   }
 
  private:
-  const Neighborhood_graph* graph_;
-  const internal::Vector_array* normals_;
-  internal::Point_tree tree_;
+  internal::Sample_search samples_;
   double radius_ = 0;
   int degree_ = 2;
 };
