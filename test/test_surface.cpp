@@ -199,15 +199,28 @@ TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude
       dirfield::Discontinuity::source(test::Point(0, 0, 1), 0.1).with_reference(test::Vector(1, 0, 0)),
       dirfield::Discontinuity::sink(test::Point(0, 0, -1), 0.1)};
   const dirfield::MLS_projection project(s.graph, s.field.normals());
-  const auto options = params::discontinuities(poles).step_length(s.graph.radius() / 2);
+  const auto options = params::discontinuities(poles);  // Euler, e = h/4
 
   dirfield::Direction_field guided = s.field;
   const auto harmonic = dirfield::harmonic_guidance(s.graph, guided, params::discontinuities(poles));
   dirfield::initialize_directions(s.samples, s.graph, guided, params::discontinuities(poles).guide(std::cref(harmonic.guide)));
   // Guide weight 1: near the poles the field is then closer to the meridians than with the default 0.25.
   dirfield::relax_directions(s.graph, guided, params::guide(std::cref(harmonic.guide)).guide_weight(1.));
-  const auto polar = dirfield::polar_parameterization(s.graph, dirfield::Field_sampler(s.graph, guided), project, options);
+  const dirfield::Field_sampler sample(s.graph, guided);
+  const auto polar = dirfield::polar_parameterization(s.graph, sample, project, options);
   const auto errors = sphere_polar_errors(s.graph, polar);
+  const auto traced = dirfield::polar_parameterization(
+      s.graph, sample, project, options.polar_method(dirfield::Polar_method::trace_every_point));
+  const auto traced_errors = sphere_polar_errors(s.graph, traced);
+  double r_change = 0, theta_change = 0;
+  for (Vertex v = 0; v != s.graph.number_of_vertices(); ++v) {
+    REQUIRE(polar.source[v] == traced.source[v]);
+    REQUIRE(polar.sink[v] == traced.sink[v]);
+    r_change += std::abs(polar.r[v] - traced.r[v]) / std::max(1e-3f, traced.r[v]);
+    theta_change += std::abs(dirfield::internal::wrap_angle(polar.theta[v] - traced.theta[v])) * 180 / M_PI;
+  }
+  r_change /= double(s.graph.number_of_vertices());
+  theta_change /= double(s.graph.number_of_vertices());
 
   dirfield::Direction_field paper = s.field;
   dirfield::initialize_directions(s.samples, s.graph, paper, params::discontinuities(poles));
@@ -215,15 +228,22 @@ TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude
   dirfield::relax_directions(s.graph, paper);
   const auto paper_errors = sphere_polar_errors(
       s.graph, dirfield::polar_parameterization(s.graph, dirfield::Field_sampler(s.graph, paper), project, options));
-  WARN("sphere 20k, polar coordinates (Euler, e = h/2): harmonic guidance: r off by " << 100 * errors.r
-       << "% on average, theta by " << errors.theta << " deg, " << errors.unanswered
-       << " points unanswered; the paper's field: " << 100 * paper_errors.r << "%, " << paper_errors.theta << " deg, "
+  WARN("sphere 20k, polar coordinates (Euler, e = h/4), harmonic guidance: r off by " << 100 * errors.r
+       << "% on average, theta by " << errors.theta << " deg, " << errors.unanswered << " points unanswered; "
+       << "every point traced: " << 100 * traced_errors.r << "%, " << traced_errors.theta
+       << " deg; the two differ by " << 100 * r_change << "% in r and " << theta_change << " deg in theta (" << polar.traced_points << " traced); "
+       << "the paper's field: " << 100 * paper_errors.r << "%, " << paper_errors.theta << " deg, "
        << paper_errors.unanswered << " unanswered");
   CHECK(errors.r <= 0.005);
-  // Target missed so far (1.72 deg measured): the field's error near the source, about 1 deg within 0.4 rad
-  // of the pole, is amplified by 1 / sin(colatitude) into the longitude. Reported, not failed.
-  CHECK_NOFAIL(errors.theta <= 1.5);
+  CHECK(errors.theta <= 1.5);
   CHECK(errors.unanswered == 0);
+  // Reusing streamlines is as accurate as tracing every point: neighboring streamlines differ by the
+  // field's noise (a few tenths of a degree in theta), not by a bias.
+  CHECK(std::abs(errors.theta - traced_errors.theta) <= 0.1);
+  CHECK(std::abs(errors.r - traced_errors.r) <= 0.0005);
+  CHECK(theta_change <= 0.5);
+  CHECK(r_change <= 0.001);
+  CHECK(polar.traced_points < s.graph.number_of_vertices() / 4);
   for (Vertex v = 0; v != s.graph.number_of_vertices(); ++v) {
     REQUIRE(std::isfinite(polar.r[v]));
     REQUIRE(polar.theta[v] >= 0);

@@ -4,7 +4,8 @@
 //   Vector d = sample(x, n, along);     // x on the surface, n its unit normal
 //
 // The field at x is the paper's Eq. 2 evaluated there: the samples' directions within `neighbor_radius`
-// (default: the graph's radius h) of x, weighted by exp(-|p_i - x|^2 / h^2), each brought into x's tangent
+// (default: the graph's radius h) of x (where fewer than 6 are, the 6 nearest, with h their farthest
+// distance), weighted by exp(-|p_i - x|^2 / h^2), each brought into x's tangent
 // plane by the smallest rotation between the normals (or projected, `transport_directions(false)`), summed and
 // normalized. For a line or cross field (N > 1) each sample's direction is first turned to the one of its N
 // rotations nearest `along` (the direction of travel; where it is zero, nearest the nearest sample's). Samples
@@ -31,6 +32,9 @@ namespace dirfield {
 
 class Field_sampler {
  public:
+  /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
+  static constexpr unsigned minimum_samples = 6;
+
   using Point = internal::Point;
   using Vector = internal::Vector;
 
@@ -53,12 +57,12 @@ class Field_sampler {
   /// The unit field direction at x (normal n), or zero.
   Vector operator()(const Point& x, const Vector& n, const Vector& along = CGAL::NULL_VECTOR) const {
     std::vector<std::uint32_t> found;
-    samples_.tree.points_in_ball(x, radius_, found);
+    const double support = samples_.gather(x, radius_, minimum_samples, found);
     const int N = field_->symmetry();
     const internal::Frame frame(n);
     internal::Planar reference = frame.coordinates(along);
     if (N > 1 && reference.squared_length() == 0) {  // no travel direction: the nearest sample's
-      double nearest = radius_ * radius_ * 1.000001;
+      double nearest = support * support * 1.000001;
       for (const auto i : found) {
         const double d2 = CGAL::squared_distance(samples_.point(i), x);
         if (d2 < nearest && field_->is_directed(i) && field_->normal(i) * n >= min_cos_) {
@@ -71,13 +75,13 @@ class Field_sampler {
     double total = 0;
     for (const auto i : found) {
       const double d2 = CGAL::squared_distance(samples_.point(i), x);
-      if (d2 > radius_ * radius_ || !field_->is_directed(i) || field_->normal(i) * n < min_cos_) continue;
+      if (!field_->is_directed(i) || field_->normal(i) * n < min_cos_) continue;
       internal::Planar z = frame.coordinates(internal::bring(field_->direction(i), field_->normal(i), n, transport_));
       const double length = std::sqrt(z.squared_length());
       if (!(length > 0)) continue;
       z = z * (1 / length);
       if (N > 1) z = nearest_rotation(z, reference, N);
-      const double w = std::exp(-d2 / (radius_ * radius_));
+      const double w = std::exp(-d2 / (support * support));
       sum += z * w;
       total += w;
     }

@@ -11,9 +11,10 @@
 // 2. A weighted least-squares bivariate polynomial g of degree `degree_fitting` (default 2) over H, around
 //    its origin q + t n, with the same weights.
 // 3. The foot is q + (t + g(0, 0)) n and the normal is that of the graph of g there.
-// The samples used are those within `neighbor_radius` (default: the graph's radius h) of q; sigma is half of
-// it. Fewer than 3 samples within it: no surface (nothing returned); fewer than the polynomial needs: the
-// degree drops. Normals are oriented like the cloud's nearby normals.
+// The samples used are those within `neighbor_radius` (default: the graph's radius h) of q, or, where fewer
+// than 10 are (sparse parts of a scan), the 10 nearest; sigma is half of the support's radius. No sample
+// within the radius: no surface (nothing returned); fewer samples than the polynomial needs: the degree
+// drops. Normals are oriented like the cloud's nearby normals.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_MLS_PROJECTION_H
@@ -85,6 +86,9 @@ class Height_fit {
 
 class MLS_projection {
  public:
+  /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
+  static constexpr unsigned minimum_samples = 10;
+
   using Point = internal::Point;
   using Vector = internal::Vector;
 
@@ -103,17 +107,12 @@ class MLS_projection {
 
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
-    std::vector<std::uint32_t> found;
-    samples_.tree.points_in_ball(q, radius_, found);
     std::vector<std::uint32_t> near;
-    Vector orientation(0, 0, 0);
-    for (const auto i : found)
-      if (CGAL::squared_distance(samples_.point(i), q) <= radius_ * radius_) {
-        near.push_back(i);
-        orientation = orientation + samples_.normal(i);
-      }
+    const double support = samples_.gather(q, radius_, minimum_samples, near);
     if (near.size() < 3) return std::nullopt;
-    const double sigma2 = radius_ * radius_ / 4;
+    Vector orientation(0, 0, 0);
+    for (const auto i : near) orientation = orientation + samples_.normal(i);
+    const double sigma2 = support * support / 4;
     const auto theta = [&](const Point& p, const Point& center) { return std::exp(-CGAL::squared_distance(p, center) / sigma2); };
 
     // 1. The reference plane, by alternating the weights and the weighted fit.
@@ -140,7 +139,7 @@ class MLS_projection {
       Vector next(least.x(), least.y(), least.z());
       if (next * orientation < 0) next = -next;
       const double next_t = next * (centroid - q);
-      const bool settled = iteration > 0 && std::abs(next_t - t) < 1e-9 * radius_ && next * n > 1 - 1e-12;
+      const bool settled = iteration > 0 && std::abs(next_t - t) < 1e-9 * support && next * n > 1 - 1e-12;
       n = next;
       t = next_t;
       if (settled) break;

@@ -17,6 +17,13 @@
 //    degrees of the normal);
 //  - `t` in [0, 1]: upstream length / (upstream + downstream length), both measured to the centers.
 // Where there is no answer the values are 0 and the flags say so (`has_source`, `has_sink`): never NaN.
+//
+// `polar_method`: `Polar_method::trace_every_point` traces two streamlines from every vertex, the obvious
+// way; `Polar_method::reuse_streamlines` (default) gives every vertex that lies close to an already traced
+// streamline that streamline's values, at the point of it nearest the vertex, and traces only the others:
+// "close" is within tan(`reuse_tolerance`, default 0.1 degree) times the distance to the nearer center
+// (where streamlines spread from a center like rays, that offset moves the angle by at most the tolerance),
+// and within an eighth of the sampler's radius. The results are the same at any thread count.
 // Vertices inside a discontinuity's sphere get their own straight distance and angle.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -30,15 +37,22 @@
 #include <dirfield/parameters.h>
 #include <dirfield/trace_streamline.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace dirfield {
+
+/// How `polar_parameterization` finds the values: every vertex's own streamlines, or (default) streamlines
+/// shared by the vertices close to them.
+enum class Polar_method { trace_every_point, reuse_streamlines };
 
 struct Polar_coordinates {
   std::vector<int> source, sink;                   ///< per vertex: the discontinuities reached, or -1
   internal::Large_vector<float> r, theta, t;       ///< per vertex (graph order); 0 where there is none
   std::size_t without_source = 0, without_sink = 0;
+  std::size_t traced_points = 0;  ///< vertices whose own streamlines were traced
 
   bool has_source(std::size_t v) const { return source[v] >= 0; }
   bool has_sink(std::size_t v) const { return sink[v] >= 0; }
@@ -93,39 +107,121 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
   out.theta.assign(n, 0.f);
   out.t.assign(n, 0.f);
 
-  // The discontinuity of the wanted kind that p lies in or that its streamline reaches, or -1; `length` is
-  // the distance to its center along the way, and `entry` where the way entered its sphere.
-  const auto reach = [&](const internal::Point& p, Discontinuity::Kind kind, double& length, internal::Point& entry) {
+  // The discontinuity of the wanted kind that p lies in or that its streamline reaches (-1: none), with the
+  // distance to its center along the way, where the way entered its sphere, and the streamline.
+  struct Half {
+    int discontinuity = -1;
+    double length = 0;
+    internal::Point entry;
+    Streamline line;
+  };
+  const auto half = [&](const internal::Point& p, Discontinuity::Kind kind) {
+    Half h;
     for (std::size_t i = 0; i != discontinuities.size(); ++i)
       if (discontinuities[i].kind == kind &&
           CGAL::squared_distance(p, discontinuities[i].center) <= discontinuities[i].radius * discontinuities[i].radius) {
         const auto s = project(p);
-        entry = s ? s->point : p;
-        length = frames[i].distance(entry);
-        return int(i);
+        h.entry = s ? s->point : p;
+        h.length = frames[i].distance(h.entry);
+        h.discontinuity = int(i);
+        return h;
       }
-    const bool backward = kind == Discontinuity::Kind::source;
-    const auto line = trace_streamline(sample, project, p, parameters::extend(np).backward(backward));
-    if (line.end != Streamline_end::discontinuity || discontinuities[std::size_t(line.discontinuity)].kind != kind)
-      return -1;
-    entry = line.points.back();
-    length = line.length() + frames[std::size_t(line.discontinuity)].distance(entry);
-    return line.discontinuity;
+    h.line = trace_streamline(sample, project, p, parameters::extend(np).backward(kind == Discontinuity::Kind::source));
+    if (h.line.end != Streamline_end::discontinuity || discontinuities[std::size_t(h.line.discontinuity)].kind != kind)
+      return h;
+    h.discontinuity = h.line.discontinuity;
+    h.entry = h.line.points.back();
+    h.length = h.line.length() + frames[std::size_t(h.discontinuity)].distance(h.entry);
+    return h;
   };
-  internal::for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t v = begin; v != end; ++v) {
-      const internal::Point& p = graph.point(Neighborhood_graph::Vertex(v));
-      double up = 0, down = 0;
-      internal::Point entry, exit;
-      out.source[v] = reach(p, Discontinuity::Kind::source, up, entry);
-      if (out.source[v] >= 0) {
-        out.r[v] = float(up);
-        out.theta[v] = float(frames[std::size_t(out.source[v])].angle(entry));
-      }
-      out.sink[v] = reach(p, Discontinuity::Kind::sink, down, exit);
-      if (out.source[v] >= 0 && out.sink[v] >= 0 && up + down > 0) out.t[v] = float(up / (up + down));
+  // Vertex v's values from a streamline through it: `up` and `down` are its distances to the two centers.
+  const auto assign = [&](std::size_t v, const Half& source, const Half& sink, double up, double down) {
+    out.source[v] = source.discontinuity;
+    out.sink[v] = sink.discontinuity;
+    if (source.discontinuity >= 0) {
+      out.r[v] = float(up);
+      out.theta[v] = float(frames[std::size_t(source.discontinuity)].angle(source.entry));
     }
-  });
+    out.t[v] = source.discontinuity >= 0 && sink.discontinuity >= 0 && up + down > 0 ? float(up / (up + down)) : 0.f;
+  };
+
+  const Polar_method method = parameters::value_or(np, internal_np::polar_method, Polar_method::reuse_streamlines);
+  if (method == Polar_method::trace_every_point) {
+    internal::for_each_block<ConcurrencyTag>(n, 64, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t v = begin; v != end; ++v) {
+        const internal::Point& p = graph.point(Neighborhood_graph::Vertex(v));
+        const Half source = half(p, Discontinuity::Kind::source), sink = half(p, Discontinuity::Kind::sink);
+        assign(v, source, sink, source.length, sink.length);
+      }
+    });
+    out.traced_points = n;
+  } else {
+    // Batches of unanswered vertices, in vertex order, are traced in parallel; then, batch member by batch
+    // member, every vertex that lies within delta of the whole streamline (source to sink) takes its values
+    // there (and is not traced), keeping the nearest streamline's. delta is the lateral offset that moves
+    // the angle by at most `reuse_tolerance` degrees where the streamlines spread from a center like rays,
+    // tan(tolerance) times the distance to the nearer center, and at most an eighth of the sampler's radius.
+    const double tolerance = parameters::value_or(np, internal_np::reuse_tolerance, 0.1);
+    if (!(tolerance >= 0 && tolerance < 45)) throw Invalid_input("reuse_tolerance must be in [0, 45) degrees");
+    const double spread = std::tan(tolerance * M_PI / 180), widest = sample.radius() / 8;
+    const internal::Point_tree tree(graph.points(), ConcurrencyTag());
+    std::vector<double> offset(n, std::numeric_limits<double>::infinity());  // to the streamline used; 0: traced
+    constexpr std::size_t batch = 256;
+    std::vector<std::size_t> seeds;
+    std::vector<std::pair<Half, Half>> halves;
+    std::vector<std::uint32_t> found;
+    for (std::size_t next = 0; next != n;) {
+      seeds.clear();
+      for (; next != n && seeds.size() != batch; ++next)
+        if (offset[next] == std::numeric_limits<double>::infinity()) seeds.push_back(next);
+      halves.assign(seeds.size(), {});
+      internal::for_each_block<ConcurrencyTag>(seeds.size(), 8, [&](std::size_t, std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i != end; ++i) {
+          const internal::Point& p = graph.point(Neighborhood_graph::Vertex(seeds[i]));
+          halves[i] = {half(p, Discontinuity::Kind::source), half(p, Discontinuity::Kind::sink)};
+        }
+      });
+      for (std::size_t i = 0; i != seeds.size(); ++i) {
+        const auto& [source, sink] = halves[i];
+        assign(seeds[i], source, sink, source.length, sink.length);
+        offset[seeds[i]] = 0;
+        ++out.traced_points;
+        if (source.discontinuity < 0 || sink.discontinuity < 0) continue;
+        // Along each half, arc length s from the seed: up = U - s (backward), U + s (forward).
+        for (const double direction : {-1., 1.}) {
+          const Streamline& line = direction < 0 ? source.line : sink.line;
+          for (std::size_t k = 0; k + 1 < line.points.size(); ++k) {
+            const internal::Point &a = line.points[k], &b = line.points[k + 1];
+            const internal::Vector ab = b - a;
+            const double length2 = ab.squared_length();
+            if (!(length2 > 0)) continue;
+            const double s_a = line.arc_length[k], length = std::sqrt(length2);
+            const auto distances = [&](double s, double& up, double& down) {
+              up = source.length + direction * s;
+              down = sink.length - direction * s;
+            };
+            double up_a, down_a, up_b, down_b;
+            distances(s_a, up_a, down_a);
+            distances(s_a + length, up_b, down_b);
+            const double reach = std::min(widest, spread * std::max(std::min(up_a, down_a), std::min(up_b, down_b)));
+            if (!(reach > 0)) continue;
+            found.clear();
+            tree.points_in_ball(a + ab / 2, length / 2 + reach, found);
+            for (const std::uint32_t w : found) {
+              if (offset[w] == 0) continue;
+              const double tau = std::clamp((graph.point(w) - a) * ab / length2, 0., 1.);
+              const double lateral = std::sqrt(CGAL::squared_distance(graph.point(w), a + ab * tau));
+              double up, down;
+              distances(s_a + tau * length, up, down);
+              if (lateral > std::min(widest, spread * std::min(up, down)) || lateral >= offset[w]) continue;
+              offset[w] = lateral;
+              assign(w, source, sink, up, down);
+            }
+          }
+        }
+      }
+    }
+  }
   for (std::size_t v = 0; v != n; ++v) {
     out.without_source += out.source[v] < 0;
     out.without_sink += out.sink[v] < 0;
