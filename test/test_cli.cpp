@@ -195,6 +195,23 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
   CHECK(run("render " + dir + "/lines.ply " + dir + "/lines.png --symmetry 2 --color-by k1", dir).exit_code == 0);
   CHECK(std::filesystem::file_size(dir + "/lines.png") > 1000);
 
+  const Run polar = run("polar " + in + " " + dir + "/polar.ply --guide harmonic --source 0,0,1,0.2,1,0,0 "
+                        "--sink 0,0,-1,0.2 --integrator rk4 --report " + dir + "/polar.json", dir);
+  CHECK(polar.exit_code == 0);
+  CHECK(ply_header(dir + "/polar.ply") == common + "property float potential\nproperty float r\nproperty float theta\n"
+                                                  "property float t\nproperty int source\nproperty int sink\n");
+  CHECK_THAT(slurp(dir + "/polar.json"), Catch::Matchers::Contains("\"points_without_source\": 0,") &&
+                                             Catch::Matchers::Contains("\"points_without_sink\": 0,"));
+  for (const auto& [options, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--source 0,0,1,0.2 --integrator midpoint", "euler or rk4"},
+           {"--source 0,0,1,0.2 --projection plane", "mls or jet"},
+           {"", "at least one --source or --sink"}}) {
+    const Run bad = run("polar " + in + " " + dir + "/bad.ply " + options, dir);
+    CHECK(bad.exit_code == 2);
+    CHECK_THAT(bad.err, Catch::Matchers::Contains(message));
+    CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
+  }
+
   const Run cross = run("field " + in + " " + dir + "/cross.ply --symmetry 4 --passes 30 --report " + dir + "/cross.json", dir);
   CHECK(cross.exit_code == 0);
   CHECK_THAT(slurp(dir + "/cross.json"), Catch::Matchers::Contains("\"singularity_index_sum\": 2"));

@@ -11,6 +11,7 @@ const Command& info_command();
 const Command& normals_command();
 const Command& field_command();
 const Command& render_command();
+const Command& polar_command();
 }  // namespace cli
 
 #endif  // DIRFIELD_COMMANDS_H

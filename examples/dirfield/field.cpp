@@ -5,8 +5,6 @@
 #include "commands.h"
 #include "field_options.h"
 
-#include <dirfield/IO/write_PLY.h>
-
 #include <iostream>
 
 namespace cli {
@@ -22,21 +20,7 @@ int run_field_command(const Arguments& args) {
   const Field_columns columns = field_columns(run);
 
   report.stage("write");
-  namespace params = dirfield::parameters;
-  const auto write = [&](const auto&... extra) {
-    dirfield::IO::write_PLY(
-        args.positional[1], cloud.indices, params::point_map(cloud.point_map()).normal_map(cloud.normal_map()),
-        dirfield::IO::vector_property<float>({"dx", "dy", "dz"}, CGAL::make_property_map(columns.direction)),
-        dirfield::IO::scalar_property<unsigned char>("constrained", CGAL::make_property_map(columns.constrained)),
-        dirfield::IO::scalar_property<float>("dist", CGAL::make_property_map(columns.dist)), extra...);
-  };
-  if (run.curvatures)
-    write(dirfield::IO::scalar_property<float>("k1", CGAL::make_property_map(columns.k1)),
-          dirfield::IO::scalar_property<float>("k2", CGAL::make_property_map(columns.k2)));
-  else if (run.harmonic)
-    write(dirfield::IO::scalar_property<float>("potential", CGAL::make_property_map(columns.potential)));
-  else
-    write();
+  write_field(args.positional[1], cloud, columns);
   report.end_stage();
 
   std::cout << "field: " << cloud.points.size() << " points, h = " << run.graph.radius() << ", "

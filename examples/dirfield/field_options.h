@@ -12,6 +12,7 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Discontinuity.h>
+#include <dirfield/IO/write_PLY.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/field_analysis.h>
 #include <dirfield/harmonic_guidance.h>
@@ -66,6 +67,27 @@ struct Field_columns {
   std::vector<float> k1, k2, potential;  ///< with --guide curvature, --guide harmonic
 };
 Field_columns field_columns(const Field_run& run);
+
+/// Writes the cloud as binary PLY with the field's columns (and its guide's: k1 k2, or potential), then
+/// `extra` properties (`dirfield::IO::scalar_property` and the like).
+template <class... Extra>
+void write_field(const std::string& file, Point_cloud& cloud, const Field_columns& c, const Extra&... extra) {
+  namespace params = dirfield::parameters;
+  const auto write = [&](const auto&... guide) {
+    dirfield::IO::write_PLY(
+        file, cloud.indices, params::point_map(cloud.point_map()).normal_map(cloud.normal_map()),
+        dirfield::IO::vector_property<float>({"dx", "dy", "dz"}, CGAL::make_property_map(c.direction)),
+        dirfield::IO::scalar_property<unsigned char>("constrained", CGAL::make_property_map(c.constrained)),
+        dirfield::IO::scalar_property<float>("dist", CGAL::make_property_map(c.dist)), guide..., extra...);
+  };
+  if (!c.k1.empty())
+    write(dirfield::IO::scalar_property<float>("k1", CGAL::make_property_map(c.k1)),
+          dirfield::IO::scalar_property<float>("k2", CGAL::make_property_map(c.k2)));
+  else if (!c.potential.empty())
+    write(dirfield::IO::scalar_property<float>("potential", CGAL::make_property_map(c.potential)));
+  else
+    write();
+}
 
 }  // namespace cli
 

@@ -1,0 +1,90 @@
+// dirfield polar IN OUT.ply: polar coordinates around the sources and sinks (see polar_parameterization.h).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "commands.h"
+#include "field_options.h"
+
+#include <dirfield/Field_sampler.h>
+#include <dirfield/Jet_projection.h>
+#include <dirfield/MLS_projection.h>
+#include <dirfield/polar_parameterization.h>
+
+#include <iostream>
+
+namespace cli {
+namespace {
+
+int run_polar_command(const Arguments& args) {
+  const Thread_limit threads(args.integer("threads", 0, 0, 1024));
+  Report report;
+  report.stage("read");
+  Point_cloud cloud = read_point_cloud(args.positional[0]);
+  const Field_setup setup = parse_field_options(args, cloud.points.size());
+  const std::string integrator = args.text("integrator", "euler"), projection = args.text("projection", "mls");
+  if (integrator != "euler" && integrator != "rk4") throw Usage_error("--integrator: expected euler or rk4, got '" + integrator + "'");
+  if (projection != "mls" && projection != "jet") throw Usage_error("--projection: expected mls or jet, got '" + projection + "'");
+  if (setup.discontinuities.empty()) throw Usage_error("polar needs at least one --source or --sink");
+  const Field_run run = run_field(cloud, setup, report);
+  const double step = args.real("step", run.graph.radius() / 4, 1e-300, 1e300);
+
+  report.stage("polar");
+  namespace params = dirfield::parameters;
+  const dirfield::Field_sampler sample(run.graph, run.field);
+  const auto options = params::discontinuities(setup.discontinuities)
+                           .step_length(step)
+                           .integrator(integrator == "rk4" ? dirfield::Integrator::rk4 : dirfield::Integrator::euler);
+  const dirfield::Polar_coordinates polar = about_input(cloud, [&] {
+    return projection == "jet"
+               ? dirfield::polar_parameterization(run.graph, sample, dirfield::Jet_projection(run.graph, run.field.normals()), options)
+               : dirfield::polar_parameterization(run.graph, sample, dirfield::MLS_projection(run.graph, run.field.normals()), options);
+  });
+  report.count("polar_traced_points", double(polar.traced_points));
+  report.count("points_without_source", double(polar.without_source));
+  report.count("points_without_sink", double(polar.without_sink));
+
+  report.stage("write");
+  const std::size_t n = run.graph.number_of_vertices();
+  std::vector<float> r(n), theta(n), t(n);
+  std::vector<std::int32_t> source(n), sink(n);
+  for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) {
+    const std::size_t i = run.graph.input_index(v);
+    r[i] = polar.r[v];
+    theta[i] = polar.theta[v];
+    t[i] = polar.t[v];
+    source[i] = polar.source[v];
+    sink[i] = polar.sink[v];
+  }
+  write_field(args.positional[1], cloud, field_columns(run),
+              dirfield::IO::scalar_property<float>("r", CGAL::make_property_map(r)),
+              dirfield::IO::scalar_property<float>("theta", CGAL::make_property_map(theta)),
+              dirfield::IO::scalar_property<float>("t", CGAL::make_property_map(t)),
+              dirfield::IO::scalar_property<std::int32_t>("source", CGAL::make_property_map(source)),
+              dirfield::IO::scalar_property<std::int32_t>("sink", CGAL::make_property_map(sink)));
+  report.end_stage();
+  std::cout << "polar: " << n << " points, " << polar.traced_points << " traced; " << polar.without_source
+            << " reach no source, " << polar.without_sink << " no sink\n";
+  finish(report, args, threads, n);
+  return 0;
+}
+
+}  // namespace
+
+const Command& polar_command() {
+  std::vector<Option> options = field_options();
+  options.push_back({"step", "E", "streamline step length (default h/4)"});
+  options.push_back({"integrator", "euler|rk4", "streamline integrator (default euler, the paper's)"});
+  options.push_back({"projection", "mls|jet", "projection onto the surface (default mls)"});
+  static const Command command{
+      "polar",
+      {"IN", "OUT.ply"},
+      "Polar coordinates around the sources and sinks: computes the field (as 'field' does), then traces\n"
+      "every point's streamline back to a source and on to a sink. Writes the field's properties plus\n"
+      "r (distance from the source), theta (angle at the source), t (upstream / whole length), and the\n"
+      "source and sink reached (indices in the order given, sources first; -1 where none) per input point.\n"
+      "Use --guide harmonic for a field whose streamlines all run from the sources to the sinks.",
+      options,
+      run_polar_command};
+  return command;
+}
+
+}  // namespace cli
