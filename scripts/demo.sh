@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/build.sh bunny_normals sources_and_sinks line_and_cross_fields dirfield_cli
+bash scripts/build.sh bunny_normals sources_and_sinks line_and_cross_fields bunny_polar dirfield_cli
 mkdir -p build/demo
 data=${DIRFIELD_DATA_DIR:-$root/build/data}
 build/release/examples/dirfield/dirfield info "$data/meshes/bunny00.off"
@@ -13,4 +13,6 @@ build/release/examples/bunny_normals "$data/meshes/bunny00.off" build/demo/bunny
 build/release/examples/sources_and_sinks build/demo
 # A curvature line field on the bunny and a cross field on a sphere.
 build/release/examples/line_and_cross_fields build/demo
+# The paper's Figure 5: polar coordinates, streamlines and iso-contours around the source on the head.
+build/release/examples/bunny_polar build/demo
 echo "demo.sh: the outputs are in build/demo"

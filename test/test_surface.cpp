@@ -7,7 +7,9 @@
 #include <dirfield/Jet_projection.h>
 #include <dirfield/MLS_projection.h>
 #include <dirfield/harmonic_guidance.h>
+#include <dirfield/IO/write_OBJ.h>
 #include <dirfield/initial_directions.h>
+#include <dirfield/iso_contours.h>
 #include <dirfield/polar_parameterization.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
@@ -283,4 +285,46 @@ TEST_CASE("surface: on a plane around a source, r is the distance to the center"
        << theta_error / double(m) * 180 / M_PI << " deg");
   CHECK(error / double(m) <= 0.005);
   CHECK(polar.without_sink == graph.number_of_vertices());  // there is no sink
+}
+
+TEST_CASE("surface: iso-contours around the north pole are circles of latitude, written as OBJ", "[surface][contours]") {
+  const Sphere& s = sphere();
+  const auto poles = test::poles(0.1);
+  dirfield::Direction_field field = s.field;
+  const auto harmonic = dirfield::harmonic_guidance(s.graph, field, params::discontinuities(poles));
+  dirfield::initialize_directions(s.samples, s.graph, field, params::discontinuities(poles).guide(std::cref(harmonic.guide)));
+  dirfield::relax_directions(s.graph, field, params::guide(std::cref(harmonic.guide)).guide_weight(1.));
+  const dirfield::Field_sampler sample(s.graph, field);
+  const dirfield::MLS_projection project(s.graph, field.normals());
+  const auto c = dirfield::iso_contours(sample, project, poles[0], 24, 5, params::discontinuities(poles));
+  REQUIRE(c.streamlines.size() == 24);
+  REQUIRE(c.distances.size() == 5);
+  double worst = 0;
+  for (std::size_t k = 0; k != 5; ++k) {
+    REQUIRE(c.contours[k].size() == 1);
+    CHECK(c.contours[k][0].closed);
+    CHECK(c.contours[k][0].points.size() == 24);
+    for (const auto& p : c.contours[k][0].points)  // the geodesic distance from the pole is the colatitude
+      worst = std::max(worst, std::abs(std::acos(std::clamp(p.z(), -1., 1.)) - c.distances[k]));
+  }
+  WARN("iso-contours at " << c.distances.front() << " to " << c.distances.back()
+       << " from the north pole: within " << worst << " of their circles of latitude");
+  CHECK(worst < 0.01);
+  CHECK(c.distances.back() < M_PI - 0.1);  // short of the sink
+
+  const std::string dir = test::scratch_folder("contours");
+  std::vector<dirfield::IO::OBJ_polyline> lines;
+  for (const auto& streamline : c.streamlines) lines.push_back({&streamline.points, false});
+  for (const auto& contour : c.contours) lines.push_back({&contour[0].points, true});
+  dirfield::IO::write_OBJ_polylines(dir + "/c.obj", lines);
+  std::ifstream in(dir + "/c.obj");
+  std::size_t vertices = 0, polylines = 0, expected = 0;
+  for (std::string line; std::getline(in, line);) {
+    vertices += line.rfind("v ", 0) == 0;
+    polylines += line.rfind("l ", 0) == 0;
+  }
+  for (const auto& line : lines) expected += line.points->size();
+  CHECK(vertices == expected);
+  CHECK(polylines == 29);
+  CHECK_THROWS_WITH(dirfield::iso_contours(sample, project, poles[0], 2, 5), Catch::Contains("3 angles"));
 }

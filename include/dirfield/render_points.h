@@ -35,12 +35,20 @@ struct Marker {
   Color color{220, 30, 30};
 };
 
+/// A polyline drawn over the picture where visible, two pixels wide (streamlines, contours).
+struct Render_polyline {
+  std::vector<internal::Point> points;
+  bool closed = false;
+  Color color{20, 20, 20};
+};
+
 struct Render_options {
   int width = 900, height = 900;
   double azimuth = 0, elevation = 0;  ///< degrees; azimuth 0 looks along -z, elevation 90 from above
   double splat_radius = 0;            ///< world units; 0: from the points' spacing
   double streak_length = 0;           ///< world units; 0: from the spacing; negative: no streaks
   int streak_spacing = 14;            ///< pixels between streaks
+  std::vector<Render_polyline> polylines;
   std::vector<Marker> markers;        ///< drawn as dots of 5 pixels' radius
 };
 
@@ -160,23 +168,34 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
       }
   }
 
+  // A segment over the surface: a pixel shows if it is no deeper than 3 splat radii under the surface; its
+  // color is `color(t)` for t from a (0) to b (1), widened by `width` pixels.
+  const double tolerance = 3 * splat;
+  const auto segment = [&](const Point& a, const Point& b, int width, const auto& color) {
+    double ax, ay, ad, bx, by, bd;
+    screen(a, ax, ay, ad);
+    screen(b, bx, by, bd);
+    const int steps = std::max(1, int(std::ceil(std::max(std::abs(bx - ax), std::abs(by - ay)) * 2)));
+    for (int s = 0; s <= steps; ++s) {
+      const double t = double(s) / steps;
+      for (int dy = 0; dy != width; ++dy)
+        for (int dx = 0; dx != width; ++dx) {
+          const int x = int(ax + (bx - ax) * t) + dx, y = int(ay + (by - ay) * t) + dy;
+          if (x < 0 || y < 0 || x >= options.width || y >= options.height) continue;
+          const std::size_t k = std::size_t(y) * std::size_t(options.width) + std::size_t(x);
+          if (ad + (bd - ad) * t < zbuffer[k] - tolerance) continue;
+          const Color c = color(t);
+          std::uint8_t* px = image.pixel(x, y);
+          for (int i = 0; i != 3; ++i) px[i] = c[i];
+        }
+    }
+  };
   if (directions && streak > 0) {
-    const double tolerance = 3 * splat;  // a streak pixel shows if it is no deeper than this under the surface
     auto draw = [&](const Point& a, const Point& b, bool shaded_head) {
-      double ax, ay, ad, bx, by, bd;
-      screen(a, ax, ay, ad);
-      screen(b, bx, by, bd);
-      const int steps = std::max(1, int(std::ceil(std::max(std::abs(bx - ax), std::abs(by - ay)) * 2)));
-      for (int s = 0; s <= steps; ++s) {
-        const double t = double(s) / steps;
-        const int x = int(ax + (bx - ax) * t), y = int(ay + (by - ay) * t);
-        if (x < 0 || y < 0 || x >= options.width || y >= options.height) continue;
-        const std::size_t k = std::size_t(y) * std::size_t(options.width) + std::size_t(x);
-        if (ad + (bd - ad) * t < zbuffer[k] - tolerance) continue;
+      segment(a, b, 1, [&](double t) {
         const std::uint8_t level = shaded_head ? std::uint8_t(200 * (1 - t)) : 20;
-        std::uint8_t* px = image.pixel(x, y);
-        px[0] = px[1] = px[2] = level;
-      }
+        return Color{level, level, level};
+      });
     };
     for (int y = options.streak_spacing / 2; y < options.height; y += options.streak_spacing)
       for (int x = options.streak_spacing / 2; x < options.width; x += options.streak_spacing) {
@@ -192,6 +211,10 @@ inline IO::Image render_points(const std::vector<internal::Point>& points, const
         }
       }
   }
+
+  for (const Render_polyline& line : options.polylines)
+    for (std::size_t i = 0; i + 1 < line.points.size() + (line.closed ? 1 : 0); ++i)
+      segment(line.points[i], line.points[(i + 1) % line.points.size()], 2, [&](double) { return line.color; });
 
   const double marker_tolerance = 3 * splat;
   for (const Marker& marker : options.markers) {
