@@ -212,6 +212,15 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
     CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
   }
 
+  const Run lines_obj = run("streamlines " + in + " " + dir + "/lines.obj --guide harmonic --source 0,0,1,0.2 "
+                            "--sink 0,0,-1,0.2 --angles 12 --distances 3", dir);
+  CHECK(lines_obj.exit_code == 0);
+  std::size_t polylines = 0;
+  std::ifstream obj(dir + "/lines.obj");
+  for (std::string line; std::getline(obj, line);) polylines += line.rfind("l ", 0) == 0;
+  CHECK(polylines == 2 * (12 + 3));  // around the source and around the sink
+  CHECK(run("streamlines " + in + " " + dir + "/x.obj --source 0,0,1,0.2 --angles 2", dir).exit_code == 2);
+
   const Run cross = run("field " + in + " " + dir + "/cross.ply --symmetry 4 --passes 30 --report " + dir + "/cross.json", dir);
   CHECK(cross.exit_code == 0);
   CHECK_THAT(slurp(dir + "/cross.json"), Catch::Matchers::Contains("\"singularity_index_sum\": 2"));
