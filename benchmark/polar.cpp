@@ -1,7 +1,8 @@
 // Benchmark: polar coordinates for every point (`polar_parameterization`), reusing streamlines (the
 // default) and tracing every point, against the time to compute the field they come from.
 //
-//   polar [--quick]     one JSON object per line: one per input and method
+//   polar [--quick | --large]     one JSON object per line: one per input and method
+//                                  (--quick: no 1M sphere; --large: the 1M sphere only)
 //
 // Inputs: the bunny's vertices with estimated normals, a source on the head and a sink under the feet; unit
 // sphere samples with exact normals, a source and a sink at the poles (radius 0.1), 100k (both methods) and
@@ -87,6 +88,11 @@ void sphere(std::size_t n, bool trace_every_point) {
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const bool large = argc > 1 && std::strcmp(argv[1], "--large") == 0;
+  if (large) {
+    sphere(1000000, false);
+    return 0;
+  }
   if (dirfield_data::available("meshes/bunny00.off")) {
     const auto bunny = bench::read(dirfield_data::file("meshes/bunny00.off"));
     std::vector<Vector> normals(bunny.size(), Vector(0, 0, 0));
