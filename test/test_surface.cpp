@@ -15,6 +15,8 @@
 #include <dirfield/relax_directions.h>
 #include <dirfield/trace_streamline.h>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
 using test::nm;
 using test::pm;
 using test::Point_with_normal;
@@ -159,6 +161,13 @@ TEST_CASE("surface: streamlines of the harmonic field follow the meridians into 
       worst_length = std::max(worst_length, std::abs(line.length() - exact));
     }
   }
+  // Any kernel's point starts a streamline; float coordinates give the same streamline to float precision.
+  const auto from_epick = dirfield::trace_streamline(sample, project, CGAL::Epick::Point_3(0.5, 0.2, 0.84), params::discontinuities(poles));
+  const auto from_float = dirfield::trace_streamline(sample, project, CGAL::Simple_cartesian<float>::Point_3(0.5f, 0.2f, 0.84f),
+                                                     params::discontinuities(poles));
+  REQUIRE(from_epick.end == dirfield::Streamline_end::discontinuity);
+  CHECK(from_float.end == from_epick.end);
+  CHECK(from_float.length() == Approx(from_epick.length()).epsilon(1e-4));
   WARN("streamlines from colatitude 0.6, 12 longitudes, both ways (RK4, e = h/4): within " << worst_lateral
        << " of the meridian's plane, length within " << worst_length << " of the geodesic distance (h = "
        << sample.radius() << ")");

@@ -64,8 +64,10 @@ struct Streamline {
   double length() const { return arc_length.empty() ? 0 : arc_length.back(); }
 };
 
-template <class FieldSampler, class SurfaceProjection, class NamedParameters = parameters::Default_named_parameters>
-Streamline trace_streamline(const FieldSampler& sample, const SurfaceProjection& project, const internal::Point& start,
+/// `start`: a point of any CGAL kernel (converted to double precision).
+template <class FieldSampler, class SurfaceProjection, class StartPoint,
+          class NamedParameters = parameters::Default_named_parameters>
+Streamline trace_streamline(const FieldSampler& sample, const SurfaceProjection& project, const StartPoint& start_point,
                             const NamedParameters& np = parameters::default_values()) {
   using internal::Point;
   using internal::Vector;
@@ -78,6 +80,7 @@ Streamline trace_streamline(const FieldSampler& sample, const SurfaceProjection&
   if (!(e > 0) || !std::isfinite(e)) throw Invalid_input("trace_streamline: step_length must be positive");
   if (!(maximum >= 0)) throw Invalid_input("trace_streamline: maximum_length must not be negative");
 
+  const internal::Point start = internal::to_work_point(start_point);
   Streamline line;
   const auto inside = [&](const Point& p, std::size_t i) {
     return CGAL::squared_distance(p, discontinuities[i].center) <= discontinuities[i].radius * discontinuities[i].radius;
