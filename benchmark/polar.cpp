@@ -7,7 +7,7 @@
 // Inputs: the bunny's vertices with estimated normals, a source on the head and a sink under the feet; unit
 // sphere samples with exact normals, a source and a sink at the poles (radius 0.1), 100k (both methods) and
 // 1M (reusing streamlines only: tracing every point would take about half an hour). The field: harmonic
-// guidance, then 10 passes with guide weight 1. Tracing: Euler, e = h/4, the MLS projection.
+// guidance, then 10 guided passes. Tracing: Euler, e = h/4, the MLS projection.
 #include "bench_common.h"
 
 #include <dirfield/Field_sampler.h>
@@ -42,7 +42,7 @@ void run(const std::string& name, const std::vector<Point>& points, std::vector<
     field = dirfield::make_direction_field(ids, graph, np);
     const auto harmonic = dirfield::harmonic_guidance(graph, *field, params::discontinuities(discontinuities));
     dirfield::initialize_directions(ids, graph, *field, params::discontinuities(discontinuities).guide(std::cref(harmonic.guide)));
-    dirfield::relax_directions(graph, *field, params::guide(std::cref(harmonic.guide)).guide_weight(1.));
+    dirfield::relax_directions(graph, *field, params::guide(std::cref(harmonic.guide)));
   });
   const dirfield::Field_sampler sample(graph, *field);
   const dirfield::MLS_projection project(graph, field->normals());

@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
         dirfield::Discontinuity::sink(Point(-0.26, -0.49, 0.0), 0.05)};
     const auto harmonic = dirfield::harmonic_guidance(graph, field, np.discontinuities(discontinuities));
     dirfield::initialize_directions(bunny, graph, field, np.discontinuities(discontinuities).guide(std::cref(harmonic.guide)));
-    dirfield::relax_directions(graph, field, params::guide(std::cref(harmonic.guide)).guide_weight(1.));
+    dirfield::relax_directions(graph, field, params::guide(std::cref(harmonic.guide)));
 
     const dirfield::Field_sampler sample(graph, field);
     const dirfield::MLS_projection project(graph, field.normals());

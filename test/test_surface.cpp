@@ -215,8 +215,7 @@ TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude
   dirfield::Direction_field guided = s.field;
   const auto harmonic = dirfield::harmonic_guidance(s.graph, guided, params::discontinuities(poles));
   dirfield::initialize_directions(s.samples, s.graph, guided, params::discontinuities(poles).guide(std::cref(harmonic.guide)));
-  // Guide weight 1: near the poles the field is then closer to the meridians than with the default 0.25.
-  dirfield::relax_directions(s.graph, guided, params::guide(std::cref(harmonic.guide)).guide_weight(1.));
+  dirfield::relax_directions(s.graph, guided, params::guide(std::cref(harmonic.guide)));
   const dirfield::Field_sampler sample(s.graph, guided);
   const auto polar = dirfield::polar_parameterization(s.graph, sample, project, options);
   const auto errors = sphere_polar_errors(s.graph, polar);
@@ -302,7 +301,7 @@ TEST_CASE("surface: iso-contours around the north pole are circles of latitude, 
   dirfield::Direction_field field = s.field;
   const auto harmonic = dirfield::harmonic_guidance(s.graph, field, params::discontinuities(poles));
   dirfield::initialize_directions(s.samples, s.graph, field, params::discontinuities(poles).guide(std::cref(harmonic.guide)));
-  dirfield::relax_directions(s.graph, field, params::guide(std::cref(harmonic.guide)).guide_weight(1.));
+  dirfield::relax_directions(s.graph, field, params::guide(std::cref(harmonic.guide)));
   const dirfield::Field_sampler sample(s.graph, field);
   const dirfield::MLS_projection project(s.graph, field.normals());
   const auto c = dirfield::iso_contours(sample, project, poles[0], 24, 5, params::discontinuities(poles));

@@ -24,7 +24,7 @@ std::vector<Option> field_options() {
       {"guide", "none|curvature|harmonic",
        "follow principal curvature directions, or the gradient of the harmonic potential from the sources\n"
        "to the sinks (no singularity but theirs); default none"},
-      {"guide-weight", "W", "how strongly relaxation follows the guide (default 0.25)"},
+      {"guide-weight", "W", "how strongly relaxation follows the guide (default 1)"},
   };
 }
 

@@ -35,7 +35,7 @@ struct Guide {
 };
 
 /// The default guide weight of relaxation.
-constexpr double default_guide_weight = 0.25;
+constexpr double default_guide_weight = 1;
 
 }  // namespace dirfield
 

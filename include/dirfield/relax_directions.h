@@ -14,7 +14,7 @@
 // within that radius; default: the graph's radius for every pass); a stop tolerance on the relative change of
 // the smoothness energy (`energy_tolerance`, default 0: run every pass); progress and cancellation through
 // CGAL's `callback`, called after each pass. A `guide` (see Guide.h) adds its direction to every update with
-// weight `guide_weight` (default 0.25) times its confidence times the point's total neighbor weight.
+// weight `guide_weight` (default 1) times its confidence times the point's total neighbor weight.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_RELAX_DIRECTIONS_H
