@@ -186,6 +186,23 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
   });
 }
 
+std::vector<Option> tracing_options(const std::string& integrator) {
+  return {{"step", "E", "streamline step length (default h/4)"},
+          {"integrator", "euler|rk4", "streamline integrator (default " + integrator + ")"},
+          {"projection", "mls|jet", "projection onto the surface (default mls)"}};
+}
+
+Tracing_setup parse_tracing_options(const Arguments& args, const std::string& integrator) {
+  Tracing_setup setup;
+  const std::string name = args.text("integrator", integrator), projection = args.text("projection", "mls");
+  if (name != "euler" && name != "rk4") throw Usage_error("--integrator: expected euler or rk4, got '" + name + "'");
+  if (projection != "mls" && projection != "jet") throw Usage_error("--projection: expected mls or jet, got '" + projection + "'");
+  setup.integrator = name == "rk4" ? dirfield::Integrator::rk4 : dirfield::Integrator::euler;
+  setup.jet = projection == "jet";
+  setup.step = args.real("step", 0, 1e-300, 1e300);
+  return setup;
+}
+
 Field_columns field_columns(const Field_run& run) {
   const std::size_t n = run.graph.number_of_vertices();
   Field_columns c;

@@ -15,10 +15,13 @@
 #include <dirfield/IO/write_PLY.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/Jet_projection.h>
+#include <dirfield/MLS_projection.h>
 #include <dirfield/harmonic_guidance.h>
 #include <dirfield/principal_curvatures.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
+#include <dirfield/trace_streamline.h>
 
 namespace cli {
 
@@ -67,6 +70,33 @@ struct Field_columns {
   std::vector<float> k1, k2, potential;  ///< with --guide curvature, --guide harmonic
 };
 Field_columns field_columns(const Field_run& run);
+
+/// How the tracing commands (polar, streamlines) trace: --step, --integrator, --projection.
+struct Tracing_setup {
+  dirfield::Integrator integrator = dirfield::Integrator::euler;
+  bool jet = false;  ///< --projection jet (else mls)
+  double step = 0;   ///< 0: a quarter of the graph's radius
+};
+
+/// The tracing options, to append to a command's own; `integrator` is the default one's name.
+std::vector<Option> tracing_options(const std::string& integrator);
+Tracing_setup parse_tracing_options(const Arguments& args, const std::string& integrator);
+
+/// Calls f with the projection the setup asks for, built on the run's graph and normals.
+template <class F>
+void with_projection(const Field_run& run, const Tracing_setup& setup, F&& f) {
+  if (setup.jet)
+    f(dirfield::Jet_projection(run.graph, run.field.normals()));
+  else
+    f(dirfield::MLS_projection(run.graph, run.field.normals()));
+}
+
+/// The named parameters of tracing: the discontinuities, the step and the integrator.
+inline auto tracing_parameters(const Field_setup& field, const Tracing_setup& setup, const Field_run& run) {
+  return dirfield::parameters::discontinuities(field.discontinuities)
+      .step_length(setup.step > 0 ? setup.step : run.graph.radius() / 4)
+      .integrator(setup.integrator);
+}
 
 /// Writes the cloud as binary PLY with the field's columns (and its guide's: k1 k2, or potential), then
 /// `extra` properties (`dirfield::IO::scalar_property` and the like).

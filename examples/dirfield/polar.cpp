@@ -5,8 +5,6 @@
 #include "field_options.h"
 
 #include <dirfield/Field_sampler.h>
-#include <dirfield/Jet_projection.h>
-#include <dirfield/MLS_projection.h>
 #include <dirfield/polar_parameterization.h>
 
 #include <iostream>
@@ -20,23 +18,17 @@ int run_polar_command(const Arguments& args) {
   report.stage("read");
   Point_cloud cloud = read_point_cloud(args.positional[0]);
   const Field_setup setup = parse_field_options(args, cloud.points.size());
-  const std::string integrator = args.text("integrator", "euler"), projection = args.text("projection", "mls");
-  if (integrator != "euler" && integrator != "rk4") throw Usage_error("--integrator: expected euler or rk4, got '" + integrator + "'");
-  if (projection != "mls" && projection != "jet") throw Usage_error("--projection: expected mls or jet, got '" + projection + "'");
+  const Tracing_setup tracing = parse_tracing_options(args, "euler");
   if (setup.discontinuities.empty()) throw Usage_error("polar needs at least one --source or --sink");
   const Field_run run = run_field(cloud, setup, report);
-  const double step = args.real("step", run.graph.radius() / 4, 1e-300, 1e300);
 
   report.stage("polar");
-  namespace params = dirfield::parameters;
   const dirfield::Field_sampler sample(run.graph, run.field);
-  const auto options = params::discontinuities(setup.discontinuities)
-                           .step_length(step)
-                           .integrator(integrator == "rk4" ? dirfield::Integrator::rk4 : dirfield::Integrator::euler);
-  const dirfield::Polar_coordinates polar = about_input(cloud, [&] {
-    return projection == "jet"
-               ? dirfield::polar_parameterization(run.graph, sample, dirfield::Jet_projection(run.graph, run.field.normals()), options)
-               : dirfield::polar_parameterization(run.graph, sample, dirfield::MLS_projection(run.graph, run.field.normals()), options);
+  dirfield::Polar_coordinates polar;
+  about_input(cloud, [&] {
+    with_projection(run, tracing, [&](const auto& project) {
+      polar = dirfield::polar_parameterization(run.graph, sample, project, tracing_parameters(setup, tracing, run));
+    });
   });
   report.count("polar_traced_points", double(polar.traced_points));
   report.count("points_without_source", double(polar.without_source));
@@ -71,9 +63,7 @@ int run_polar_command(const Arguments& args) {
 
 const Command& polar_command() {
   std::vector<Option> options = field_options();
-  options.push_back({"step", "E", "streamline step length (default h/4)"});
-  options.push_back({"integrator", "euler|rk4", "streamline integrator (default euler, the paper's)"});
-  options.push_back({"projection", "mls|jet", "projection onto the surface (default mls)"});
+  for (Option& o : tracing_options("euler, the paper's")) options.push_back(o);
   static const Command command{
       "polar",
       {"IN", "OUT.ply"},

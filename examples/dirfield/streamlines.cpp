@@ -7,8 +7,6 @@
 
 #include <dirfield/Field_sampler.h>
 #include <dirfield/IO/write_OBJ.h>
-#include <dirfield/Jet_projection.h>
-#include <dirfield/MLS_projection.h>
 #include <dirfield/iso_contours.h>
 
 #include <iostream>
@@ -24,28 +22,18 @@ int run_streamlines_command(const Arguments& args) {
   const Field_setup setup = parse_field_options(args, cloud.points.size());
   const std::size_t angles = std::size_t(args.integer("angles", 16, 3, 100000));
   const std::size_t distances = std::size_t(args.integer("distances", 8, 1, 100000));
-  const std::string integrator = args.text("integrator", "rk4"), projection = args.text("projection", "mls");
-  if (integrator != "euler" && integrator != "rk4") throw Usage_error("--integrator: expected euler or rk4, got '" + integrator + "'");
-  if (projection != "mls" && projection != "jet") throw Usage_error("--projection: expected mls or jet, got '" + projection + "'");
+  const Tracing_setup tracing = parse_tracing_options(args, "rk4");
   if (setup.discontinuities.empty()) throw Usage_error("streamlines needs at least one --source or --sink");
   const Field_run run = run_field(cloud, setup, report);
-  const double step = args.real("step", run.graph.radius() / 4, 1e-300, 1e300);
 
   report.stage("streamlines");
-  namespace params = dirfield::parameters;
   const dirfield::Field_sampler sample(run.graph, run.field);
-  const auto options = params::discontinuities(setup.discontinuities)
-                           .step_length(step)
-                           .integrator(integrator == "rk4" ? dirfield::Integrator::rk4 : dirfield::Integrator::euler);
   std::vector<dirfield::Iso_contours> all;
   about_input(cloud, [&] {
-    const auto trace = [&](const auto& project) {
-      for (const auto& d : setup.discontinuities) all.push_back(dirfield::iso_contours(sample, project, d, angles, distances, options));
-    };
-    if (projection == "jet")
-      trace(dirfield::Jet_projection(run.graph, run.field.normals()));
-    else
-      trace(dirfield::MLS_projection(run.graph, run.field.normals()));
+    with_projection(run, tracing, [&](const auto& project) {
+      for (const auto& d : setup.discontinuities)
+        all.push_back(dirfield::iso_contours(sample, project, d, angles, distances, tracing_parameters(setup, tracing, run)));
+    });
   });
   std::vector<dirfield::IO::OBJ_polyline> lines;
   std::size_t contours = 0;
@@ -74,9 +62,7 @@ const Command& streamlines_command() {
   std::vector<Option> options = field_options();
   options.push_back({"angles", "M", "streamlines per discontinuity, at equal angles (default 16)"});
   options.push_back({"distances", "K", "iso-contours per discontinuity, at equal distances (default 8)"});
-  options.push_back({"step", "E", "streamline step length (default h/4)"});
-  options.push_back({"integrator", "euler|rk4", "streamline integrator (default rk4)"});
-  options.push_back({"projection", "mls|jet", "projection onto the surface (default mls)"});
+  for (Option& o : tracing_options("rk4")) options.push_back(o);
   static const Command command{
       "streamlines",
       {"IN", "OUT.obj"},
