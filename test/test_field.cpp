@@ -150,6 +150,13 @@ TEST_CASE("field: on a plane, Jacobi passes lower the energy every time and reac
   const auto graph = dirfield::build_neighborhood_graph(cloud.ids, cloud.np());
   auto field = dirfield::make_direction_field(cloud.ids, graph, cloud.np());
   dirfield::initialize_directions(cloud.ids, graph, field, cloud.np());
+  // Zero passes: nothing changes, and the energy of the field as it is is still reported.
+  const auto before = field.directions();
+  const auto none = dirfield::relax_directions(graph, field, params::number_of_iterations(0));
+  CHECK(none.passes == 0);
+  REQUIRE(none.energy.size() == 1);
+  CHECK(none.energy.front() > 0.5);
+  CHECK(field.directions() == before);
   const auto relaxed = dirfield::relax_directions(graph, field, params::number_of_iterations(400));
   for (std::size_t k = 1; k != relaxed.energy.size(); ++k)
     if (relaxed.energy[k - 1] > 1e-12) REQUIRE(relaxed.energy[k] < relaxed.energy[k - 1]);  // above rounding

@@ -125,6 +125,7 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
       break;
     }
   }
+  weights_for_pass(result.passes == 0 ? 0 : result.passes - 1);  // zero passes: no weights yet
   result.energy.push_back(internal::smoothness_energy<ConcurrencyTag>(graph, field, weights, options.transport));
   return result;
 }
