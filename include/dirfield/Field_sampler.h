@@ -21,14 +21,20 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Linear_fit.h>
 #include <dirfield/internal/Sample_search.h>
 #include <dirfield/internal/tangent.h>
 #include <dirfield/parameters.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace dirfield {
+
+/// How `Field_sampler` evaluates the field between samples: the paper's weighted mean (Eq. 2), or its
+/// first-order correction, a weighted least-squares linear fit (default).
+enum class Field_interpolation { mean, linear };
 
 class Field_sampler {
  public:
@@ -47,6 +53,7 @@ class Field_sampler {
     transport_ = parameters::value_or(np, internal_np::transport_directions, true);
     min_cos_ = internal::normal_agreement_cos(np);
     vanishing_ = parameters::value_or(np, internal_np::vanishing_fraction, 0.05);
+    linear_ = parameters::value_or(np, internal_np::field_interpolation, Field_interpolation::linear) == Field_interpolation::linear;
     if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("Field_sampler: the radius must be positive");
     if (!(vanishing_ >= 0 && vanishing_ < 1)) throw Invalid_input("Field_sampler: vanishing_fraction must be in [0, 1)");
   }
@@ -73,6 +80,7 @@ class Field_sampler {
     }
     internal::Planar sum;
     double total = 0;
+    internal::Linear_fit fit;
     for (const auto i : found) {
       const double d2 = CGAL::squared_distance(samples_.point(i), x);
       if (!field_->is_directed(i) || field_->normal(i) * n < min_cos_) continue;
@@ -84,8 +92,14 @@ class Field_sampler {
       const double w = std::exp(-d2 / (support * support));
       sum += z * w;
       total += w;
+      if (linear_) fit.add(frame.coordinates(samples_.point(i) - x) * (1 / support), z, w);
     }
     if (!(total > 0) || sum.squared_length() <= vanishing_ * vanishing_ * total * total) return CGAL::NULL_VECTOR;
+    if (linear_) {
+      const std::optional<internal::Planar> at_x = fit.value_at_origin();
+      if (at_x && at_x->x * sum.x + at_x->y * sum.y > 0 && at_x->squared_length() > 0)
+        return frame.vector(*at_x * (1 / std::sqrt(at_x->squared_length())));
+    }
     return frame.vector(sum * (1 / std::sqrt(sum.squared_length())));
   }
 
@@ -106,7 +120,7 @@ class Field_sampler {
   const Direction_field* field_;
   internal::Sample_search samples_;
   double radius_ = 0, min_cos_ = 0.5, vanishing_ = 0.05;
-  bool transport_ = true;
+  bool transport_ = true, linear_ = true;
 };
 
 }  // namespace dirfield

@@ -35,9 +35,16 @@ DIRFIELD_add_named_parameter(guidance_t, guidance, guidance)
 
 // surfaces and streamlines
 DIRFIELD_add_named_parameter(vanishing_fraction_t, vanishing_fraction, vanishing_fraction)
+DIRFIELD_add_named_parameter(field_interpolation_t, field_interpolation, field_interpolation)
 DIRFIELD_add_named_parameter(step_length_t, step_length, step_length)
 DIRFIELD_add_named_parameter(integrator_t, integrator, integrator)
 DIRFIELD_add_named_parameter(backward_t, backward, backward)
 DIRFIELD_add_named_parameter(maximum_length_t, maximum_length, maximum_length)
 DIRFIELD_add_named_parameter(polar_method_t, polar_method, polar_method)
 DIRFIELD_add_named_parameter(reuse_tolerance_t, reuse_tolerance, reuse_tolerance)
+
+// maps between surfaces
+DIRFIELD_add_named_parameter(fan_spacing_t, fan_spacing, fan_spacing)
+DIRFIELD_add_named_parameter(fan_angles_t, fan_angles, fan_angles)
+DIRFIELD_add_named_parameter(maximum_fan_lines_t, maximum_fan_lines, maximum_fan_lines)
+DIRFIELD_add_named_parameter(line_progress_t, line_progress, line_progress)
