@@ -47,7 +47,7 @@ Iso_contours iso_contours(const FieldSampler& sample, const SurfaceProjection& p
   const bool backward = center.kind == Discontinuity::Kind::sink;
   for (std::size_t m = 0; m != angles; ++m) {
     const double a = 2 * M_PI * double(m) / double(angles);
-    const auto start = project(frame.center + (frame.e1 * std::cos(a) + frame.e2 * std::sin(a)) * (1.01 * center.radius));
+    const auto start = project(frame.point(a, 1.01 * center.radius));
     if (!start) throw Invalid_input("iso_contours: the circle around the discontinuity leaves the surface");
     out.streamlines.push_back(trace_streamline(sample, project, start->point, parameters::extend(np).backward(backward)));
   }

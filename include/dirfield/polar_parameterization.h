@@ -33,6 +33,7 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
+#include <dirfield/internal/Polar_frame.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 #include <dirfield/trace_streamline.h>
@@ -58,37 +59,6 @@ struct Polar_coordinates {
   bool has_sink(std::size_t v) const { return sink[v] >= 0; }
 };
 
-namespace internal {
-
-/// A discontinuity's center on the surface with its polar frame: the reference direction e1 and n x e1.
-struct Polar_frame {
-  Point center;
-  Vector normal, e1, e2;
-
-  template <class SurfaceProjection>
-  Polar_frame(const Discontinuity& d, const SurfaceProjection& project) {
-    const auto s = project(d.center);
-    if (!s) throw Invalid_input("polar_parameterization: a discontinuity's center is not near the surface");
-    center = s->point;
-    normal = s->normal;
-    Vector reference = d.reference ? *d.reference
-                       : std::abs(normal.x()) < std::cos(25 * M_PI / 180) ? Vector(1, 0, 0)
-                                                                           : Vector(0, 1, 0);
-    reference = reference - normal * (reference * normal);
-    if (!(reference.squared_length() > 1e-24))
-      throw Invalid_input("polar_parameterization: a reference direction is normal to the surface");
-    e1 = reference / std::sqrt(reference.squared_length());
-    e2 = CGAL::cross_product(normal, e1);
-  }
-  double distance(const Point& p) const { return std::sqrt(CGAL::squared_distance(p, center)); }
-  double angle(const Point& p) const {
-    const Vector u = p - center;
-    const double a = std::atan2(u * e2, u * e1);
-    return a < 0 ? a + 2 * M_PI : a;
-  }
-};
-
-}  // namespace internal
 
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FieldSampler, class SurfaceProjection,
           class NamedParameters = parameters::Default_named_parameters>
