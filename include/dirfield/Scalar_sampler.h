@@ -1,0 +1,86 @@
+// dirfield: a scalar given at the samples (a potential, a distance, ...), evaluated anywhere on the surface.
+//
+//   dirfield::Scalar_sampler potential(graph, field.normals(), harmonic.potential);
+//   double u = potential(x);
+//
+// The value at x is the constant term of the weighted least-squares linear fit, in the tangent plane of the
+// sample nearest x, of the values within `neighbor_radius` (default: the graph's radius h) of x (where
+// fewer than 6 are, the 6 nearest), weighted by exp(-d^2 / h^2); where the samples do not span the plane,
+// their weighted mean. Points with no sample within the radius get NaN. The graph, the normals and the
+// values must outlive the sampler; calls are thread-safe.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_SCALAR_SAMPLER_H
+#define DIRFIELD_SCALAR_SAMPLER_H
+
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/errors.h>
+#include <dirfield/internal/Sample_search.h>
+#include <dirfield/internal/tangent.h>
+#include <dirfield/parameters.h>
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace dirfield {
+
+template <class ValueArray>
+class Scalar_sampler {
+ public:
+  static constexpr unsigned minimum_samples = 6;
+
+  template <class NamedParameters = parameters::Default_named_parameters>
+  Scalar_sampler(const Neighborhood_graph& graph, const internal::Vector_array& normals, const ValueArray& values,
+                 const NamedParameters& np = parameters::default_values())
+      : samples_(graph, normals, "Scalar_sampler"), values_(&values) {
+    radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
+    if (values.size() != graph.number_of_vertices()) throw Invalid_input("Scalar_sampler: one value per graph vertex is needed");
+    if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("Scalar_sampler: the radius must be positive");
+  }
+
+  double operator()(const internal::Point& x) const {
+    std::vector<std::uint32_t> found;
+    const double support = samples_.gather(x, radius_, minimum_samples, found);
+    if (found.empty()) return std::numeric_limits<double>::quiet_NaN();
+    std::uint32_t nearest = found.front();
+    for (const auto i : found)
+      if (CGAL::squared_distance(samples_.point(i), x) < CGAL::squared_distance(samples_.point(nearest), x)) nearest = i;
+    const internal::Frame frame(samples_.normal(nearest));
+    // Weighted least squares for u ~ c0 + c1 x + c2 y + c3 x^2 + c4 x y + c5 y^2 (offsets in units of
+    // the support), the quadratic terms only with enough samples.
+    const int terms = found.size() >= 12 && quadratic_ ? 6 : 3;
+    Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Zero();
+    Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Zero();
+    double sum = 0, total = 0;
+    for (const auto i : found) {
+      const double w = std::exp(-CGAL::squared_distance(samples_.point(i), x) / (support * support));
+      const double value = double((*values_)[i]);
+      const internal::Planar q = frame.coordinates(samples_.point(i) - x) * (1 / support);
+      Eigen::Matrix<double, 6, 1> basis;
+      basis << 1, q.x, q.y, q.x * q.x, q.x * q.y, q.y * q.y;
+      m += w * basis * basis.transpose();
+      r += w * value * basis;
+      sum += w * value;
+      total += w;
+    }
+    const Eigen::LDLT<Eigen::MatrixXd> solve(m.topLeftCorner(terms, terms));
+    if (solve.info() == Eigen::Success && solve.isPositive() && solve.rcond() > 1e-8) {
+      const Eigen::VectorXd c = solve.solve(r.head(terms));
+      if (std::isfinite(c(0))) return c(0);
+    }
+    return sum / total;
+  }
+
+ private:
+  internal::Sample_search samples_;
+  const ValueArray* values_;
+  double radius_ = 0;
+  bool quadratic_ = true;
+};
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_SCALAR_SAMPLER_H

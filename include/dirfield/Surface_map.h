@@ -1,0 +1,311 @@
+// dirfield: a map from one surface onto another with the same sources and sinks, the paper's "bijective
+// mapping from one surface to the other" (the bunny onto a sphere).
+//
+//   dirfield::Streamline_fan fan_a(sample_a, project_a, dirfield::parameters::discontinuities(ds_a));
+//   dirfield::Streamline_fan fan_b(sample_b, project_b, dirfield::parameters::discontinuities(ds_b));
+//   dirfield::Surface_map a_to_b(fan_a, fan_b), b_to_a(fan_b, fan_a);   // the inverse: the fans swapped
+//   dirfield::Map_image m = a_to_b(p);                                  // p near A; m.image on B
+//   dirfield::Mapped_points all = dirfield::map_points(a_to_b, points, np);
+//
+// The discontinuities match by order within their kind: the i-th source of A goes with the i-th source of
+// B, likewise the sinks (their reference directions fix where angles start on both). A point p of A gets
+// its polar coordinates from A's fan (Streamline_fan.h): the source and sink its streamline joins, its
+// angle theta at the source and its position along the streamline between the two spheres. On B, the fan
+// streamline leaving the matched source at the matched angle is followed to the same fraction of its
+// length and the point is projected onto B. Inside a source's sphere p maps by (distance / radius, angle)
+// into the matched sphere; inside a sink's sphere by (distance / radius, the angle where the mapped
+// streamline enters the matched sink), so the map is continuous across every sphere's rim.
+//
+// A source's fan is cut into sectors by the sinks its streamlines reach (one sector, the whole circle,
+// where there is a single sink). A and B must cut each source into the same cyclic sequence of sinks; the
+// k-th sector of A maps onto the matched sector of B, angles scaled linearly, so the map is a bijection
+// even where the sectors' sizes differ between the shapes. A source whose sequences differ is reported
+// (`unmatched_sources`) and its points are unmapped, as are points the fan does not reach.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_SURFACE_MAP_H
+#define DIRFIELD_SURFACE_MAP_H
+
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/Streamline_fan.h>
+#include <dirfield/errors.h>
+#include <dirfield/internal/Linear_fit.h>
+#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/kernel.h>
+#include <dirfield/internal/parallel.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <type_traits>
+#include <vector>
+
+namespace dirfield {
+
+/// A point's image under a Surface_map, with its coordinates on the first surface.
+struct Map_image {
+  std::optional<Surface_point> image;
+  Fan_coordinates coordinates;
+};
+
+template <class FanA, class FanB>
+class Surface_map {
+ public:
+  /// Both fans must outlive the map. Throws `Invalid_input` if they do not have as many sources and as
+  /// many sinks.
+  Surface_map(const FanA& a, const FanB& b) : a_(&a), b_(&b) {
+    const auto& da = a.discontinuities();
+    const auto& db = b.discontinuities();
+    const auto ranks = [](const std::vector<Discontinuity>& ds) {
+      std::vector<std::vector<std::size_t>> by_kind(2);
+      for (std::size_t i = 0; i != ds.size(); ++i) by_kind[ds[i].kind == Discontinuity::Kind::sink].push_back(i);
+      return by_kind;
+    };
+    const auto ra = ranks(da), rb = ranks(db);
+    if (ra[0].size() != rb[0].size() || ra[1].size() != rb[1].size())
+      throw Invalid_input("Surface_map: the two surfaces need as many sources (" + std::to_string(ra[0].size()) +
+                          " and " + std::to_string(rb[0].size()) + ") and sinks (" + std::to_string(ra[1].size()) +
+                          " and " + std::to_string(rb[1].size()) + ")");
+    if (ra[0].empty()) throw Invalid_input("Surface_map: the surfaces have no source");
+    match_.assign(da.size(), -1);
+    for (int kind = 0; kind != 2; ++kind)
+      for (std::size_t k = 0; k != ra[kind].size(); ++k) match_[ra[kind][k]] = int(rb[kind][k]);
+    sectors_.resize(da.size());
+    for (const std::size_t i : ra[0]) match_sectors(i, std::size_t(match_[i]));
+  }
+
+  /// The index on B of discontinuity i of A.
+  int matched(std::size_t i) const { return match_[i]; }
+  /// A's sources whose sectors B does not repeat (their points are unmapped).
+  std::vector<std::size_t> unmatched_sources() const {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 0; i != sectors_.size(); ++i)
+      if (a_->is_source(i) && !sectors_[i].matched) out.push_back(i);
+    return out;
+  }
+
+  /// The coordinates on B of the point with coordinates c on A (region none if it has no image).
+  Fan_coordinates map_coordinates(const Fan_coordinates& c) const {
+    Fan_coordinates out;
+    if (c.region == Fan_region::none || c.source < 0) return out;
+    const auto theta = map_angle(std::size_t(c.source), c.theta);
+    if (!theta) return out;
+    out = c;
+    out.source = match_[std::size_t(c.source)];
+    out.sink = c.sink >= 0 ? match_[std::size_t(c.sink)] : -1;
+    out.theta = *theta;
+    if (c.region == Fan_region::sink) {
+      const auto angle = b_->sink_angle_of(std::size_t(out.source), std::size_t(out.sink), out.theta);
+      if (!angle) return Fan_coordinates{};
+      out.sink_angle = *angle;
+    }
+    return out;
+  }
+
+  /// The image on B of p (near A).
+  Map_image operator()(const internal::Point& p) const {
+    Map_image m;
+    m.coordinates = a_->locate(p);
+    const Fan_coordinates on_b = map_coordinates(m.coordinates);
+    if (on_b.region != Fan_region::none) m.image = b_->point_at(on_b);
+    return m;
+  }
+
+ private:
+  struct Sector_match {
+    bool matched = false;
+    std::vector<Fan_sector> a, b;  ///< a[k] maps onto b[k]
+  };
+
+  /// Pairs source i's sectors on A with source j's on B: the cyclic shift of B's that repeats A's sinks,
+  /// the one whose sector starts lie nearest A's where several do.
+  void match_sectors(std::size_t i, std::size_t j) {
+    Sector_match& m = sectors_[i];
+    m.a = a_->sectors(i);
+    const std::vector<Fan_sector> b = b_->sectors(j);
+    const std::size_t n = m.a.size();
+    if (n == 0 || b.size() != n) return;
+    double best = std::numeric_limits<double>::infinity();
+    std::size_t best_shift = 0;
+    for (std::size_t shift = 0; shift != n; ++shift) {
+      bool same = true;
+      double misfit = 0;
+      for (std::size_t k = 0; k != n && same; ++k) {
+        const Fan_sector& sb = b[(k + shift) % n];
+        same = sb.sink >= 0 && match_[std::size_t(m.a[k].sink)] == sb.sink;
+        const double d = internal::ccw_angle(m.a[k].begin, sb.begin);
+        misfit += std::min(d, 2 * M_PI - d);
+      }
+      if (same && misfit < best) best = misfit, best_shift = shift;
+    }
+    if (best == std::numeric_limits<double>::infinity()) return;
+    for (std::size_t k = 0; k != n; ++k) m.b.push_back(b[(k + best_shift) % n]);
+    m.matched = true;
+  }
+
+  /// Source i's angle theta on A, on B: linear within the matched sectors.
+  std::optional<double> map_angle(std::size_t i, double theta) const {
+    const Sector_match& m = sectors_[i];
+    if (!m.matched) return std::nullopt;
+    if (m.a.size() == 1) return theta;  // the whole circle, and the reference directions match
+    for (std::size_t k = 0; k != m.a.size(); ++k) {
+      const double span = internal::ccw_angle(m.a[k].begin, m.a[k].end), into = internal::ccw_angle(m.a[k].begin, theta);
+      if (into > span) continue;
+      const double share = span > 0 ? into / span : 0;
+      return internal::normalized_angle(m.b[k].begin + share * internal::ccw_angle(m.b[k].begin, m.b[k].end));
+    }
+    return std::nullopt;
+  }
+
+  const FanA* a_;
+  const FanB* b_;
+  std::vector<int> match_;
+  std::vector<Sector_match> sectors_;
+};
+
+/// The images of a whole point set, in the order of its range.
+struct Mapped_points {
+  internal::Point_array image;       ///< on the second surface (the point itself where unmapped)
+  internal::Vector_array normal;     ///< the second surface's normal there (zero where unmapped)
+  std::vector<std::uint8_t> mapped;  ///< whether the point has an image
+  std::vector<Fan_coordinates> coordinates;  ///< on the first surface
+  std::size_t unmapped = 0;
+};
+
+/// Maps every point of `points` (any kernel, through `point_map` in `np`), in parallel; the same at any
+/// thread count.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FanA, class FanB, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
+Mapped_points map_points(const Surface_map<FanA, FanB>& map, const PointRange& points,
+                         const NamedParameters& np = parameters::default_values()) {
+  const internal::Point_array p = internal::copy_points(points, np);
+  Mapped_points out;
+  out.image = p;
+  out.normal.assign(p.size(), internal::Vector(0, 0, 0));
+  out.mapped.assign(p.size(), 0);
+  out.coordinates.resize(p.size());
+  internal::for_each_block<ConcurrencyTag>(p.size(), 64, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i != end; ++i) {
+      const Map_image m = map(p[i]);
+      out.coordinates[i] = m.coordinates;
+      if (!m.image) continue;
+      out.image[i] = m.image->point;
+      out.normal[i] = m.image->normal;
+      out.mapped[i] = 1;
+    }
+  });
+  for (const auto mapped : out.mapped) out.unmapped += !mapped;
+  return out;
+}
+
+namespace internal {
+
+template <class T>
+struct Is_numeric_array : std::false_type {};
+template <class T, std::size_t K>
+struct Is_numeric_array<std::array<T, K>> : std::is_arithmetic<T> {};
+/// The number of components of a value: 1 for a number, K for an array.
+template <class T>
+struct Components : std::integral_constant<std::size_t, 1> {};
+template <class T, std::size_t K>
+struct Components<std::array<T, K>> : std::integral_constant<std::size_t, K> {};
+
+template <class T>
+double component(const T& x, std::size_t c) {
+  if constexpr (std::is_arithmetic_v<T>) return (void)c, double(x);
+  else return double(x[c]);
+}
+/// Sets component c, rounded for integers.
+template <class T>
+void set_component(T& x, std::size_t c, double value) {
+  if constexpr (std::is_arithmetic_v<T>) {
+    (void)c;
+    x = T(std::is_integral_v<T> ? std::round(value) : value);
+  } else {
+    using Element = typename T::value_type;
+    x[c] = Element(std::is_integral_v<Element> ? std::round(value) : value);
+  }
+}
+
+}  // namespace internal
+
+/// How `transfer_attribute` reads the second surface's values at an image.
+enum class Transfer { nearest, average };
+
+/// The values of the second surface's points at the images of the first's: `values[k]` belongs to the
+/// graph's input point k. `Transfer::average` (default; numbers and std::array of numbers) takes, per
+/// component, the weighted least-squares linear fit at the image in its tangent plane (weights exp(-d^2 / h^2)
+/// of the samples within the graph's radius h: the field's own), clamped to the range of the values fitted
+/// (their weighted mean where they do not span the plane; the nearest sample's where none is that close);
+/// `Transfer::nearest` (any copyable type) takes the nearest sample's.
+/// Unmapped points get `fallback`.
+template <class Value>
+std::vector<Value> transfer_attribute(const Mapped_points& mapped, const Neighborhood_graph& graph,
+                                      const std::vector<Value>& values, const Value& fallback,
+                                      Transfer mode = Transfer::average) {
+  constexpr bool numeric = std::is_arithmetic_v<Value> || internal::Is_numeric_array<Value>::value;
+  if (values.size() != graph.number_of_vertices())
+    throw Invalid_input("transfer_attribute: one value per point of the second surface is needed");
+  if (mode == Transfer::average && !numeric)
+    throw Invalid_input("transfer_attribute: Transfer::average needs numbers or arrays of numbers");
+  const internal::Point_tree tree(graph.points(), CGAL::Sequential_tag());
+  std::vector<Value> out(mapped.image.size(), fallback);
+  const double h = graph.radius();
+  internal::for_each_block<CGAL::Parallel_if_available_tag>(out.size(), 256, [&](std::size_t, std::size_t begin, std::size_t end) {
+    std::vector<std::pair<std::uint32_t, double>> nearest;
+    std::vector<std::uint32_t> near;
+    for (std::size_t i = begin; i != end; ++i) {
+      if (!mapped.mapped[i]) continue;
+      const internal::Point& q = mapped.image[i];
+      nearest.clear();
+      tree.nearest(q, 1, nearest);
+      const Value& closest = values[graph.input_index(nearest.front().first)];
+      if constexpr (numeric) {
+        if (mode == Transfer::nearest) {
+          out[i] = closest;
+          continue;
+        }
+        near.clear();
+        tree.points_in_ball(q, h, near);
+        constexpr std::size_t K = internal::Components<Value>::value;
+        const internal::Frame frame(mapped.normal[i]);
+        std::array<internal::Linear_fit, K> fits;
+        std::array<double, K> sum{}, low, high;
+        low.fill(std::numeric_limits<double>::infinity());
+        high.fill(-std::numeric_limits<double>::infinity());
+        double total = 0;
+        for (const auto v : near) {
+          const double d2 = CGAL::squared_distance(graph.point(v), q);
+          if (d2 > h * h) continue;
+          const double w = std::exp(-d2 / (h * h));
+          const internal::Planar offset = frame.coordinates(graph.point(v) - q) * (1 / h);
+          for (std::size_t c = 0; c != K; ++c) {
+            const double x = internal::component(values[graph.input_index(v)], c);
+            fits[c].add(offset, internal::Planar{x, 0}, w);
+            sum[c] += w * x;
+            low[c] = std::min(low[c], x);
+            high[c] = std::max(high[c], x);
+          }
+          total += w;
+        }
+        if (!(total > 0)) {
+          out[i] = closest;
+          continue;
+        }
+        for (std::size_t c = 0; c != K; ++c) {
+          const auto fitted = fits[c].value_at_origin();
+          internal::set_component(out[i], c, fitted ? std::clamp(fitted->x, low[c], high[c]) : sum[c] / total);
+        }
+      } else {
+        out[i] = closest;
+      }
+    }
+  });
+  return out;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_SURFACE_MAP_H

@@ -1,0 +1,77 @@
+// dirfield: one surface made ready to be mapped (see Surface_map.h), for users who do not care about the
+// steps.
+//
+//   dirfield::Map_surface bunny = dirfield::prepare_map_surface(points, np.discontinuities(ds));
+//   dirfield::Map_surface sphere = dirfield::prepare_map_surface(sphere_points, np.discontinuities(poles));
+//   dirfield::Surface_map map(*bunny.fan, *sphere.fan);
+//
+// Runs `compute_direction_field` (with `Guidance::harmonic` unless `guidance` says otherwise: a map needs
+// a field with no singularity but the user's), looks for singularities, and builds the field sampler, the
+// MLS projection and the streamline fan over the result (every named parameter is passed on). With
+// harmonic guidance the fan's progress along its streamlines is the harmonic potential (a Scalar_sampler;
+// `line_progress` overrides it): one scalar for every streamline, so that neighbors compare at its level
+// sets. With the length fraction instead (the paper's t), streamlines that run into a protrusion, such
+// as the bunny's ears, are much longer than their neighbors and the map folds there: on the bunny it
+// flipped 1.1% of the triangles against 0.02% (test/test_map.cpp). The
+// singularities outside the discontinuities (beyond the graph's radius from their spheres) are kept in
+// `spurious`: a map is bijective only if there are none, so callers should report them.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_PREPARE_MAP_SURFACE_H
+#define DIRFIELD_PREPARE_MAP_SURFACE_H
+
+#include <dirfield/Field_sampler.h>
+#include <dirfield/MLS_projection.h>
+#include <dirfield/Scalar_sampler.h>
+#include <dirfield/Streamline_fan.h>
+#include <dirfield/compute_direction_field.h>
+#include <dirfield/field_analysis.h>
+
+#include <memory>
+#include <vector>
+
+namespace dirfield {
+
+struct Map_surface {
+  using Fan = Streamline_fan<Field_sampler, MLS_projection>;
+
+  Direction_field_result field;  ///< the graph, the field and what computing them reported
+  // Held by pointer: each refers to the ones before it, and the struct stays movable.
+  std::unique_ptr<Field_sampler> sample;
+  std::unique_ptr<MLS_projection> project;
+  std::unique_ptr<Scalar_sampler<internal::Large_vector<double>>> potential;  ///< with harmonic guidance
+  std::unique_ptr<Fan> fan;
+  std::vector<Singularity> singularities;  ///< all that were found, the user's discontinuities included
+  std::vector<Singularity> spurious;       ///< those away from every discontinuity
+};
+
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
+Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = parameters::default_values()) {
+  Map_surface s;
+  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::guidance_t>::value)
+    s.field = compute_direction_field<ConcurrencyTag>(points, parameters::extend(np).guidance(Guidance::harmonic));
+  else
+    s.field = compute_direction_field<ConcurrencyTag>(points, np);
+  const std::vector<Discontinuity> discontinuities =
+      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
+  s.singularities = find_singularities<ConcurrencyTag>(s.field.graph, s.field.field, np);
+  for (const Singularity& x : s.singularities)
+    if (!at_discontinuity(x, discontinuities, s.field.graph.radius())) s.spurious.push_back(x);
+  s.sample = std::make_unique<Field_sampler>(s.field.graph, s.field.field, np);
+  s.project = std::make_unique<MLS_projection>(s.field.graph, s.field.field.normals(), np);
+  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::line_progress_t>::value) {
+    if (s.field.harmonic) {
+      s.potential = std::make_unique<Scalar_sampler<internal::Large_vector<double>>>(
+          s.field.graph, s.field.field.normals(), s.field.harmonic->potential, np);
+      s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project, parameters::extend(np).line_progress(std::cref(*s.potential)));
+      return s;
+    }
+  }
+  s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project, np);
+  return s;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_PREPARE_MAP_SURFACE_H
