@@ -195,7 +195,14 @@ class Streamline_fan {
       }
     }
     for (std::size_t i = 0; i != lines_.size(); ++i) read_angles(i);
-    if (progress_) rescale_progress();
+    if (progress_) {
+      rescale_progress();
+    }
+    for (std::size_t i = 0; i != lines_.size(); ++i)
+      if (!lines_[i].empty())
+        theta_offset_[i] = std::size_t(std::min_element(lines_[i].begin(), lines_[i].end(), [](const Fan_line& a, const Fan_line& b) {
+                                         return a.theta < b.theta;
+                                       }) - lines_[i].begin());
     index();
   }
 
@@ -537,9 +544,6 @@ class Streamline_fan {
     } else {
       for (std::size_t k = 0; k != lines.size(); ++k) lines[k].theta = theta[k];
     }
-    theta_offset_[i] = std::size_t(std::min_element(lines.begin(), lines.end(), [](const Fan_line& a, const Fan_line& b) {
-                                     return a.theta < b.theta;
-                                   }) - lines.begin());
   }
 
   /// The vertex of `line` near progress `along`.
