@@ -87,8 +87,8 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
     ds = {dirfield::Discontinuity::source(test::Point(s, 0, s), 0.1), dirfield::Discontinuity::source(test::Point(-s, 0, s), 0.1),
           dirfield::Discontinuity::sink(test::Point(0, s, -s), 0.1), dirfield::Discontinuity::sink(test::Point(0, -s, -s), 0.1)};
   }
-  const auto on_a = dirfield::prepare_map_surface(a, params::point_map(pm).normal_map(nm).discontinuities(ds));
-  const auto on_b = dirfield::prepare_map_surface(b, params::point_map(pm).normal_map(nm).discontinuities(doubled(ds)));
+  auto on_a = dirfield::prepare_map_surface(a, params::point_map(pm).normal_map(nm).discontinuities(ds));
+  auto on_b = dirfield::prepare_map_surface(b, params::point_map(pm).normal_map(nm).discontinuities(doubled(ds)));
   // Two sources and two sinks on a sphere need two saddles (the indices sum to 2); one of each, none.
   for (const auto* side : {&on_a, &on_b}) {
     CHECK(side->spurious.size() == (ds.size() == 2 ? 0u : 2u));
@@ -103,7 +103,7 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
   WARN(ds.size() << " discontinuities: " << m.unmapped << " unmapped; |image - 2p| / 2: mean " << test::mean(e)
                  << ", p99 " << test::quantile(e, 0.99) << ", max " << test::quantile(e, 1) << "; "
                  << on_a.fan->number_of_lines() << " + " << on_b.fan->number_of_lines() << " fan streamlines");
-  CHECK(m.unmapped <= (ds.size() == 2 ? 0u : 1u));
+  CHECK(m.unmapped == 0);
   // The issue's target is 1% for every point: missed. Both fields deviate from the meridians by 0.2 degrees
   // on average, and the streamlines' angles drift by 0.3-0.5 degrees on the way; these bounds guard the
   // numbers reached (see the README), they are not the target.
@@ -118,6 +118,27 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
     if (m.mapped[i] && back.mapped[i]) trip.push_back(std::sqrt(CGAL::squared_distance(back.image[i], work(a[i].first))));
   WARN("round trip: p99.9 " << test::quantile(trip, 0.999) << ", max " << test::quantile(trip, 1));
   CHECK(test::quantile(trip, 0.999) < 0.01 * std::sqrt(12.));  // 1% of the bounding box's diagonal
+
+  if (ds.size() == 2) {
+    // The map itself, without the fields' error: with the exact meridian field at the samples of both
+    // spheres, every image is within 1% of the radius of 2p.
+    for (auto* side : {&on_a, &on_b}) {
+      auto& field = side->field.field;
+      for (dirfield::Neighborhood_graph::Vertex v = 0; v != side->field.graph.number_of_vertices(); ++v) {
+        const auto p = side->field.graph.point(v) - CGAL::ORIGIN;
+        if (!field.is_constrained(v)) field.set_direction(v, dirfield::internal::Vector(0, 0, -1) + p * (p.z() / p.squared_length()));
+      }
+    }
+    // Progress by length here: the harmonic potential's own error (its level sets are within 0.006 of
+    // circles of latitude) would move the images along the meridians.
+    const dirfield::Map_surface::Fan exact_a(*on_a.sample, *on_a.project, params::discontinuities(ds));
+    const dirfield::Map_surface::Fan exact_b(*on_b.sample, *on_b.project, params::discontinuities(doubled(ds)));
+    const auto exact = dirfield::map_points(dirfield::Surface_map(exact_a, exact_b), a, params::point_map(pm));
+    const std::vector<double> ee = doubling_errors(a, exact);
+    WARN("with the exact field: |image - 2p| / 2: mean " << test::mean(ee) << ", max " << test::quantile(ee, 1));
+    CHECK(exact.unmapped == 0);
+    CHECK(test::quantile(ee, 1) < 0.01);
+  }
 
   // The same map from points of another kernel.
   using Float_kernel = CGAL::Simple_cartesian<float>;
@@ -216,6 +237,11 @@ TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
                                  << cover.triangles << " triangles flipped (" << 100. * double(cover.flipped) / double(cover.triangles)
                                  << "%), " << cover.flipped_outside << " outside the spheres; areas / 4 pi: signed "
                                  << cover.signed_area << ", unsigned " << cover.unsigned_area);
+  for (std::size_t i = 0, shown = 0; i != bunny.size(); ++i)
+    if (!m.mapped[i] && shown++ < 5) {
+      const auto& c = m.coordinates[i];
+      WARN("unmapped " << bunny[i].first << ": region " << int(c.region) << " source " << c.source << " sink " << c.sink << " theta " << c.theta << " along " << c.along);
+    }
   if (two) {  // every point mapped; the figures reported
     CHECK(m.unmapped == 0);
     return;

@@ -302,6 +302,22 @@ class Streamline_fan {
       }
       if (!moved) break;
     }
+    // A streamline that reaches no sink (it stopped at a saddle, say) gives no coordinates: the nearest of
+    // the few beside it that do, if any is near.
+    if (lines[k].sink < 0) {
+      const std::size_t beside = std::min<std::size_t>(8, n / 2);
+      std::size_t best = k;
+      Foot best_foot;
+      best_foot.distance = std::numeric_limits<double>::infinity();
+      for (std::size_t d = 1; d <= beside; ++d)
+        for (const std::size_t j : {(k + d) % n, (k + n - d) % n}) {
+          if (lines[j].sink < 0) continue;
+          const Foot f = nearest_point(lines[j], p, guess_vertex(lines[j], foot.along));
+          if (f.distance < best_foot.distance) best = j, best_foot = f;
+        }
+      k = best;
+      foot = best_foot;
+    }
     const Fan_line& line = lines[k];
     if (line.sink < 0 || foot.distance > sample_->radius() + spacing_) return c;
     // The neighbor on p's side of the line, and p's share of the way to it by the two lateral distances.
@@ -353,24 +369,16 @@ class Streamline_fan {
       }
       case Fan_region::way: break;
     }
-    const auto [a, b, w] = bracket(std::size_t(c.source), c.theta);
+    const auto [a, b, w] = bracket_to(std::size_t(c.source), c.theta, c.sink);
     if (!a) return std::nullopt;
-    const bool a_fits = a->sink == c.sink, b_fits = b->sink == c.sink;
-    if (!a_fits && !b_fits) return std::nullopt;
-    const double share = !a_fits ? 1 : !b_fits ? 0 : w;
-    const Point q = a->at(c.along) + (b->at(c.along) - a->at(c.along)) * share;
-    return (*project_)(q);
+    return (*project_)(a->at(c.along) + (b->at(c.along) - a->at(c.along)) * w);
   }
 
   /// Where the fan streamline of source i at angle theta that reaches sink j enters it, about the sink's
   /// center (interpolated between the neighbors that reach it); nothing if neither does.
   std::optional<double> sink_angle_of(std::size_t source, std::size_t sink, double theta) const {
-    const auto [a, b, w] = bracket(source, theta);
+    const auto [a, b, w] = bracket_to(source, theta, int(sink));
     if (!a) return std::nullopt;
-    const bool a_fits = a->sink == int(sink), b_fits = b->sink == int(sink);
-    if (!a_fits && !b_fits) return std::nullopt;
-    if (!b_fits) return a->sink_angle;
-    if (!a_fits) return b->sink_angle;
     return internal::angle_between(a->sink_angle, b->sink_angle, w);
   }
 
@@ -521,6 +529,24 @@ class Streamline_fan {
         for (double& x : l.progress) x = std::clamp(x + a * std::pow(1 - std::clamp(x, 0., 1.), 8) + b * std::pow(std::clamp(x, 0., 1.), 8), 0., 1.);
         for (std::size_t v = 1; v < l.progress.size(); ++v) l.progress[v] = std::max(l.progress[v], l.progress[v - 1]);
       }
+  }
+
+  /// The nearest fan streamlines of a source on either side of theta that reach `sink` (at most 16 lines
+  /// away: lines that reach another sink or none may lie between), and theta's share of the way between
+  /// them; one line twice where only one side has one.
+  Bracket bracket_to(std::size_t source, double theta, int sink) const {
+    const Bracket near = bracket(source, theta);
+    if (!near.a || (near.a->sink == sink && near.b->sink == sink)) return near;
+    const auto& lines = lines_[source];
+    const std::size_t n = lines.size(), ia = std::size_t(near.a - lines.data()), ib = std::size_t(near.b - lines.data());
+    const Fan_line *a = nullptr, *b = nullptr;
+    for (std::size_t d = 0; d != std::min<std::size_t>(16, n); ++d) {
+      if (!a && lines[(ia + n - d) % n].sink == sink) a = &lines[(ia + n - d) % n];
+      if (!b && lines[(ib + d) % n].sink == sink) b = &lines[(ib + d) % n];
+    }
+    if (!a || !b) return a ? Bracket{a, a, 0.} : b ? Bracket{b, b, 0.} : Bracket{};
+    const double span = internal::ccw_angle(a->theta, b->theta);
+    return {a, b, span > 0 ? std::clamp(internal::ccw_angle(a->theta, theta) / span, 0., 1.) : 0.};
   }
 
   /// Makes source i's angle coordinates grow with the start angles (streamlines do not cross; where
