@@ -7,6 +7,9 @@
 #include <dirfield/Surface_map.h>
 #include <dirfield/prepare_map_surface.h>
 
+#include <bunny_and_sphere.h>
+#include <map_quality.h>
+
 #include <CGAL/IO/OFF.h>
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/jet_smooth_point_set.h>
@@ -31,41 +34,6 @@ std::vector<dirfield::Discontinuity> doubled(const std::vector<dirfield::Discont
     out.push_back(d);
   }
   return out;
-}
-
-/// Flipped triangles and coverage of a map onto the unit sphere, from the first surface's triangles.
-struct Sphere_cover {
-  std::size_t triangles = 0, counted = 0, flipped = 0, flipped_outside = 0;
-  double signed_area = 0, unsigned_area = 0;  ///< over 4 pi
-};
-
-Sphere_cover sphere_cover(const std::vector<test::Point>& vertices, const std::vector<std::vector<std::size_t>>& faces,
-                          const dirfield::Mapped_points& m, const std::vector<dirfield::Discontinuity>& ds) {
-  Sphere_cover c;
-  c.triangles = faces.size();
-  const auto unit = [&](std::size_t i) {
-    const auto q = m.image[i] - CGAL::ORIGIN;
-    return q / std::sqrt(q.squared_length());
-  };
-  const auto inside = [&](std::size_t i) {
-    for (const auto& d : ds)
-      if (CGAL::squared_distance(work(vertices[i]), d.center) <= d.radius * d.radius) return true;
-    return false;
-  };
-  for (const auto& f : faces) {
-    if (!m.mapped[f[0]] || !m.mapped[f[1]] || !m.mapped[f[2]]) continue;
-    ++c.counted;
-    const auto x = unit(f[0]), y = unit(f[1]), z = unit(f[2]);
-    const double det = x * CGAL::cross_product(y, z);
-    const double area = 2 * std::atan2(det, 1 + x * y + y * z + z * x);  // signed spherical excess
-    c.signed_area += area / (4 * M_PI);
-    c.unsigned_area += std::abs(area) / (4 * M_PI);
-    if (det < 0) {
-      ++c.flipped;
-      c.flipped_outside += !inside(f[0]) && !inside(f[1]) && !inside(f[2]);
-    }
-  }
-  return c;
 }
 
 /// Relative errors |image - 2 p| / 2 of a map from the unit sphere onto the sphere of radius 2.
@@ -189,38 +157,19 @@ TEST_CASE("map: attributes go through the map both ways", "[map][transfer]") {
 TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
   DIRFIELD_REQUIRE_DATA("points_3/sphere_20k_normal.xyz");
-  std::vector<test::Point> vertices;
-  std::vector<std::vector<std::size_t>> faces;  // for evaluation only
-  REQUIRE(CGAL::IO::read_OFF(dirfield_data::file("meshes/bunny00.off"), vertices, faces));
-  std::vector<Point_with_normal> bunny;
-  for (const auto& v : vertices) bunny.emplace_back(v, test::Vector(0, 0, 0));
-  dirfield::estimate_normals(bunny, params::point_map(pm).normal_map(nm));
-  // The sphere scan is noisy (radius 0.84 to 1.19, given normals 18 degrees off the radius at the median):
-  // smoothed by CGAL's jet smoothing and its normals estimated.
-  std::vector<Point_with_normal> sphere;
-  dirfield::IO::read_points(dirfield_data::file("points_3/sphere_20k_normal.xyz"), std::back_inserter(sphere),
-                            params::point_map(pm).normal_map(nm));
-  CGAL::jet_smooth_point_set<CGAL::Sequential_tag>(sphere, 96, CGAL::parameters::point_map(pm));
-  dirfield::estimate_normals(sphere, params::point_map(pm).normal_map(nm));
-
+  static dirfield_programs::Bunny_and_sphere<test::K> data;  // read once for both sections
+  auto& bunny = data.bunny;
+  auto& sphere = data.sphere;
+  const auto& vertices = data.vertices;
+  const auto& faces = data.faces;
   std::vector<dirfield::Discontinuity> on_bunny, on_sphere;
   SECTION("a source on the head, a sink under the body") {
-    on_bunny = {dirfield::Discontinuity::source(test::Point(-0.33, 0.296, 0.13), 0.05).with_reference(test::Vector(0, 0, 1)),
-                dirfield::Discontinuity::sink(test::Point(0.02, -0.46, 0.08), 0.1)};
-    on_sphere = {dirfield::Discontinuity::source(test::Point(0, 1, 0), 0.1).with_reference(test::Vector(0, 0, 1)),
-                 dirfield::Discontinuity::sink(test::Point(0, -1, 0), 0.1)};
+    on_bunny = data.on_bunny(1);
+    on_sphere = data.on_sphere(1);
   }
   SECTION("two sources (head, back) and two sinks (under the body, the front feet), alike on the sphere") {
-    // The sphere's are in the directions of the bunny's from its centroid.
-    const test::Vector up(0, 0, 1);
-    on_bunny = {dirfield::Discontinuity::source(test::Point(-0.33, 0.296, 0.13), 0.05).with_reference(up),
-                dirfield::Discontinuity::source(test::Point(0.153, 0.136, 0.091), 0.05).with_reference(up),
-                dirfield::Discontinuity::sink(test::Point(0.02, -0.46, 0.08), 0.1),
-                dirfield::Discontinuity::sink(test::Point(-0.26, -0.49, 0.0), 0.05)};
-    on_sphere = {dirfield::Discontinuity::source(test::Point(-0.514, 0.844, 0.154), 0.1).with_reference(up),
-                 dirfield::Discontinuity::source(test::Point(0.697, 0.71, 0.1), 0.1).with_reference(up),
-                 dirfield::Discontinuity::sink(test::Point(0.284, -0.957, 0.064), 0.1),
-                 dirfield::Discontinuity::sink(test::Point(-0.411, -0.902, -0.133), 0.1)};
+    on_bunny = data.on_bunny(2);
+    on_sphere = data.on_sphere(2);
   }
   const bool two = on_bunny.size() == 4;
   const auto a = dirfield::prepare_map_surface(bunny, params::point_map(pm).normal_map(nm).discontinuities(on_bunny));
@@ -232,7 +181,7 @@ TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
   const dirfield::Surface_map to_sphere(*a.fan, *b.fan), to_bunny(*b.fan, *a.fan);
   CHECK(to_sphere.unmatched_sources().empty());
   const auto m = dirfield::map_points(to_sphere, bunny, params::point_map(pm));
-  const Sphere_cover cover = sphere_cover(vertices, faces, m, on_bunny);
+  const auto cover = dirfield_programs::sphere_cover(vertices, faces, m, on_bunny);
   WARN("bunny onto the sphere: " << m.unmapped << " of " << bunny.size() << " unmapped; " << cover.flipped << " of "
                                  << cover.triangles << " triangles flipped (" << 100. * double(cover.flipped) / double(cover.triangles)
                                  << "%), " << cover.flipped_outside << " outside the spheres; areas / 4 pi: signed "
@@ -254,16 +203,9 @@ TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
   std::vector<test::Point> images;
   for (const auto& q : m.image) images.emplace_back(q.x(), q.y(), q.z());
   const auto back = dirfield::map_points(to_bunny, images);
-  CGAL::Bbox_3 box;
-  for (const auto& v : vertices) box += v.bbox();
-  const double diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
-                                    CGAL::square(box.zmax() - box.zmin()));
-  std::size_t close = 0;
-  for (std::size_t i = 0; i != bunny.size(); ++i)
-    close += m.mapped[i] && back.mapped[i] && std::sqrt(CGAL::squared_distance(back.image[i], work(bunny[i].first))) <= 0.01 * diagonal;
-  WARN("round trip within 1% of the diagonal: " << close << " of " << bunny.size() << " ("
-                                                << 100. * double(close) / double(bunny.size()) << "%)");
-  CHECK(double(close) >= 0.999 * double(bunny.size()));
+  const double close = dirfield_programs::round_trip_share(vertices, m, back, 0.01 * data.diagonal());
+  WARN("round trip within 1% of the diagonal: " << 100 * close << "% of the points");
+  CHECK(close >= 0.999);
 }
 
 TEST_CASE("map: surfaces with different numbers of sources or sinks are refused", "[map][errors]") {
