@@ -2,6 +2,7 @@
 // 2 usage), a one-line reason on stderr and no output file.
 #include "support.h"
 
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -275,4 +276,49 @@ TEST_CASE("cli: field options and their errors", "[cli][errors]") {
   CHECK(run("render " + in + " " + dir + "/x.png --size 10", dir).exit_code == 2);
   CHECK(run("render " + in + " " + dir + "/x.png --symmetry 3", dir).exit_code == 2);
   CHECK_FALSE(std::filesystem::exists(dir + "/x.png"));
+}
+
+TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
+  const std::string dir = test::scratch_folder("cli_map");
+  write_sphere_xyz(dir + "/a.xyz", 4000, 11);
+  std::string xyz;
+  for (const auto& [p, normal] : test::sphere_samples(5000, 12, 2))
+    xyz += std::to_string(p.x()) + " " + std::to_string(p.y()) + " " + std::to_string(p.z()) + " " +
+           std::to_string(normal.x()) + " " + std::to_string(normal.y()) + " " + std::to_string(normal.z()) + "\n";
+  test::write_text(dir + "/b.xyz", xyz);
+  const std::string poles = "--a-source 0,0,1,0.15 --a-sink 0,0,-1,0.15 --b-source 0,0,2,0.3 --b-sink 0,0,-2,0.3";
+  const Run map = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/map.ply " + poles, dir);
+  CHECK(map.exit_code == 0);
+  CHECK_THAT(map.out, Catch::Matchers::Contains("4000 mapped, 0 unmapped"));
+  const std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 4000\n"
+                             "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
+                             "property float nz\nproperty float mx\nproperty float my\nproperty float mz\n"
+                             "property uchar mapped\nproperty float theta\nproperty float t\nend_header\n";
+  const std::string ply = slurp(dir + "/map.ply");
+  REQUIRE(ply.rfind(header, 0) == 0);
+  REQUIRE(ply.size() == header.size() + 4000 * (3 * 8 + 6 * 4 + 1 + 2 * 4));
+  // Each image is near twice its point (the fields' own error aside: a few percent at this sampling).
+  std::vector<double> error;
+  for (std::size_t i = 0; i != 4000; ++i) {
+    const char* row = ply.data() + header.size() + i * 57;
+    double p[3];
+    float m[3];
+    std::memcpy(p, row, sizeof p);
+    std::memcpy(m, row + 36, sizeof m);
+    CHECK(row[48] == 1);
+    error.push_back(std::sqrt(CGAL::square(m[0] - 2 * p[0]) + CGAL::square(m[1] - 2 * p[1]) + CGAL::square(m[2] - 2 * p[2])) / 2);
+  }
+  WARN("map: |image - 2p| / 2: median " << test::quantile(error, 0.5) << ", max " << test::quantile(error, 1));
+  CHECK(test::quantile(error, 0.5) < 0.02);
+
+  const Run one_sink = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --a-source 0,0,1,0.15 "
+                           "--a-sink 0,0,-1,0.15 --b-source 0,0,2,0.3 --b-sink 0,0,-2,0.3 --b-sink 2,0,0,0.3", dir);
+  CHECK(one_sink.exit_code == 1);
+  // The second sphere's field has a saddle (two sinks, one source), which is warned about; then the error.
+  CHECK_THAT(one_sink.err, Catch::Matchers::Contains("warning: ") && Catch::Matchers::EndsWith("and 2)\n"));
+  CHECK_THAT(one_sink.err, Catch::Matchers::Contains("as many sources"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
+  const Run none = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --b-source 0,0,2,0.3", dir);
+  CHECK(none.exit_code == 2);
+  CHECK_THAT(none.err, Catch::Matchers::Contains("map needs --a-source"));
 }

@@ -12,6 +12,7 @@ const Command& normals_command();
 const Command& field_command();
 const Command& render_command();
 const Command& polar_command();
+const Command& map_command();
 const Command& streamlines_command();
 }  // namespace cli
 

@@ -37,14 +37,15 @@ std::vector<double> numbers(const std::string& option, const std::string& text) 
   return out;
 }
 
-dirfield::Discontinuity parse_discontinuity(const std::string& option, const std::string& text) {
+dirfield::Discontinuity parse_discontinuity(const std::string& option, dirfield::Discontinuity::Kind kind,
+                                            const std::string& text) {
   const std::vector<double> v = numbers(option, text);
   if (v.size() != 4 && v.size() != 7)
     throw Usage_error(option + ": expected X,Y,Z,R or X,Y,Z,R,RX,RY,RZ, got '" + text + "'");
   if (!(v[3] > 0)) throw Usage_error(option + ": the radius must be positive, got '" + text + "'");
   const Point center(v[0], v[1], v[2]);
-  dirfield::Discontinuity d = option == "--source" ? dirfield::Discontinuity::source(center, v[3])
-                                                   : dirfield::Discontinuity::sink(center, v[3]);
+  dirfield::Discontinuity d = kind == dirfield::Discontinuity::Kind::source ? dirfield::Discontinuity::source(center, v[3])
+                                                                          : dirfield::Discontinuity::sink(center, v[3]);
   if (v.size() == 7) {
     if (v[4] == 0 && v[5] == 0 && v[6] == 0) throw Usage_error(option + ": the reference direction is zero");
     d = d.with_reference(Vector(v[4], v[5], v[6]));
@@ -87,10 +88,11 @@ void read_directions(const std::string& file, std::size_t points, Field_setup& s
 
 }  // namespace
 
-Field_setup parse_field_options(const Arguments& args, std::size_t points) {
+Field_setup parse_field_options(const Arguments& args, std::size_t points, const std::string& prefix) {
   Field_setup setup;
-  for (const char* kind : {"source", "sink"})
-    for (const std::string& text : args.all(kind)) setup.discontinuities.push_back(parse_discontinuity(std::string("--") + kind, text));
+  using Kind = dirfield::Discontinuity::Kind;
+  for (const auto& [name, kind] : {std::pair(prefix + "source", Kind::source), std::pair(prefix + "sink", Kind::sink)})
+    for (const std::string& text : args.all(name)) setup.discontinuities.push_back(parse_discontinuity("--" + name, kind, text));
   setup.random_seed = unsigned(args.integer("random-seed", 0, 0, 4294967295L));
   setup.radius = args.real("radius", 0, 1e-300, 1e300);
   setup.passes = args.integer("passes", 10, 0, 100000);

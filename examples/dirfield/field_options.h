@@ -43,7 +43,8 @@ struct Field_setup {
 };
 
 /// Parses the field options (Usage_error for malformed values; IO_error for an unreadable --directions file).
-Field_setup parse_field_options(const Arguments& args, std::size_t points);
+/// The sources and sinks are --PREFIXsource and --PREFIXsink.
+Field_setup parse_field_options(const Arguments& args, std::size_t points, const std::string& prefix = "");
 
 /// A computed field with what the report needs.
 struct Field_run {

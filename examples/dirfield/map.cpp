@@ -1,0 +1,115 @@
+// dirfield map A B OUT.ply: maps the points of A onto B, two surfaces with the same numbers of sources and
+// sinks (see Surface_map.h).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#include "commands.h"
+#include "field_options.h"
+
+#include <dirfield/Field_sampler.h>
+#include <dirfield/Scalar_sampler.h>
+#include <dirfield/Streamline_fan.h>
+#include <dirfield/Surface_map.h>
+
+#include <iostream>
+#include <memory>
+
+namespace cli {
+namespace {
+
+/// One surface's field (harmonically guided unless --guide says otherwise) and the fan over it.
+struct Side {
+  Point_cloud cloud;
+  Field_setup setup;
+  Field_run run;
+  std::unique_ptr<dirfield::Field_sampler> sample;
+  std::unique_ptr<dirfield::MLS_projection> project;
+  std::unique_ptr<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>> potential;
+  std::unique_ptr<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>> fan;
+
+  Side(const std::string& file, const Arguments& args, const std::string& prefix, Report& report) : cloud(read_point_cloud(file)) {
+    setup = parse_field_options(args, cloud.points.size(), prefix);
+    if (args.text("guide", "").empty()) setup.guide = Field_setup::Guide::harmonic;
+    if (setup.discontinuities.empty()) throw Usage_error("map needs --" + prefix + "source and --" + prefix + "sink");
+    run = run_field(cloud, setup, report);
+    if (run.spurious > 0)
+      std::cerr << "map: warning: " << file << ": " << run.spurious
+                << " singularities besides the sources and sinks (saddles, where there are several of each?)\n";
+    about_input(cloud, [&] {
+      sample = std::make_unique<dirfield::Field_sampler>(run.graph, run.field);
+      project = std::make_unique<dirfield::MLS_projection>(run.graph, run.field.normals());
+      const auto np = dirfield::parameters::discontinuities(setup.discontinuities);
+      if (run.harmonic) {  // progress along the streamlines by the potential, as prepare_map_surface does
+        potential = std::make_unique<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>>(
+            run.graph, run.field.normals(), run.harmonic->potential);
+        fan = std::make_unique<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>>(
+            *sample, *project, np.line_progress(std::cref(*potential)));
+      } else {
+        fan = std::make_unique<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>>(*sample, *project, np);
+      }
+    });
+  }
+};
+
+int run_map_command(const Arguments& args) {
+  const Thread_limit threads(args.integer("threads", 0, 0, 1024));
+  Report report;
+  report.stage("first surface");
+  Side a(args.positional[0], args, "a-", report);
+  report.stage("second surface");
+  Side b(args.positional[1], args, "b-", report);
+  report.stage("map");
+  const dirfield::Surface_map a_to_b(*a.fan, *b.fan);
+  for (const std::size_t s : a_to_b.unmatched_sources())
+    std::cerr << "map: warning: source " << s << " reaches its sinks in another order on the second surface; its points are unmapped\n";
+  const auto m = dirfield::map_points(a_to_b, a.cloud.indices, dirfield::parameters::point_map(a.cloud.point_map()));
+  report.count("fan_streamlines", double(a.fan->number_of_lines() + b.fan->number_of_lines()));
+  report.count("unmapped_points", double(m.unmapped));
+
+  report.stage("write");
+  const std::size_t n = a.cloud.points.size();
+  std::vector<Vector> image(n);
+  std::vector<float> theta(n), t(n);
+  for (std::size_t i = 0; i != n; ++i) {
+    image[i] = Vector(m.image[i].x(), m.image[i].y(), m.image[i].z());
+    theta[i] = float(m.coordinates[i].theta);
+    t[i] = float(m.coordinates[i].t);
+  }
+  namespace IO = dirfield::IO;
+  IO::write_PLY(args.positional[2], a.cloud.indices,
+                dirfield::parameters::point_map(a.cloud.point_map()).normal_map(a.cloud.normal_map()),
+                IO::vector_property<float>({"mx", "my", "mz"}, CGAL::make_property_map(image)),
+                IO::scalar_property<unsigned char>("mapped", CGAL::make_property_map(m.mapped)),
+                IO::scalar_property<float>("theta", CGAL::make_property_map(theta)),
+                IO::scalar_property<float>("t", CGAL::make_property_map(t)));
+  report.end_stage();
+  std::cout << "map: " << n << " points, " << n - m.unmapped << " mapped, " << m.unmapped << " unmapped\n";
+  finish(report, args, threads, n);
+  return 0;
+}
+
+}  // namespace
+
+const Command& map_command() {
+  std::vector<Option> options;
+  for (const char* side : {"a-", "b-"})
+    for (const char* kind : {"source", "sink"})
+      options.push_back({std::string(side) + kind, "X,Y,Z,R[,RX,RY,RZ]",
+                         std::string("a ") + kind + " on the " + (side[0] == 'a' ? "first" : "second") +
+                             " surface: center, radius, optional reference direction",
+                         true});
+  for (const Option& o : field_options())
+    if (o.name != "source" && o.name != "sink" && o.name != "directions") options.push_back(o);
+  static const Command command{
+      "map",
+      {"A", "B", "OUT.ply"},
+      "Maps the points of A onto B: the i-th source of A goes with the i-th of B, likewise the sinks, and a\n"
+      "point goes where the streamline leaving the matched source at its angle reaches the same progress\n"
+      "(Surface_map.h). Both fields use --guide harmonic unless told otherwise (a map needs fields with no\n"
+      "singularity but the sources and sinks). Writes A's points in input order with mx my mz (the image on\n"
+      "B), mapped (0 where the point has no image), theta (angle at the source) and t.",
+      options,
+      run_map_command};
+  return command;
+}
+
+}  // namespace cli
