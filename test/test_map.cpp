@@ -91,9 +91,9 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
     // The map itself, without the fields' error: with the exact meridian field at the samples of both
     // spheres, every image is within 1% of the radius of 2p.
     for (auto* side : {&on_a, &on_b}) {
-      auto& field = side->field.field;
-      for (dirfield::Neighborhood_graph::Vertex v = 0; v != side->field.graph.number_of_vertices(); ++v) {
-        const auto p = side->field.graph.point(v) - CGAL::ORIGIN;
+      auto& field = side->field->field;
+      for (dirfield::Neighborhood_graph::Vertex v = 0; v != side->field->graph.number_of_vertices(); ++v) {
+        const auto p = side->field->graph.point(v) - CGAL::ORIGIN;
         if (!field.is_constrained(v)) field.set_direction(v, dirfield::internal::Vector(0, 0, -1) + p * (p.z() / p.squared_length()));
       }
     }
@@ -130,8 +130,8 @@ TEST_CASE("map: attributes go through the map both ways", "[map][transfer]") {
     height[i] = b[i].first.z();
     color[i] = {std::uint8_t(b[i].first.x() > 0 ? 255 : 0), 0, std::uint8_t(b[i].first.y() > 0 ? 255 : 0)};
   }
-  const auto z = dirfield::transfer_attribute(m, on_b.field.graph, height, 99.);
-  const auto c = dirfield::transfer_attribute(m, on_b.field.graph, color, {7, 7, 7}, dirfield::Transfer::nearest);
+  const auto z = dirfield::transfer_attribute(m, on_b.field->graph, height, 99.);
+  const auto c = dirfield::transfer_attribute(m, on_b.field->graph, color, {7, 7, 7}, dirfield::Transfer::nearest);
   std::vector<double> error;
   std::size_t right_quadrant = 0, clear = 0;
   for (std::size_t i = 0; i != a.size(); ++i) {
@@ -150,8 +150,8 @@ TEST_CASE("map: attributes go through the map both ways", "[map][transfer]") {
   CHECK(right_quadrant == clear);
   // Transfer::average cannot average what is not a number.
   const std::vector<std::string> names(b.size(), "b");
-  CHECK_THROWS_AS(dirfield::transfer_attribute(m, on_b.field.graph, names, std::string("-")), dirfield::Invalid_input);
-  CHECK(dirfield::transfer_attribute(m, on_b.field.graph, names, std::string("-"), dirfield::Transfer::nearest)[0] == "b");
+  CHECK_THROWS_AS(dirfield::transfer_attribute(m, on_b.field->graph, names, std::string("-")), dirfield::Invalid_input);
+  CHECK(dirfield::transfer_attribute(m, on_b.field->graph, names, std::string("-"), dirfield::Transfer::nearest)[0] == "b");
 }
 
 TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {

@@ -35,8 +35,8 @@ namespace dirfield {
 struct Map_surface {
   using Fan = Streamline_fan<Field_sampler, MLS_projection>;
 
-  Direction_field_result field;  ///< the graph, the field and what computing them reported
-  // Held by pointer: each refers to the ones before it, and the struct stays movable.
+  // Held by pointer: each refers to the ones before it, and a move must not change their addresses.
+  std::unique_ptr<Direction_field_result> field;  ///< the graph, the field and what computing them reported
   std::unique_ptr<Field_sampler> sample;
   std::unique_ptr<MLS_projection> project;
   std::unique_ptr<Scalar_sampler<internal::Large_vector<double>>> potential;  ///< with harmonic guidance
@@ -50,20 +50,21 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRan
 Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = parameters::default_values()) {
   Map_surface s;
   if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::guidance_t>::value)
-    s.field = compute_direction_field<ConcurrencyTag>(points, parameters::extend(np).guidance(Guidance::harmonic));
+    s.field = std::make_unique<Direction_field_result>(
+        compute_direction_field<ConcurrencyTag>(points, parameters::extend(np).guidance(Guidance::harmonic)));
   else
-    s.field = compute_direction_field<ConcurrencyTag>(points, np);
+    s.field = std::make_unique<Direction_field_result>(compute_direction_field<ConcurrencyTag>(points, np));
   const std::vector<Discontinuity> discontinuities =
       parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
-  s.singularities = find_singularities<ConcurrencyTag>(s.field.graph, s.field.field, np);
+  s.singularities = find_singularities<ConcurrencyTag>(s.field->graph, s.field->field, np);
   for (const Singularity& x : s.singularities)
-    if (!at_discontinuity(x, discontinuities, s.field.graph.radius())) s.spurious.push_back(x);
-  s.sample = std::make_unique<Field_sampler>(s.field.graph, s.field.field, np);
-  s.project = std::make_unique<MLS_projection>(s.field.graph, s.field.field.normals(), np);
+    if (!at_discontinuity(x, discontinuities, s.field->graph.radius())) s.spurious.push_back(x);
+  s.sample = std::make_unique<Field_sampler>(s.field->graph, s.field->field, np);
+  s.project = std::make_unique<MLS_projection>(s.field->graph, s.field->field.normals(), np);
   if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::line_progress_t>::value) {
-    if (s.field.harmonic) {
+    if (s.field->harmonic) {
       s.potential = std::make_unique<Scalar_sampler<internal::Large_vector<double>>>(
-          s.field.graph, s.field.field.normals(), s.field.harmonic->potential, np);
+          s.field->graph, s.field->field.normals(), s.field->harmonic->potential, np);
       s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project, parameters::extend(np).line_progress(std::cref(*s.potential)));
       return s;
     }
