@@ -10,9 +10,11 @@
 // The discontinuities match by order within their kind: the i-th source of A goes with the i-th source of
 // B, likewise the sinks (their reference directions fix where angles start on both). A point p of A gets
 // its polar coordinates from A's fan (Streamline_fan.h): the source and sink its streamline joins, its
-// angle theta at the source and its position along the streamline between the two spheres. On B, the fan
-// streamline leaving the matched source at the matched angle is followed to the same fraction of its
-// length and the point is projected onto B. Inside a source's sphere p maps by (distance / radius, angle)
+// angle theta at the source and its progress along the streamline between the two spheres (the fraction
+// of its length, or the fan's progress scalar: prepare_map_surface.h uses the harmonic potential). On B,
+// the fan streamline leaving the matched source at the matched angle is followed to the same progress and
+// the point is projected onto B. Both fans must measure progress the same way. Inside a source's sphere p
+// maps by (distance / radius, angle)
 // into the matched sphere; inside a sink's sphere by (distance / radius, the angle where the mapped
 // streamline enters the matched sink), so the map is continuous across every sphere's rim.
 //
