@@ -3,26 +3,20 @@
 // bad input.
 #include "field_support.h"
 
-#include <dirfield/IO/read_points.h>
 #include <dirfield/Surface_map.h>
 #include <dirfield/prepare_map_surface.h>
 
 #include <bunny_and_sphere.h>
 #include <map_quality.h>
 
-#include <CGAL/IO/OFF.h>
 #include <CGAL/Simple_cartesian.h>
-#include <CGAL/jet_smooth_point_set.h>
 
 using test::nm;
 using test::pm;
 using test::Point_with_normal;
-using WPoint = dirfield::internal::Point;
 namespace params = dirfield::parameters;
 
 namespace {
-
-WPoint work(const test::Point& p) { return WPoint(p.x(), p.y(), p.z()); }
 
 /// The discontinuities ds moved from the unit sphere onto the sphere of radius 2 (same directions, same
 /// angular radii).
@@ -40,7 +34,7 @@ std::vector<dirfield::Discontinuity> doubled(const std::vector<dirfield::Discont
 std::vector<double> doubling_errors(const std::vector<Point_with_normal>& points, const dirfield::Mapped_points& m) {
   std::vector<double> e;
   for (std::size_t i = 0; i != points.size(); ++i)
-    if (m.mapped[i]) e.push_back(std::sqrt(CGAL::squared_distance(m.image[i], work(CGAL::ORIGIN + (points[i].first - CGAL::ORIGIN) * 2))) / 2);
+    if (m.mapped[i]) e.push_back(std::sqrt(CGAL::squared_distance(m.image[i], dirfield::internal::to_work_point(CGAL::ORIGIN + (points[i].first - CGAL::ORIGIN) * 2))) / 2);
   return e;
 }
 
@@ -83,7 +77,7 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
   const auto back = dirfield::map_points(b_to_a, images);
   std::vector<double> trip;
   for (std::size_t i = 0; i != a.size(); ++i)
-    if (m.mapped[i] && back.mapped[i]) trip.push_back(std::sqrt(CGAL::squared_distance(back.image[i], work(a[i].first))));
+    if (m.mapped[i] && back.mapped[i]) trip.push_back(std::sqrt(CGAL::squared_distance(back.image[i], dirfield::internal::to_work_point(a[i].first))));
   WARN("round trip: p99.9 " << test::quantile(trip, 0.999) << ", max " << test::quantile(trip, 1));
   CHECK(test::quantile(trip, 0.999) < 0.01 * std::sqrt(12.));  // 1% of the bounding box's diagonal
 

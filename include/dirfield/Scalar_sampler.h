@@ -3,10 +3,11 @@
 //   dirfield::Scalar_sampler potential(graph, field.normals(), harmonic.potential);
 //   double u = potential(x);
 //
-// The value at x is the constant term of the weighted least-squares linear fit, in the tangent plane of the
-// sample nearest x, of the values within `neighbor_radius` (default: the graph's radius h) of x (where
-// fewer than 6 are, the 6 nearest), weighted by exp(-d^2 / h^2); where the samples do not span the plane,
-// their weighted mean. Points with no sample within the radius get NaN. The graph, the normals and the
+// The value at x is the constant term of the weighted least-squares quadratic fit (linear where fewer than
+// 12 samples are used), in the tangent plane of the sample nearest x, of the values within
+// `neighbor_radius` (default: the graph's radius h) of x (where fewer than 6 are, the 6 nearest), weighted
+// by exp(-d^2 / h^2); where the fit is ill-conditioned, their weighted mean. Points with no sample within
+// the radius get NaN. The graph, the normals and the
 // values must outlive the sampler; calls are thread-safe.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -51,7 +52,7 @@ class Scalar_sampler {
     const internal::Frame frame(samples_.normal(nearest));
     // Weighted least squares for u ~ c0 + c1 x + c2 y + c3 x^2 + c4 x y + c5 y^2 (offsets in units of
     // the support), the quadratic terms only with enough samples.
-    const int terms = found.size() >= 12 && quadratic_ ? 6 : 3;
+    const int terms = found.size() >= 12 ? 6 : 3;
     Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Zero();
     Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Zero();
     double sum = 0, total = 0;
@@ -78,7 +79,6 @@ class Scalar_sampler {
   internal::Sample_search samples_;
   const ValueArray* values_;
   double radius_ = 0;
-  bool quadratic_ = true;
 };
 
 }  // namespace dirfield
