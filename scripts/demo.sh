@@ -4,7 +4,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/build.sh bunny_normals sources_and_sinks line_and_cross_fields bunny_polar bunny_to_sphere dirfield_cli
+bash scripts/build.sh bunny_normals sources_and_sinks line_and_cross_fields bunny_polar bunny_to_sphere texture_bunny dirfield_cli
 mkdir -p build/demo
 data=${DIRFIELD_DATA_DIR:-$root/build/data}
 build/release/examples/dirfield/dirfield info "$data/meshes/bunny00.off"
@@ -17,4 +17,6 @@ build/release/examples/line_and_cross_fields build/demo
 build/release/examples/bunny_polar build/demo
 # The main job: the bunny mapped onto the unit sphere and back, with a checkerboard carried over.
 build/release/examples/bunny_to_sphere build/demo
+# The paper's Figures 7 and 8: textures synthesized on the bunny, oriented by its field.
+build/release/examples/texture_bunny build/demo
 echo "demo.sh: the outputs are in build/demo"

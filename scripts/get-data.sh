@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Puts the real test data in one folder (default build/data, or $DIRFIELD_DATA_DIR), from Debian packages:
-# CGAL's demo data (libcgal-demo). Nothing is downloaded from elsewhere and nothing is committed.
+# CGAL's demo data (libcgal-demo) and GIMP's texture patterns (gimp-data), copied to patterns/. Nothing is
+# downloaded from elsewhere and nothing is committed.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 dest=${DIRFIELD_DATA_DIR:-$root/build/data}
@@ -22,4 +23,15 @@ if [ ${#missing[@]} -gt 0 ]; then
   mkdir -p "$dest"
   tar -xzf "$cgal_data" -C "$dest" --strip-components=1 "${missing[@]}"
 fi
-echo "data in $dest: ${#files[@]} files"
+gimp_patterns=/usr/share/gimp/2.0/patterns
+patterns=(Animal/leopard Wood/pine Wood/wood1 Wood/bark Stone/brick Fabric/burlap Plant/leaves Legacy/Stripes2px)
+if [ ! -d "$gimp_patterns" ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "get-data.sh: GIMP's patterns are missing; as root run: apt-get install -y --no-install-recommends gimp-data" >&2
+    exit 1
+  fi
+  apt-get install -y --no-install-recommends gimp-data >/dev/null
+fi
+mkdir -p "$dest/patterns"
+for p in "${patterns[@]}"; do cp -u "$gimp_patterns/$p.pat" "$dest/patterns/"; done
+echo "data in $dest: ${#files[@]} files, ${#patterns[@]} patterns"

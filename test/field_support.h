@@ -7,6 +7,7 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/estimate_normals.h>
 
 #include <CGAL/IO/OFF.h>
 
@@ -51,6 +52,19 @@ inline std::vector<Point_with_normal> mesh_with_normals(const std::string& file)
   }
   return out;
 }
+
+/// bunny00.off's vertices with normals estimated by dirfield (the mesh's own are ignored).
+inline std::vector<Point_with_normal> bunny_with_estimated_normals() {
+  auto bunny = mesh_with_normals(dirfield_data::file("meshes/bunny00.off"));
+  for (auto& p : bunny) p.second = CGAL::NULL_VECTOR;
+  dirfield::estimate_normals(bunny, dirfield::parameters::point_map(pm).normal_map(nm));
+  return bunny;
+}
+
+/// A source on the bunny's head and a sink under its front feet.
+inline const std::vector<dirfield::Discontinuity> bunny_head_to_feet = {
+    dirfield::Discontinuity::source(Point(-0.33, 0.296, 0.13), 0.05),
+    dirfield::Discontinuity::sink(Point(-0.26, -0.49, 0.0), 0.05)};
 
 }  // namespace test
 

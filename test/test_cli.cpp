@@ -2,6 +2,8 @@
 // 2 usage), a one-line reason on stderr and no output file.
 #include "support.h"
 
+#include <dirfield/IO/PNG.h>
+
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -321,4 +323,49 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
   const Run none = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --b-source 0,0,2,0.3", dir);
   CHECK(none.exit_code == 2);
   CHECK_THAT(none.err, Catch::Matchers::Contains("map needs --a-source"));
+}
+
+TEST_CASE("cli: texture from a PNG exemplar, and its errors", "[cli][texture]") {
+  const std::string dir = test::scratch_folder("cli_texture");
+  write_sphere_xyz(dir + "/sphere.xyz", 4000, 13);
+  dirfield::IO::Image exemplar(24, 20);
+  for (int y = 0; y != 20; ++y)
+    for (int x = 0; x != 24; ++x) exemplar.pixel(x, y)[0] = std::uint8_t(10 * x), exemplar.pixel(x, y)[1] = std::uint8_t(12 * y);
+  dirfield::IO::write_PNG(dir + "/exemplar.png", exemplar);
+  const std::string in = dir + "/sphere.xyz", png = dir + "/exemplar.png";
+  const Run texture = run("texture " + in + " " + png + " " + dir + "/texture.ply --guide harmonic --source 0,0,1,0.2 "
+                          "--sink 0,0,-1,0.2 --neighborhood 5 --random-seed 3 --report " + dir + "/texture.json", dir);
+  CHECK(texture.exit_code == 0);
+  const std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 4000\n"
+                             "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
+                             "property float nz\nproperty float dx\nproperty float dy\nproperty float dz\n"
+                             "property uchar constrained\nproperty float dist\nproperty float potential\n"
+                             "property uchar red\nproperty uchar green\nproperty uchar blue\nend_header\n";
+  const std::string ply = slurp(dir + "/texture.ply");
+  REQUIRE(ply.rfind(header, 0) == 0);
+  const std::size_t row = 3 * 8 + 6 * 4 + 1 + 2 * 4 + 3;
+  REQUIRE(ply.size() == header.size() + 4000 * row);
+  for (std::size_t i = 0; i != 4000; ++i) {  // every color is one of the exemplar's
+    const auto* c = reinterpret_cast<const std::uint8_t*>(ply.data() + header.size() + i * row + row - 3);
+    REQUIRE((c[0] % 10 == 0 && c[0] < 240 && c[1] % 12 == 0 && c[1] < 240 && c[2] == 255));
+  }
+  CHECK_THAT(slurp(dir + "/texture.json"), Catch::Matchers::Contains("\"texture_random_choices\": 1,"));
+  CHECK(run("texture " + in + " " + png + " " + dir + "/exhaustive.ply --exhaustive --neighborhood 3", dir).exit_code == 0);
+
+  for (const auto& [options, code, message] : std::vector<std::tuple<std::string, int, std::string>>{
+           {"--neighborhood 6", 2, "must be odd"},
+           {"--neighborhood 41", 2, "--neighborhood"},
+           {"--texel 0", 2, "--texel"},
+           {"--texture-direction 1", 2, "--texture-direction"},
+           {"--refinement-passes -1", 2, "--refinement-passes"}}) {
+    const Run bad = run("texture " + in + " " + png + " " + dir + "/bad.ply " + options, dir);
+    CHECK(bad.exit_code == code);
+    CHECK_THAT(bad.err, Catch::Matchers::Contains(message));
+    CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
+  }
+  test::write_text(dir + "/broken.pat", "GPAT?");
+  const Run broken = run("texture " + in + " " + dir + "/broken.pat " + dir + "/bad.ply", dir);
+  CHECK(broken.exit_code == 1);
+  CHECK_THAT(broken.err, Catch::Matchers::Contains("broken.pat: not a GIMP pattern"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
 }

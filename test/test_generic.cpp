@@ -7,6 +7,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/estimate_normals.h>
+#include <dirfield/synthesize_texture.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -27,6 +28,7 @@ struct Outcome {
   std::vector<test::Vector> normals;
   std::vector<test::Vector> directions;  ///< of the harmonically guided field
   std::vector<double> potential;
+  std::vector<std::array<std::uint8_t, 3>> colors;  ///< a texture synthesized on that field
   std::size_t read_back = 0;
 };
 
@@ -35,12 +37,19 @@ template <class PointRange, class NP>
 void guided_field(PointRange& points, const NP& np, Outcome& out) {
   const auto result = dirfield::compute_direction_field(
       points, np.discontinuities(test::poles(0.2)).guidance(dirfield::Guidance::harmonic));
+  // An exemplar whose pixels all differ: red by column, green by row.
+  dirfield::IO::Image exemplar(16, 16);
+  for (int y = 0; y != 16; ++y)
+    for (int x = 0; x != 16; ++x) exemplar.pixel(x, y)[0] = std::uint8_t(16 * x), exemplar.pixel(x, y)[1] = std::uint8_t(16 * y);
+  const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar);
   out.directions.resize(points.size());
   out.potential.resize(points.size());
+  out.colors.resize(points.size());
   for (std::uint32_t v = 0; v != result.graph.number_of_vertices(); ++v) {
     const auto& d = result.field.direction(v);
     out.directions[result.graph.input_index(v)] = test::Vector(d.x(), d.y(), d.z());
     out.potential[result.graph.input_index(v)] = result.harmonic->potential[v];
+    out.colors[result.graph.input_index(v)] = texture.color[v];
   }
 }
 
@@ -91,6 +100,12 @@ void check_same_field(const Outcome& a, const Outcome& reference, double toleran
   }
   CHECK(worst < tolerance_degrees);
   CHECK(potential < tolerance_degrees / 100);
+  // The texture: the same where the fields agree to rounding; otherwise (float input) only valid.
+  const bool from_exemplar = std::all_of(a.colors.begin(), a.colors.end(), [](const auto& c) {
+    return c[0] % 16 == 0 && c[1] % 16 == 0 && c[2] == 255;
+  });
+  CHECK(from_exemplar);
+  if (tolerance_degrees <= 1e-6) CHECK(a.colors == reference.colors);
 }
 
 void check_same(const Outcome& a, const Outcome& reference, double normal_tolerance_degrees) {

@@ -67,17 +67,6 @@ std::string describe(const std::vector<dirfield::Singularity>& singularities, co
   return out.str();
 }
 
-std::vector<Point_with_normal> bunny_with_estimated_normals() {
-  auto bunny = test::mesh_with_normals(dirfield_data::file("meshes/bunny00.off"));
-  for (auto& p : bunny) p.second = CGAL::NULL_VECTOR;
-  dirfield::estimate_normals(bunny, params::point_map(pm).normal_map(nm));
-  return bunny;
-}
-
-const std::vector<dirfield::Discontinuity> bunny_head_to_feet = {
-    dirfield::Discontinuity::source(test::Point(-0.33, 0.296, 0.13), 0.05),
-    dirfield::Discontinuity::sink(test::Point(-0.26, -0.49, 0.0), 0.05)};
-
 }  // namespace
 
 TEST_CASE("guides: harmonic guidance on the unit sphere follows the meridians", "[guides][sphere]") {
@@ -134,8 +123,8 @@ TEST_CASE("guides: harmonic guidance on the unit sphere follows the meridians", 
 TEST_CASE("guides: the bunny with harmonic guidance has no singularity but the source and the sink",
           "[guides][data]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
-  const auto bunny = bunny_with_estimated_normals();
-  const auto& ds = bunny_head_to_feet;
+  const auto bunny = test::bunny_with_estimated_normals();
+  const auto& ds = test::bunny_head_to_feet;
   const auto g = harmonic_field(bunny, ds, params::default_values());
   INFO("gradient:" << describe(g.before, ds, g.graph.radius()) << "\nrelaxed:" << describe(g.after, ds, g.graph.radius()));
   for (const auto* found : {&g.before, &g.after}) {
@@ -246,7 +235,7 @@ TEST_CASE("guides: line and cross fields on the sphere have indices in 1/N summi
 TEST_CASE("guides: the guide weight is a dial between smoothness and the bunny's curvature lines",
           "[guides][data][curvature]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
-  const auto bunny = bunny_with_estimated_normals();
+  const auto bunny = test::bunny_with_estimated_normals();
   const auto graph = dirfield::build_neighborhood_graph(bunny, params::point_map(pm));
   auto field = dirfield::make_direction_field(bunny, graph, params::point_map(pm).normal_map(nm).symmetry_order(2));
   const auto curvatures = dirfield::principal_curvatures(graph, field);

@@ -47,11 +47,23 @@ struct Bunny_and_sphere {
         .normal_map(CGAL::Second_of_pair_property_map<Point_with_normal>());
   }
 
-  Bunny_and_sphere() {
+  /// bunny00.off's vertices with estimated normals (and its triangles, if asked).
+  static std::vector<Point_with_normal> read_bunny(std::vector<Point>* mesh_vertices = nullptr,
+                                                   std::vector<std::vector<std::size_t>>* mesh_faces = nullptr) {
     const std::string mesh = dirfield_data::file("meshes/bunny00.off");
-    if (!CGAL::IO::read_OFF(mesh, vertices, faces)) throw std::runtime_error(mesh + ": cannot read the mesh");
-    for (const Point& v : vertices) bunny.emplace_back(v, Vector(0, 0, 0));
-    dirfield::estimate_normals(bunny, np());
+    std::vector<Point> v;
+    std::vector<std::vector<std::size_t>> f;
+    if (!CGAL::IO::read_OFF(mesh, v, f)) throw std::runtime_error(mesh + ": cannot read the mesh");
+    std::vector<Point_with_normal> out;
+    for (const Point& p : v) out.emplace_back(p, Vector(0, 0, 0));
+    dirfield::estimate_normals(out, np());
+    if (mesh_vertices) *mesh_vertices = std::move(v);
+    if (mesh_faces) *mesh_faces = std::move(f);
+    return out;
+  }
+
+  Bunny_and_sphere() {
+    bunny = read_bunny(&vertices, &faces);
     dirfield::IO::read_points(dirfield_data::file("points_3/sphere_20k_normal.xyz"), std::back_inserter(sphere), np());
     CGAL::jet_smooth_point_set<CGAL::Sequential_tag>(sphere, 96, CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Point_with_normal>()));
     dirfield::estimate_normals(sphere, np());
@@ -75,6 +87,11 @@ struct Bunny_and_sphere {
             dirfield::Discontinuity::source(Point(0.697, 0.71, 0.1), 0.1).with_reference(up),
             dirfield::Discontinuity::sink(Point(0.284, -0.957, 0.064), 0.1),
             dirfield::Discontinuity::sink(Point(-0.411, -0.902, -0.133), 0.1)};
+  }
+
+  /// A source on top of the head and a sink under the front feet (the texture example's and benchmark's).
+  static std::vector<dirfield::Discontinuity> head_to_feet() {
+    return {dirfield::Discontinuity::source(Point(-0.33, 0.296, 0.13), 0.05), dirfield::Discontinuity::sink(Point(-0.26, -0.49, 0.0), 0.05)};
   }
 
   /// The bunny's bounding-box diagonal.

@@ -14,6 +14,7 @@ const Command& render_command();
 const Command& polar_command();
 const Command& map_command();
 const Command& streamlines_command();
+const Command& texture_command();
 }  // namespace cli
 
 #endif  // DIRFIELD_COMMANDS_H

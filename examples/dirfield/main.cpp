@@ -14,7 +14,7 @@
 namespace {
 
 const std::vector<const cli::Command*>& commands() {
-  static const std::vector<const cli::Command*> all = {&cli::info_command(), &cli::normals_command(), &cli::field_command(), &cli::polar_command(), &cli::map_command(), &cli::streamlines_command(), &cli::render_command()};
+  static const std::vector<const cli::Command*> all = {&cli::info_command(), &cli::normals_command(), &cli::field_command(), &cli::polar_command(), &cli::map_command(), &cli::streamlines_command(), &cli::texture_command(), &cli::render_command()};
   return all;
 }
 

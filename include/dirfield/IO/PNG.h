@@ -10,6 +10,7 @@
 #include <boost/gil.hpp>
 #include <boost/gil/extension/io/png.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <string>
@@ -33,6 +34,20 @@ struct Image {
     return rgb.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3;
   }
 };
+
+/// The w x h part of `image` from (x, y), wrapping around its edges (a tileable pattern stays so only if
+/// w and h divide its size).
+inline Image crop(const Image& image, int x, int y, int w, int h) {
+  Image out(w, h);
+  if (image.width <= 0 || image.height <= 0) return Image();
+  for (int j = 0; j != h; ++j)
+    for (int i = 0; i != w; ++i) {
+      const std::uint8_t* p = image.pixel(((x + i) % image.width + image.width) % image.width,
+                                          ((y + j) % image.height + image.height) % image.height);
+      std::copy(p, p + 3, out.pixel(i, j));
+    }
+  return out;
+}
 
 /// Writes `image` as PNG; whole or not at all (an `IO_error` leaves no file).
 inline void write_PNG(const std::string& filename, const Image& image) {

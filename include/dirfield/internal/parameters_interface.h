@@ -48,3 +48,12 @@ DIRFIELD_add_named_parameter(fan_spacing_t, fan_spacing, fan_spacing)
 DIRFIELD_add_named_parameter(fan_angles_t, fan_angles, fan_angles)
 DIRFIELD_add_named_parameter(maximum_fan_lines_t, maximum_fan_lines, maximum_fan_lines)
 DIRFIELD_add_named_parameter(line_progress_t, line_progress, line_progress)
+
+// texture synthesis
+DIRFIELD_add_named_parameter(texture_neighborhood_t, texture_neighborhood, texture_neighborhood)
+DIRFIELD_add_named_parameter(texel_spacing_t, texel_spacing, texel_spacing)
+DIRFIELD_add_named_parameter(texture_direction_t, texture_direction, texture_direction)
+DIRFIELD_add_named_parameter(texture_search_t, texture_search, texture_search)
+DIRFIELD_add_named_parameter(refinement_passes_t, refinement_passes, refinement_passes)
+DIRFIELD_add_named_parameter(coherence_candidates_t, coherence_candidates, coherence_candidates)
+DIRFIELD_add_named_parameter(color_deviation_t, color_deviation, color_deviation)

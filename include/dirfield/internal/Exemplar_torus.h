@@ -1,0 +1,117 @@
+// Internal: a texture exemplar as texture synthesis reads it: float RGB in [0, 1] on a torus (the exemplar
+// wraps around at its edges, as GIMP's tileable patterns do), padded so that no window needs a modulo, and
+// the errors between a neighborhood grid and the exemplar's windows.
+//
+// A window at position (x, y) puts grid cell (i, j) (i along the texture's x axis, j along its y axis) on
+// pixel (x + i, y - j): image rows grow downward while j grows to the left of the x axis, seen from outside.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_INTERNAL_EXEMPLAR_TORUS_H
+#define DIRFIELD_INTERNAL_EXEMPLAR_TORUS_H
+
+#include <dirfield/IO/PNG.h>
+#include <dirfield/errors.h>
+#include <dirfield/internal/parallel.h>
+
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace dirfield {
+namespace internal {
+
+/// One assigned cell of a neighborhood grid: where it falls in a window, and the color it holds.
+struct Grid_cell {
+  std::int32_t offset;  ///< padded index of the cell in the window at (0, 0)
+  std::array<float, 3> color;
+};
+
+class Exemplar_torus {
+ public:
+  Exemplar_torus(const IO::Image& image, int pad)
+      : width_(image.width), height_(image.height), pad_(pad), padded_width_(image.width + 2 * pad) {
+    if (image.width <= 0 || image.height <= 0 || image.rgb.size() != std::size_t(image.width) * std::size_t(image.height) * 3)
+      throw Invalid_input("texture exemplar: empty or inconsistent image");
+    const std::size_t padded = std::size_t(padded_width_) * std::size_t(height_ + 2 * pad);
+    for (auto& plane : planes_) plane.resize(padded);
+    interleaved_.resize(3 * padded);
+    for (int y = -pad; y != height_ + pad; ++y)
+      for (int x = -pad; x != width_ + pad; ++x) {
+        const std::uint8_t* p = image.pixel(wrap(x, width_), wrap(y, height_));
+        const std::size_t k = padded_index(x, y);
+        for (int c = 0; c != 3; ++c) planes_[c][k] = interleaved_[3 * k + std::size_t(c)] = float(p[c]) / 255.f;
+      }
+  }
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  int pad() const { return pad_; }
+  std::size_t pixels() const { return std::size_t(width_) * std::size_t(height_); }
+
+  /// x in [-pad, width + pad), y in [-pad, height + pad).
+  std::size_t padded_index(int x, int y) const { return std::size_t(y + pad_) * std::size_t(padded_width_) + std::size_t(x + pad_); }
+  /// The padded index of pixel p's window corner, for a cell offset (see Grid_cell).
+  std::size_t window_base(std::uint32_t p) const { return std::size_t(p / std::uint32_t(width_)) * std::size_t(padded_width_) + p % std::uint32_t(width_); }
+  std::int32_t cell_offset(int i, int j) const { return std::int32_t(padded_index(i, -j)); }
+  /// The pixel at (x, y), wrapped onto the exemplar.
+  std::uint32_t pixel(int x, int y) const { return std::uint32_t(wrap(y, height_) * width_ + wrap(x, width_)); }
+  std::array<float, 3> color(std::uint32_t p) const {
+    const float* c = &interleaved_[3 * padded_index(int(p % std::uint32_t(width_)), int(p / std::uint32_t(width_)))];
+    return {c[0], c[1], c[2]};
+  }
+  /// The mean squared RGB difference (each channel in [0, 1], averaged over channels and cells) between the
+  /// cells and the window at pixel p.
+  float window_error(const std::vector<Grid_cell>& cells, std::uint32_t p) const {
+    const std::size_t base = window_base(p);
+    float sum = 0;
+    for (const Grid_cell& cell : cells) {
+      const float* e = &interleaved_[3 * (base + std::size_t(cell.offset))];
+      const float d0 = e[0] - cell.color[0], d1 = e[1] - cell.color[1], d2 = e[2] - cell.color[2];
+      sum += d0 * d0 + d1 * d1 + d2 * d2;
+    }
+    return sum / float(3 * cells.size());
+  }
+
+  /// `window_error` at every pixel (errors[p]), row blocks in parallel with a parallel tag.
+  template <class ConcurrencyTag>
+  void all_window_errors(const std::vector<Grid_cell>& cells, std::vector<float>& errors) const {
+    errors.assign(pixels(), 0.f);
+    const float scale = 1.f / float(3 * cells.size());
+    for_each_block<ConcurrencyTag>(std::size_t(height_), 16, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t y = begin; y != end; ++y) {
+        float* row = &errors[y * std::size_t(width_)];
+        for (const Grid_cell& cell : cells)
+          for (int c = 0; c != 3; ++c) {
+            // Cell by cell over a whole row: contiguous, so the compiler vectorizes it.
+            const float* e = &planes_[c][y * std::size_t(padded_width_) + std::size_t(cell.offset)];
+            const float target = cell.color[std::size_t(c)];
+            for (int x = 0; x != width_; ++x) row[x] += (e[x] - target) * (e[x] - target);
+          }
+        for (int x = 0; x != width_; ++x) row[x] *= scale;
+      }
+    });
+  }
+
+  /// Pixel p's whole window (every cell, the center included), 3 N^2 values, for similarity search.
+  void window(std::uint32_t p, int radius, float* out) const {
+    const std::size_t base = window_base(p);
+    for (int j = -radius; j <= radius; ++j)
+      for (int i = -radius; i <= radius; ++i) {
+        const float* e = &interleaved_[3 * (base + std::size_t(cell_offset(i, j)))];
+        *out++ = e[0], *out++ = e[1], *out++ = e[2];
+      }
+  }
+
+ private:
+  static int wrap(int v, int n) { return ((v % n) + n) % n; }
+
+  int width_, height_, pad_, padded_width_;
+  std::array<std::vector<float>, 3> planes_;
+  std::vector<float> interleaved_;
+};
+
+}  // namespace internal
+}  // namespace dirfield
+
+#endif  // DIRFIELD_INTERNAL_EXEMPLAR_TORUS_H

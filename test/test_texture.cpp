@@ -1,0 +1,303 @@
+// Texture synthesis: stripes follow the field on a plane and on the sphere, colors come from the exemplar,
+// the same seed gives the same texture at any thread count, the accelerated search matches as well as the
+// exhaustive one on the bunny, exemplar files, and bad input.
+#include "field_support.h"
+
+#include <dirfield/IO/read_exemplar.h>
+#include <dirfield/compute_direction_field.h>
+#include <dirfield/synthesize_texture.h>
+
+#include <tbb/global_control.h>
+
+#include <fstream>
+#include <set>
+
+namespace params = dirfield::parameters;
+using dirfield::Texture_search;
+using Vertex = dirfield::Neighborhood_graph::Vertex;
+
+namespace {
+
+/// Horizontal stripes, `period` rows (dark half, light half), as a width x height exemplar.
+dirfield::IO::Image stripes(int width, int height, int period) {
+  dirfield::IO::Image image(width, height);
+  for (int y = 0; y != height; ++y)
+    for (int x = 0; x != width; ++x) {
+      const bool dark = (y / (period / 2)) % 2 == 1;
+      const std::array<std::uint8_t, 3> c = dark ? std::array<std::uint8_t, 3>{40, 60, 30} : std::array<std::uint8_t, 3>{220, 200, 90};
+      std::copy(c.begin(), c.end(), image.pixel(x, y));
+    }
+  return image;
+}
+
+/// A smooth, varied exemplar: overlapping color waves.
+dirfield::IO::Image waves(int width, int height) {
+  dirfield::IO::Image image(width, height);
+  for (int y = 0; y != height; ++y)
+    for (int x = 0; x != width; ++x) {
+      std::uint8_t* p = image.pixel(x, y);
+      p[0] = std::uint8_t(127 + 120 * std::sin(2 * M_PI * x / width * 2));
+      p[1] = std::uint8_t(127 + 120 * std::sin(2 * M_PI * (x + y) / width * 3));
+      p[2] = std::uint8_t(127 + 120 * std::cos(2 * M_PI * y / height * 2));
+    }
+  return image;
+}
+
+/// n uniform random points on the unit square of the plane z = 0 (seeded).
+std::vector<test::Point> plane_samples(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<test::Point> out(n);
+  for (auto& p : out) p = test::Point(u(rng), u(rng), 0);
+  return out;
+}
+
+double luminance(const std::array<std::uint8_t, 3>& c) { return 0.299 * c[0] + 0.587 * c[1] + 0.114 * c[2]; }
+
+/// The color autocorrelation at an offset: the Pearson correlation of the luminance of each vertex v that
+/// `step(v)` accepts with that of the sample nearest to step(v)'s point (if within half a texel).
+template <class Step>
+double autocorrelation(const dirfield::Neighborhood_graph& graph, const dirfield::Texture_result& texture, const Step& step) {
+  const dirfield::internal::Point_tree tree(graph.points(), CGAL::Sequential_tag());
+  std::vector<std::pair<std::uint32_t, double>> found;
+  double sa = 0, sb = 0, saa = 0, sbb = 0, sab = 0, m = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    test::Point q;
+    if (!step(v, q)) continue;
+    found.clear();
+    tree.nearest(q, 1, found);
+    if (found.empty() || std::sqrt(found.front().second) > 0.5 * texture.texel_spacing) continue;
+    const double a = luminance(texture.color[v]), b = luminance(texture.color[found.front().first]);
+    sa += a, sb += b, saa += a * a, sbb += b * b, sab += a * b, m += 1;
+  }
+  REQUIRE(m > 1000);
+  const double covariance = sab / m - sa / m * sb / m;
+  return covariance / std::sqrt((saa / m - sa * sa / m / m) * (sbb / m - sb * sb / m / m));
+}
+
+bool in_exemplar(const dirfield::IO::Image& exemplar, const std::vector<std::array<std::uint8_t, 3>>& colors) {
+  std::set<std::array<std::uint8_t, 3>> palette;
+  for (int y = 0; y != exemplar.height; ++y)
+    for (int x = 0; x != exemplar.width; ++x) {
+      const std::uint8_t* p = exemplar.pixel(x, y);
+      palette.insert({p[0], p[1], p[2]});
+    }
+  return std::all_of(colors.begin(), colors.end(), [&](const auto& c) { return palette.count(c) == 1; });
+}
+
+/// A plane's graph with a constant field at angle phi to +x, of symmetry N.
+struct Plane {
+  dirfield::Neighborhood_graph graph;
+  dirfield::Direction_field field;
+  test::Vector along, across;
+  Plane(std::size_t n, double phi, int symmetry) : along(std::cos(phi), std::sin(phi), 0), across(-std::sin(phi), std::cos(phi), 0) {
+    const auto points = plane_samples(n, 5);
+    graph = dirfield::build_neighborhood_graph(points, params::default_values());
+    field = dirfield::Direction_field(dirfield::internal::Vector_array(n, dirfield::internal::Vector(0, 0, 1)), symmetry);
+    for (Vertex v = 0; v != n; ++v) field.set_direction(v, along);
+  }
+  /// The autocorrelation at `distance` along u, for vertices 0.15 or more from the square's edges.
+  double correlation(const dirfield::Texture_result& texture, const test::Vector& u, double distance) const {
+    return autocorrelation(graph, texture, [&](Vertex v, test::Point& q) {
+      const auto& p = graph.point(v);
+      q = p + u * distance;
+      return p.x() > 0.15 && p.x() < 0.85 && p.y() > 0.15 && p.y() < 0.85;
+    });
+  }
+};
+
+}  // namespace
+
+// The measure: the Pearson correlation of the luminance at pairs of samples a given offset apart. Stripes
+// 8 texels wide (4 dark, 4 light) along the field make it +1 along the field at any distance and -1 across
+// at half a period; noise makes it 0. Thresholds: at least 0.7 along at one period, at most -0.5 across
+// at half a period.
+TEST_CASE("texture: on a plane, stripes follow a constant field", "[texture]") {
+  const Plane plane(20000, 0.5, 1);
+  const auto exemplar = stripes(32, 32, 8);
+  for (const auto search : {Texture_search::accelerated, Texture_search::exhaustive}) {
+    const auto texture = dirfield::synthesize_texture(plane.graph, plane.field, exemplar, params::texture_search(search));
+    const double period = 8 * texture.texel_spacing;
+    const double along = plane.correlation(texture, plane.along, period), across = plane.correlation(texture, plane.across, period / 2);
+    WARN((search == Texture_search::exhaustive ? "exhaustive" : "accelerated") << " search, 20k plane samples, stripes of 8 texels: "
+         << "autocorrelation " << along << " along the field at one period, " << across << " across at half a period, "
+         << plane.correlation(texture, plane.across, period) << " across at one period");
+    CHECK(along >= 0.7);
+    // The paper's search draws among the many windows that fit a two-color neighborhood equally well, and
+    // the stripes' phase wanders: they follow the field but vary in width. The default search keeps them.
+    if (search == Texture_search::accelerated) CHECK(across <= -0.5);
+    CHECK(texture.random_choices == 1);  // the seed alone
+    CHECK(in_exemplar(exemplar, texture.color));
+  }
+}
+
+TEST_CASE("texture: texture_direction turns the stripes to another of the field's directions", "[texture]") {
+  const Plane plane(20000, 0.5, 4);
+  const auto exemplar = stripes(32, 32, 8);
+  const auto texture = dirfield::synthesize_texture(plane.graph, plane.field, exemplar, params::texture_direction(1));
+  const double period = 8 * texture.texel_spacing;
+  // The cross field's second direction is across: the stripes now run that way.
+  CHECK(plane.correlation(texture, plane.across, period) >= 0.7);
+  CHECK(plane.correlation(texture, plane.along, period / 2) <= -0.5);
+  CHECK_THROWS_AS(dirfield::synthesize_texture(plane.graph, plane.field, exemplar, params::texture_direction(4)), dirfield::Invalid_input);
+}
+
+TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sphere]") {
+  const auto samples = test::sphere_samples(40000, 3);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(test::pm));
+  dirfield::internal::Vector_array normals;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) normals.push_back(graph.point(v) - CGAL::ORIGIN);
+  dirfield::Direction_field field(normals, 1);
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) field.set_direction(v, test::Vector(0, 0, -1));  // south
+  const auto texture = dirfield::synthesize_texture(graph, field, stripes(32, 32, 8), params::default_values());
+  const double period = 8 * texture.texel_spacing;
+  // From each vertex within `latitude` of the equator, along its meridian or its parallel, on the sphere.
+  // Meridians converge: stripes of constant width must end on the way to the poles, and where they do the
+  // correlation along them falls; within 20 degrees of the equator they narrow by at most 6%.
+  const auto move = [&](bool along_meridian, double distance, double latitude = 20 * M_PI / 180) {
+    return [&graph, along_meridian, distance, latitude](Vertex v, test::Point& q) {
+      const test::Vector p = graph.point(v) - CGAL::ORIGIN;
+      if (std::abs(p.z()) > std::sin(latitude)) return false;
+      const test::Vector east = CGAL::cross_product(test::Vector(0, 0, 1), p), south = CGAL::cross_product(east, p);
+      const test::Vector u = (along_meridian ? south : east) / std::sqrt((along_meridian ? south : east).squared_length());
+      q = CGAL::ORIGIN + p * std::cos(distance) + u * std::sin(distance);
+      return true;
+    };
+  };
+  const double along = autocorrelation(graph, texture, move(true, period)), across = autocorrelation(graph, texture, move(false, period / 2));
+  WARN("sphere, 40k samples, meridian field, stripes of 8 texels (" << texture.texel_spacing << "): autocorrelation " << along
+       << " along the meridians at one period, " << across << " along the parallels at half a period, within 20 degrees "
+       << "of the equator; within 45: " << autocorrelation(graph, texture, move(true, period, M_PI / 4)) << " and "
+       << autocorrelation(graph, texture, move(false, period / 2, M_PI / 4)));
+  // The plane's thresholds, except along the meridians: 0.5, not 0.7. The meridians part from the poles,
+  // and the stripes widen between them more than new ones split off, so a stripe's edge slants against
+  // its meridian (measured: 0.62 within 20 degrees of the equator, 0.58 within 45).
+  CHECK(along >= 0.5);
+  CHECK(across <= -0.5);
+}
+
+TEST_CASE("texture: colors come from the exemplar, and a seed gives the same texture at 1 and 2 threads", "[texture]") {
+  auto samples = test::sphere_samples(8000, 9);
+  const auto result = dirfield::compute_direction_field(
+      samples, params::point_map(test::pm).normal_map(test::nm).discontinuities(test::poles(0.2)).guidance(dirfield::Guidance::harmonic));
+  const auto exemplar = waves(40, 36);
+  for (const auto search : {Texture_search::accelerated, Texture_search::exhaustive}) {
+    std::vector<std::vector<std::array<std::uint8_t, 3>>> colors;
+    for (const int threads : {1, 2}) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+      const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar, params::texture_search(search).random_seed(11));
+      CHECK(in_exemplar(exemplar, texture.color));
+      CHECK(texture.color.size() == samples.size());
+      for (float e : texture.matching_error) REQUIRE(std::isfinite(e));
+      colors.push_back(texture.color);
+    }
+    CHECK(colors[0] == colors[1]);
+    const auto other = dirfield::synthesize_texture(result.graph, result.field, exemplar, params::texture_search(search).random_seed(12));
+    CHECK(other.color != colors[0]);
+  }
+}
+
+// Matching error: per vertex, the smallest mean squared RGB difference between its whole final grid and any
+// window of the exemplar (texture_matching_error), averaged over the vertices. Times are in the benchmark.
+TEST_CASE("texture: on the bunny the accelerated search matches within 15% of the exhaustive one", "[texture][data]") {
+  DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
+  DIRFIELD_REQUIRE_DATA("patterns/pine.pat");
+  auto bunny = test::bunny_with_estimated_normals();
+  const auto result = dirfield::compute_direction_field(
+      bunny, params::point_map(test::pm).normal_map(test::nm).discontinuities(test::bunny_head_to_feet).guidance(dirfield::Guidance::harmonic));
+  const auto pine = dirfield::IO::read_exemplar(dirfield_data::file("patterns/pine.pat"));
+  REQUIRE(pine.width == 64);
+  double error[2];
+  for (const auto search : {Texture_search::accelerated, Texture_search::exhaustive}) {
+    const auto texture = dirfield::synthesize_texture(result.graph, result.field, pine, params::texture_search(search));
+    const auto matching = dirfield::texture_matching_error(result.graph, result.field, pine, texture);
+    error[search == Texture_search::exhaustive] = std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size());
+    CHECK(in_exemplar(pine, texture.color));
+  }
+  WARN("bunny, pine.pat (64 x 56), 7 x 7: mean matching error " << error[0] << " accelerated, " << error[1] << " exhaustive");
+  CHECK(error[0] <= 1.15 * error[1]);
+}
+
+TEST_CASE("texture: disconnected parts, undirected points and an empty graph", "[texture]") {
+  auto points = plane_samples(4000, 1);
+  for (const auto& p : plane_samples(4000, 2)) points.push_back(test::Point(p.x() + 3, p.y(), 0));
+  const auto graph = dirfield::build_neighborhood_graph(points, params::default_values());
+  REQUIRE(graph.connected_components().count() == 2);
+  dirfield::Direction_field field(dirfield::internal::Vector_array(points.size(), dirfield::internal::Vector(0, 0, 1)), 1);
+  const auto texture = dirfield::synthesize_texture(graph, field, waves(32, 32));
+  CHECK(texture.seeds == 2);
+  CHECK(texture.undirected == points.size());
+  CHECK(texture.color.size() == points.size());
+  for (const auto& a : texture.axis) CHECK(std::abs(a.squared_length() - 1) < 1e-9);
+  CHECK(in_exemplar(waves(32, 32), texture.color));
+
+  const dirfield::Neighborhood_graph empty;
+  const auto none = dirfield::synthesize_texture(empty, dirfield::Direction_field({}, 1), waves(8, 8));
+  CHECK(none.color.empty());
+}
+
+TEST_CASE("texture: bad parameters get a clear error", "[texture]") {
+  const Plane plane(2000, 0, 1);
+  const auto exemplar = waves(16, 16);
+  const auto fails = [&](const auto& np, const std::string& words) {
+    CHECK_THROWS_WITH(dirfield::synthesize_texture(plane.graph, plane.field, exemplar, np), Catch::Contains(words));
+  };
+  fails(params::texture_neighborhood(6), "texture_neighborhood must be odd");
+  fails(params::texture_neighborhood(1), "texture_neighborhood must be odd");
+  fails(params::texture_neighborhood(33), "texture_neighborhood must be odd");
+  fails(params::texel_spacing(-1.), "texel_spacing must be positive");
+  fails(params::texel_spacing(std::nan("")), "texel_spacing must be positive");
+  fails(params::refinement_passes(-1), "refinement_passes");
+  fails(params::coherence_candidates(-2), "coherence_candidates");
+  fails(params::color_deviation(0.), "color_deviation");
+  fails(params::texture_direction(1), "texture_direction must be from 0 to 0");
+  CHECK_THROWS_WITH(dirfield::synthesize_texture(plane.graph, plane.field, dirfield::IO::Image()), Catch::Contains("empty"));
+  CHECK_THROWS_AS(dirfield::synthesize_texture(plane.graph, dirfield::Direction_field({}, 1), exemplar), dirfield::Invalid_input);
+}
+
+TEST_CASE("texture: GIMP patterns and PNG exemplars", "[texture][io]") {
+  const std::string dir = test::scratch_folder("exemplars");
+  // A 3 x 2 RGB pattern and a 2 x 1 gray one, written by hand in GIMP's format.
+  const auto write_pattern = [&](const std::string& name, std::uint32_t width, std::uint32_t height, std::uint32_t depth,
+                                 const std::vector<std::uint8_t>& pixels, std::size_t cut = 0) {
+    std::vector<std::uint8_t> bytes;
+    const std::string title = "test";
+    const auto word = [&](std::uint32_t w) {
+      for (int s = 24; s >= 0; s -= 8) bytes.push_back(std::uint8_t(w >> s));
+    };
+    word(std::uint32_t(24 + title.size() + 1)), word(1), word(width), word(height), word(depth);
+    for (char c : std::string("GPAT") + title) bytes.push_back(std::uint8_t(c));
+    bytes.push_back(0);
+    bytes.insert(bytes.end(), pixels.begin(), pixels.end());
+    bytes.resize(bytes.size() - cut);
+    std::ofstream(dir + "/" + name, std::ios::binary).write(reinterpret_cast<const char*>(bytes.data()), std::streamsize(bytes.size()));
+    return dir + "/" + name;
+  };
+  const auto rgb = dirfield::IO::read_exemplar(write_pattern("rgb.pat", 3, 2, 3, {1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18}));
+  REQUIRE((rgb.width == 3 && rgb.height == 2));
+  CHECK(rgb.pixel(2, 1)[2] == 18);
+  CHECK(rgb.pixel(0, 1)[0] == 10);
+  const auto gray = dirfield::IO::read_exemplar(write_pattern("gray.PAT", 2, 1, 2, {50, 255, 60, 255}));
+  CHECK((gray.pixel(1, 0)[0] == 60 && gray.pixel(1, 0)[2] == 60));
+
+  const auto fails = [](const std::string& file, const std::string& words) {
+    CHECK_THROWS_WITH(dirfield::IO::read_exemplar(file), Catch::Contains(words));
+  };
+  fails(write_pattern("short.pat", 3, 2, 3, std::vector<std::uint8_t>(18, 0), 5), "truncated");
+  fails(write_pattern("depth.pat", 3, 2, 7, std::vector<std::uint8_t>(42, 0)), "bytes per pixel");
+  fails(write_pattern("zero.pat", 0, 2, 3, {}), "0 x 2 pixels");
+  test::write_text(dir + "/text.pat", "not a pattern at all, just some text");
+  fails(dir + "/text.pat", "no GPAT magic");
+  fails(dir + "/missing.pat", "cannot open");
+  fails(dir + "/image.jpg", "unknown exemplar format");
+  test::write_text(dir + "/broken.png", "not a PNG");
+  fails(dir + "/broken.png", "cannot read PNG");
+
+  dirfield::IO::write_PNG(dir + "/waves.png", waves(20, 10));
+  const auto png = dirfield::IO::read_exemplar(dir + "/waves.png");
+  CHECK(png.rgb == waves(20, 10).rgb);
+
+  DIRFIELD_REQUIRE_DATA("patterns/leopard.pat");
+  const auto leopard = dirfield::IO::read_exemplar(dirfield_data::file("patterns/leopard.pat"));
+  CHECK((leopard.width == 64 && leopard.height == 62));
+}
