@@ -1,0 +1,126 @@
+// Internal: one texture synthesis choice: a vertex's grid against the exemplar's windows (all of them, or
+// k-coherence candidates), and the draw among them.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_INTERNAL_TEXTURE_CHOICE_H
+#define DIRFIELD_INTERNAL_TEXTURE_CHOICE_H
+
+#include <dirfield/internal/Exemplar_torus.h>
+#include <dirfield/internal/texture_grids.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <vector>
+
+namespace dirfield {
+namespace internal {
+
+/// A uniform number in [0, 1) from (seed, pass, vertex) alone (SplitMix64's finalizer, applied thrice).
+inline double texture_uniform(std::uint64_t seed, std::uint64_t pass, std::uint64_t vertex) {
+  const auto mix = [](std::uint64_t x) {
+    x += 0x9e3779b97f4a7c15ull;
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    return x ^ (x >> 31);
+  };
+  return double(mix(seed ^ mix(pass ^ mix(vertex))) >> 11) * 0x1.0p-53;
+}
+
+/// The assigned cells of one grid, with the colors of their neighbors' pixels.
+inline void grid_cells(const Exemplar_torus& exemplar, const std::uint32_t* cells, int size,
+                       const std::vector<std::uint32_t>& source, std::vector<Grid_cell>& out) {
+  out.clear();
+  const int r = size / 2;
+  for (int c = 0; c != size * size; ++c)
+    if (cells[c] != no_cell) out.push_back({exemplar.cell_offset(c % size - r, c / size - r), exemplar.color(source[cells[c]])});
+}
+
+/// Draws one of `count` windows with likelihood exp(-(E - E_min) / (2 sigma^2)), u uniform in [0, 1).
+inline std::size_t draw_window(const float* errors, std::size_t count, double sigma, double u, float& chosen_error) {
+  const float lowest = *std::min_element(errors, errors + count);
+  const double scale = 1 / (2 * sigma * sigma), negligible = 40;  // e^-40: below double's resolution of the sum
+  double total = 0;
+  for (std::size_t k = 0; k != count; ++k) {
+    const double x = (double(errors[k]) - lowest) * scale;
+    if (x < negligible) total += std::exp(-x);
+  }
+  double target = u * total;
+  std::size_t last = 0;
+  for (std::size_t k = 0; k != count; ++k) {
+    const double x = (double(errors[k]) - lowest) * scale;
+    if (x >= negligible) continue;
+    last = k;
+    target -= std::exp(-x);
+    if (target < 0) break;
+  }
+  chosen_error = errors[last];
+  return last;
+}
+
+/// The indices of the 8 cells around the center of an N x N grid.
+inline std::array<int, 8> near_cells(int size) {
+  const int center = (size / 2) * (size + 1);
+  return {center - size - 1, center - size, center - size + 1, center - 1, center + 1, center + size - 1, center + size, center + size + 1};
+}
+
+/// What one choice needs, shared by the passes.
+struct Texture_chooser {
+  const Exemplar_torus& exemplar;
+  const std::vector<std::uint32_t>* similar;  ///< k-coherence sets, or null: exhaustive search
+  int similar_count, size;
+  double sigma;
+  std::uint64_t seed;
+
+  /// The new pixel of vertex v from its grid's cells (`source` holds the neighbors' pixels); `own`, if not
+  /// no_cell, is v's current pixel, a candidate too. Scratch vectors are the caller's (one per thread).
+  template <class ConcurrencyTag>
+  std::uint32_t choose(std::size_t v, int pass, const std::uint32_t* cells, const std::vector<std::uint32_t>& source,
+                       std::uint32_t own, std::vector<Grid_cell>& grid, std::vector<std::uint32_t>& candidates,
+                       std::vector<float>& errors, std::vector<std::uint32_t>& stamp, float& error,
+                       std::size_t& compared) const {
+    const double u = texture_uniform(seed, std::uint64_t(pass), v);
+    grid_cells(exemplar, cells, size, source, grid);
+    if (grid.empty()) {
+      error = 0;
+      return std::uint32_t(std::min(exemplar.pixels() - 1, std::size_t(u * double(exemplar.pixels()))));
+    }
+    if (!similar) {
+      exemplar.all_window_errors<ConcurrencyTag>(grid, errors);
+      compared += errors.size();
+      return std::uint32_t(draw_window(errors.data(), errors.size(), sigma, u, error));
+    }
+    // k-coherence: the windows the neighbors' pixels imply, and those most like them.
+    candidates.clear();
+    const std::uint32_t mark = std::uint32_t(v + 1);  // stamp: each vertex marks its own candidates
+    const auto add = [&](std::uint32_t p) {
+      if (stamp[p] != mark) stamp[p] = mark, candidates.push_back(p);
+    };
+    if (own != no_cell) add(own);
+    // From the 8 cells around the center (Lefebvre and Hoppe's choice; farther cells seldom propose a
+    // window the near ones do not), or from all cells where those are empty.
+    const int r = size / 2;
+    const bool near_empty = std::all_of(near_cells(size).begin(), near_cells(size).end(), [&](int c) { return cells[c] == no_cell; });
+    for (int c = 0; c != size * size; ++c) {
+      if (cells[c] == no_cell) continue;
+      const int i = c % size - r, j = c / size - r;
+      if (!near_empty && (std::abs(i) > 1 || std::abs(j) > 1)) continue;
+      const std::uint32_t q = source[cells[c]];
+      const std::uint32_t implied = exemplar.pixel(int(q % std::uint32_t(exemplar.width())) - i,
+                                                   int(q / std::uint32_t(exemplar.width())) + j);
+      add(implied);
+      for (int m = 0; m != similar_count; ++m) add((*similar)[std::size_t(implied) * std::size_t(similar_count) + std::size_t(m)]);
+    }
+    errors.resize(candidates.size());
+    for (std::size_t k = 0; k != candidates.size(); ++k) errors[k] = exemplar.window_error(grid, candidates[k]);
+    compared += candidates.size();
+    return candidates[draw_window(errors.data(), errors.size(), sigma, u, error)];
+  }
+};
+
+}  // namespace internal
+}  // namespace dirfield
+
+#endif  // DIRFIELD_INTERNAL_TEXTURE_CHOICE_H
