@@ -252,6 +252,8 @@ TEST_CASE("texture: bad parameters get a clear error", "[texture]") {
   fails(params::color_deviation(0.), "color_deviation");
   fails(params::texture_direction(1), "texture_direction must be from 0 to 0");
   CHECK_THROWS_WITH(dirfield::synthesize_texture(plane.graph, plane.field, dirfield::IO::Image()), Catch::Contains("empty"));
+  CHECK_THROWS_WITH(dirfield::synthesize_texture(plane.graph, plane.field, dirfield::IO::Image(2048, 1024)),
+                    Catch::Contains("2048 x 1024 pixels: at most 1048576"));
   CHECK_THROWS_AS(dirfield::synthesize_texture(plane.graph, dirfield::Direction_field({}, 1), exemplar), dirfield::Invalid_input);
 }
 

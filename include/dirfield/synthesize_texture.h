@@ -92,6 +92,10 @@ struct Texture_result {
 /// 4 texels on 20k plane samples matched the exemplar with a mean error of 0.040 there, 0.021 at two.
 constexpr double default_texel_spacings = 2;
 
+/// The largest exemplar `synthesize_texture` takes: its similarity sets hold 3 N^2 floats per pixel, and
+/// the exhaustive search costs a pass over all pixels per point.
+constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
+
 /// Synthesizes the texture; see the header comment for the method and the named parameters:
 ///   \cgalParamNBegin{texture_neighborhood} N, odd, 3 to 31; default 7 \cgalParamNEnd
 ///   \cgalParamNBegin{texel_spacing} the grid spacing; default `default_texel_spacings` average spacings \cgalParamNEnd
@@ -101,8 +105,8 @@ constexpr double default_texel_spacings = 2;
 ///   \cgalParamNBegin{coherence_candidates} similar windows per k-coherence candidate; default 4 \cgalParamNEnd
 ///   \cgalParamNBegin{color_deviation} sigma of the likelihood, in the color range; default 0.02 \cgalParamNEnd
 ///   \cgalParamNBegin{random_seed} default 0 \cgalParamNEnd
-/// Throws `Invalid_input` for an empty exemplar, a field of another size than the graph, or a parameter
-/// out of its range.
+/// Throws `Invalid_input` for an empty exemplar or one above `maximum_exemplar_pixels`, a field of another
+/// size than the graph, or a parameter out of its range.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class NamedParameters = parameters::Default_named_parameters>
 Texture_result synthesize_texture(const Neighborhood_graph& graph, const Direction_field& field, const IO::Image& exemplar,
                                   const NamedParameters& np = parameters::default_values()) {
@@ -125,6 +129,9 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     throw Invalid_input("coherence_candidates must be from 0 to 64, not " + std::to_string(similar_count));
   const double sigma = value_or(np, internal_np::color_deviation, 0.02);
   if (!(sigma > 0 && sigma <= 1)) throw Invalid_input("color_deviation must be in (0, 1], not " + std::to_string(sigma));
+  if (std::size_t(exemplar.width) * std::size_t(exemplar.height) > maximum_exemplar_pixels)
+    throw Invalid_input("texture exemplar of " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height) +
+                        " pixels: at most " + std::to_string(maximum_exemplar_pixels) + " (crop or scale it)");
   const std::uint64_t seed = value_or(np, CGAL::internal_np::random_seed, 0u);
   const internal::Exemplar_torus torus(exemplar, size / 2);
 
