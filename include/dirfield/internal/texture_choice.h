@@ -102,7 +102,8 @@ struct Texture_chooser {
     // From the 8 cells around the center (Lefebvre and Hoppe's choice; farther cells seldom propose a
     // window the near ones do not), or from all cells where those are empty.
     const int r = size / 2;
-    const bool near_empty = std::all_of(near_cells(size).begin(), near_cells(size).end(), [&](int c) { return cells[c] == no_cell; });
+    const auto near = near_cells(size);
+    const bool near_empty = std::all_of(near.begin(), near.end(), [&](int c) { return cells[c] == no_cell; });
     for (int c = 0; c != size * size; ++c) {
       if (cells[c] == no_cell) continue;
       const int i = c % size - r, j = c / size - r;
