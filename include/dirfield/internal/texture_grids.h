@@ -124,8 +124,9 @@ inline bool flatten(const Point& p, const Vector& normal, const Vector& axis, co
   return true;
 }
 
-/// Per vertex, N * N cells (row j + r, column i + r; r = (N - 1) / 2): the neighbor whose flattened
-/// position is closest to the cell within 2 spacings, or `no_cell` (and at the center).
+/// Per vertex, N * N cells (row j + r, column i + r; r = (N - 1) / 2): the neighbor (with a normal on the
+/// same side) whose flattened position is closest to the cell within 2 spacings, or `no_cell` (and at the
+/// center).
 struct Texture_grids {
   int size = 0;
   std::vector<std::uint32_t> cells;
@@ -162,7 +163,8 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
       std::fill(start.begin(), start.end(), 0);
       for (const std::uint32_t q : found) {
         Planar f;
-        if (q == v || !flatten(p, normal, axis[v], graph.point(q), spacing, f)) continue;
+        // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
+        if (q == v || field.normal(q) * normal <= 0 || !flatten(p, normal, axis[v], graph.point(q), spacing, f)) continue;
         const long bi = std::lround(f.x) + reach_cells, bj = std::lround(f.y) + reach_cells;
         if (bi < 0 || bj < 0 || bi >= buckets || bj >= buckets) continue;
         flat.push_back({q, f.x, f.y});
