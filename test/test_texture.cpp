@@ -7,7 +7,9 @@
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/synthesize_texture.h>
 
+#ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
+#endif
 
 #include <fstream>
 #include <set>
@@ -184,7 +186,11 @@ TEST_CASE("texture: colors come from the exemplar, and a seed gives the same tex
   for (const auto search : {Texture_search::accelerated, Texture_search::exhaustive}) {
     std::vector<std::vector<std::array<std::uint8_t, 3>>> colors;
     for (const int threads : {1, 2}) {
+#ifdef CGAL_LINKED_WITH_TBB
       tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+#else
+      (void)threads;  // sequential either way
+#endif
       const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar, params::texture_search(search).random_seed(11));
       CHECK(in_exemplar(exemplar, texture.color));
       CHECK(texture.color.size() == samples.size());
