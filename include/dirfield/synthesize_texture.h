@@ -174,8 +174,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     for (const auto v : order.order) {
       const std::uint32_t center = order.patch_center[v];
       if (center == v) {
-        const double u = internal::texture_uniform(seed, 0, v);
-        result.source[v] = std::uint32_t(std::min(torus.pixels() - 1, std::size_t(u * double(torus.pixels()))));
+        result.source[v] = torus.random_pixel(internal::texture_uniform(seed, 0, v));
         ++result.random_choices;
       } else if (center != internal::no_cell) {
         internal::Planar f{0, 0};

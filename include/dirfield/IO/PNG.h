@@ -35,6 +35,9 @@ struct Image {
   }
 };
 
+/// v modulo n, in [0, n): a pixel coordinate wrapped around an image's edge.
+inline int wrapped(int v, int n) { return ((v % n) + n) % n; }
+
 /// The w x h part of `image` from (x, y), wrapping around its edges (a tileable pattern stays so only if
 /// w and h divide its size).
 inline Image crop(const Image& image, int x, int y, int w, int h) {
@@ -42,8 +45,7 @@ inline Image crop(const Image& image, int x, int y, int w, int h) {
   if (image.width <= 0 || image.height <= 0) return Image();
   for (int j = 0; j != h; ++j)
     for (int i = 0; i != w; ++i) {
-      const std::uint8_t* p = image.pixel(((x + i) % image.width + image.width) % image.width,
-                                          ((y + j) % image.height + image.height) % image.height);
+      const std::uint8_t* p = image.pixel(wrapped(x + i, image.width), wrapped(y + j, image.height));
       std::copy(p, p + 3, out.pixel(i, j));
     }
   return out;

@@ -38,7 +38,7 @@ class Exemplar_torus {
     interleaved_.resize(3 * padded);
     for (int y = -pad; y != height_ + pad; ++y)
       for (int x = -pad; x != width_ + pad; ++x) {
-        const std::uint8_t* p = image.pixel(wrap(x, width_), wrap(y, height_));
+        const std::uint8_t* p = image.pixel(IO::wrapped(x, width_), IO::wrapped(y, height_));
         const std::size_t k = padded_index(x, y);
         for (int c = 0; c != 3; ++c) planes_[c][k] = interleaved_[3 * k + std::size_t(c)] = float(p[c]) / 255.f;
       }
@@ -54,8 +54,10 @@ class Exemplar_torus {
   /// The padded index of pixel p's window corner, for a cell offset (see Grid_cell).
   std::size_t window_base(std::uint32_t p) const { return std::size_t(p / std::uint32_t(width_)) * std::size_t(padded_width_) + p % std::uint32_t(width_); }
   std::int32_t cell_offset(int i, int j) const { return std::int32_t(padded_index(i, -j)); }
+  /// The pixel a uniform u in [0, 1) picks.
+  std::uint32_t random_pixel(double u) const { return std::uint32_t(std::min(pixels() - 1, std::size_t(u * double(pixels())))); }
   /// The pixel at (x, y), wrapped onto the exemplar.
-  std::uint32_t pixel(int x, int y) const { return std::uint32_t(wrap(y, height_) * width_ + wrap(x, width_)); }
+  std::uint32_t pixel(int x, int y) const { return std::uint32_t(IO::wrapped(y, height_) * width_ + IO::wrapped(x, width_)); }
   std::array<float, 3> color(std::uint32_t p) const {
     const float* c = &interleaved_[3 * padded_index(int(p % std::uint32_t(width_)), int(p / std::uint32_t(width_)))];
     return {c[0], c[1], c[2]};
@@ -104,8 +106,6 @@ class Exemplar_torus {
   }
 
  private:
-  static int wrap(int v, int n) { return ((v % n) + n) % n; }
-
   int width_, height_, pad_, padded_width_;
   std::array<std::vector<float>, 3> planes_;
   std::vector<float> interleaved_;

@@ -85,7 +85,7 @@ struct Texture_chooser {
     grid_cells(exemplar, cells, size, source, grid);
     if (grid.empty()) {
       error = 0;
-      return std::uint32_t(std::min(exemplar.pixels() - 1, std::size_t(u * double(exemplar.pixels()))));
+      return exemplar.random_pixel(u);
     }
     if (!similar) {
       exemplar.all_window_errors<ConcurrencyTag>(grid, errors);
