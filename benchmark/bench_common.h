@@ -9,6 +9,8 @@
 #include <CGAL/Orthogonal_k_neighbor_search.h>
 #include <CGAL/Search_traits_3.h>
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -56,7 +58,11 @@ inline double current_bytes() {
     if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) * 1024;
   return 0;
 }
-inline void reset_peak() { std::ofstream("/proc/self/clear_refs") << "5"; }
+/// Returns freed heap memory to the system first, so that a stage reusing it still shows its own peak.
+inline void reset_peak() {
+  malloc_trim(0);
+  std::ofstream("/proc/self/clear_refs") << "5";
+}
 
 /// Runs `f` `repeats` times; returns the median time in seconds and the largest rise of peak memory.
 struct Measure {

@@ -29,6 +29,7 @@ struct Outcome {
   std::vector<test::Vector> directions;  ///< of the harmonically guided field
   std::vector<double> potential;
   std::vector<std::array<std::uint8_t, 3>> colors;  ///< a texture synthesized on that field
+  std::vector<test::Vector> exact, multiresolution;  ///< the other field methods' directions
   std::size_t read_back = 0;
 };
 
@@ -42,6 +43,17 @@ void guided_field(PointRange& points, const NP& np, Outcome& out) {
   for (int y = 0; y != 16; ++y)
     for (int x = 0; x != 16; ++x) exemplar.pixel(x, y)[0] = std::uint8_t(16 * x), exemplar.pixel(x, y)[1] = std::uint8_t(16 * y);
   const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar);
+  // The exact smoothest field and multiresolution relaxation (with a small coarsest level, to have levels).
+  for (const auto method : {dirfield::Field_method::smoothest, dirfield::Field_method::multiresolution}) {
+    const auto other = dirfield::compute_direction_field(
+        points, np.discontinuities(test::poles(0.2)).field_method(method).coarsest_level_points(500));
+    auto& directions = method == dirfield::Field_method::smoothest ? out.exact : out.multiresolution;
+    directions.resize(points.size());
+    for (std::uint32_t v = 0; v != other.graph.number_of_vertices(); ++v) {
+      const auto& d = other.field.direction(v);
+      directions[other.graph.input_index(v)] = test::Vector(d.x(), d.y(), d.z());
+    }
+  }
   out.directions.resize(points.size());
   out.potential.resize(points.size());
   out.colors.resize(points.size());
@@ -96,6 +108,8 @@ void check_same_field(const Outcome& a, const Outcome& reference, double toleran
   double worst = 0, potential = 0;
   for (std::size_t i = 0; i != a.directions.size(); ++i) {
     worst = std::max(worst, test::angle_degrees(a.directions[i], reference.directions[i]));
+    worst = std::max(worst, test::angle_degrees(a.exact[i], reference.exact[i]));
+    worst = std::max(worst, test::angle_degrees(a.multiresolution[i], reference.multiresolution[i]));
     potential = std::max(potential, std::abs(a.potential[i] - reference.potential[i]));
   }
   CHECK(worst < tolerance_degrees);

@@ -7,7 +7,11 @@
 // Steps: normals (`prepare_normals`, or `estimate_normals` if no normal map is given), the neighborhood
 // graph, the guide asked for by `guidance` (`Guidance::none` by default; `harmonic` from the sources and sinks,
 // `curvature` the principal directions), the initial directions, the wavefront, then `number_of_iterations`
-// relaxation passes (default 10; Gauss-Seidel ones run in the wavefront's conquest order) following the guide. The directions are written through
+// relaxation passes (default 10; Gauss-Seidel ones run in the wavefront's conquest order) following the guide.
+// `field_method` picks the last two steps: `Field_method::wavefront_relaxation` (the paper's, default),
+// `multiresolution` (no wavefront on the given points: multiresolution relaxation from the initial
+// directions, see relax_directions.h) or `smoothest` (the exact smoothest field, see smoothest_field.h, with
+// the guide as its soft term; no wavefront, no relaxation). The directions are written through
 // `direction_map` if given; the result keeps the graph and the field for further algorithms. Every named
 // parameter of the steps is accepted.
 //
@@ -24,6 +28,7 @@
 #include <dirfield/principal_curvatures.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
+#include <dirfield/smoothest_field.h>
 
 #include <CGAL/property_map.h>
 
@@ -34,6 +39,9 @@ namespace dirfield {
 /// The guide `compute_direction_field` builds (named parameter `guidance`).
 enum class Guidance { none, curvature, harmonic };
 
+/// How `compute_direction_field` computes the field from the initial directions (named parameter `field_method`).
+enum class Field_method { wavefront_relaxation, multiresolution, smoothest };
+
 struct Direction_field_result {
   Neighborhood_graph graph;
   Direction_field field;
@@ -42,8 +50,9 @@ struct Direction_field_result {
   Guide curvature_guide;                           ///< with Guidance::curvature: the guide followed
   Normal_estimation_result normals;
   Initialization_result initialization;
-  Propagation_result propagation;
-  Relaxation_result relaxation;
+  Propagation_result propagation;  ///< empty unless the method is wavefront_relaxation
+  Relaxation_result relaxation;    ///< empty with Field_method::smoothest
+  std::optional<Smoothest_field_result> smoothest;  ///< with Field_method::smoothest
 };
 
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
@@ -84,16 +93,24 @@ Direction_field_result compute_direction_field(PointRange& points,
     result.curvature_guide = result.curvatures->guide();
     guide = &result.curvature_guide;
   }
+  const Field_method method = parameters::value_or(np, internal_np::field_method, Field_method::wavefront_relaxation);
   const auto steps = [&](const auto& steps_np) {
     result.initialization = initialize_directions(points, result.graph, result.field, steps_np);
-    result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
-    if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
-      std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
-      for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
+    if (method == Field_method::smoothest) {
+      result.smoothest = smoothest_field<ConcurrencyTag>(result.graph, result.field, steps_np);
+    } else if (method == Field_method::multiresolution) {
       result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field,
-                                                           parameters::extend(steps_np).update_order(std::cref(conquest)));
+                                                           parameters::extend(steps_np).multiresolution(true));
     } else {
-      result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+      result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+      if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
+        std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
+        for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
+        result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field,
+                                                             parameters::extend(steps_np).update_order(std::cref(conquest)));
+      } else {
+        result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+      }
     }
   };
   if (guide)

@@ -16,6 +16,19 @@
 // CGAL's `callback`, called after each pass. A `guide` (see Guide.h) adds its direction to every update with
 // weight `guide_weight` (default 1) times its confidence times the point's total neighbor weight.
 //
+// Multiresolution (`multiresolution(true)`, beyond the paper): relaxation is local, each pass spreads
+// information one neighborhood further, so on large clouds the field's coarse shape settles only after very
+// many passes. Then a hierarchy of coarser subsets is built first (internal/Field_hierarchy.h, down to
+// `coarsest_level_points`, default 10,000), each with its own graph and the constrained points' directions:
+// the coarsest level (the given graph itself if it is that small) gets the wavefront if some of its points
+// have no direction yet, and is relaxed to convergence (up to 100 passes, energy tolerance 1e-4); each
+// level's field is prolonged to the next finer one and relaxed there for `number_of_iterations` Jacobi
+// passes, and the passes asked for then run on the given graph. So the fine-level wavefront is not needed:
+// the initial directions are enough. Constraints hold at every level. Not combined with `relaxation_radii`.
+// Why 10,000: a coarser level resolves small sources and sinks with a handful of points, too weak to hold
+// the field; on a 30k sphere with caps of radius 0.1, a 2,000-point coarsest level left two spurious
+// singularities and an energy 35% above the optimum (at 10,000: 0.7% below the exact solve).
+//
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_RELAX_DIRECTIONS_H
 #define DIRFIELD_RELAX_DIRECTIONS_H
@@ -24,9 +37,11 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/field_analysis.h>
 #include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Field_hierarchy.h>
 #include <dirfield/internal/direction_estimate.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
+#include <dirfield/propagate_directions.h>
 
 #include <functional>
 #include <numeric>
@@ -41,12 +56,66 @@ struct Relaxation_result {
   std::vector<double> energy;   ///< smoothness energy before the first pass and after each pass run
   bool converged = false;       ///< stopped early by `energy_tolerance`
   bool cancelled = false;       ///< stopped by the callback
+  std::size_t levels = 1;       ///< levels relaxed (with `multiresolution`: the coarser ones plus the given graph)
 };
 
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,
-                                   const NamedParameters& np = parameters::default_values()) {
+                                   const NamedParameters& np = parameters::default_values());
+
+namespace internal {
+
+/// The multiresolution part of `relax_directions`: relaxes the coarser levels and prolongs the result into
+/// `field`; returns the number of coarser levels.
+template <class ConcurrencyTag, class NamedParameters>
+std::size_t relax_coarser_levels(const Neighborhood_graph& graph, Direction_field& field, const Guide* guide,
+                                 double guide_weight, std::size_t passes, const NamedParameters& np) {
+  using parameters::value_or;
+  const double min_cos = normal_agreement_cos(np);
+  const std::size_t coarsest_points =
+      value_or(np, internal_np::coarsest_level_points, default_multiresolution_coarsest_points);
+  Field_hierarchy hierarchy = build_field_hierarchy<ConcurrencyTag>(graph, field, guide, min_cos, coarsest_points);
+  const auto shared = parameters::normal_agreement_angle(value_or(np, internal_np::normal_agreement_angle,
+                                                                  default_normal_agreement_degrees))
+                          .transport_directions(value_or(np, internal_np::transport_directions, true));
+  // The coarsest level (the given one if it is small) gets the wavefront if some points have no direction.
+  const Neighborhood_graph& coarsest_graph = hierarchy.levels.empty() ? graph : hierarchy.levels.back().graph;
+  Direction_field& coarsest_field = hierarchy.levels.empty() ? field : hierarchy.levels.back().field;
+  for (Neighborhood_graph::Vertex v = 0; v != coarsest_field.size(); ++v)
+    if (!coarsest_field.is_directed(v)) {
+      propagate_directions<ConcurrencyTag>(
+          coarsest_graph, coarsest_field,
+          parameters::extend(shared)
+              .direction_estimator(value_or(np, internal_np::direction_estimator, Direction_estimator::linear_fit))
+              .wavefront_order(value_or(np, internal_np::wavefront_order, Wavefront_order::geodesic)));
+      break;
+    }
+  for (std::size_t l = hierarchy.levels.size(); l-- > 0;) {
+    Coarse_level& level = hierarchy.levels[l];
+    const bool is_coarsest = l + 1 == hierarchy.levels.size();
+    const auto level_np = parameters::extend(shared)
+                              .number_of_iterations(is_coarsest ? std::max<std::size_t>(100, passes) : passes)
+                              .energy_tolerance(is_coarsest ? 1e-4 : 0.);
+    if (guide)
+      relax_directions<ConcurrencyTag>(level.graph, level.field,
+                                       parameters::extend(level_np).guide(std::cref(level.guide)).guide_weight(guide_weight));
+    else
+      relax_directions<ConcurrencyTag>(level.graph, level.field, level_np);
+    const Neighborhood_graph& finer_graph = l == 0 ? graph : hierarchy.levels[l - 1].graph;
+    Direction_field& finer_field = l == 0 ? field : hierarchy.levels[l - 1].field;
+    const Edge_weights weights = edge_weights<ConcurrencyTag>(finer_graph, finer_field, finer_graph.radius(), min_cos);
+    set_from_powers<ConcurrencyTag>(
+        finer_field, prolong<ConcurrencyTag>(finer_graph, finer_field, weights, level, field_powers<ConcurrencyTag>(level.field)));
+  }
+  return hierarchy.levels.size();
+}
+
+}  // namespace internal
+
+template <class ConcurrencyTag, class NamedParameters>
+Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,
+                                   const NamedParameters& np) {
   using Vertex = Neighborhood_graph::Vertex;
   using parameters::value_or;
   const std::size_t n = graph.number_of_vertices();
@@ -80,6 +149,13 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   }
 
   Relaxation_result result;
+  if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::multiresolution_t>::value) {
+    if (value_or(np, internal_np::multiresolution, false)) {
+      if (!radii.empty()) throw Invalid_input("relaxation_radii cannot be combined with multiresolution");
+      result.levels += internal::relax_coarser_levels<ConcurrencyTag>(graph, field, options.guide, options.guide_weight,
+                                                                      passes, np);
+    }
+  }
   internal::Edge_weights weights;
   auto weights_for_pass = [&](std::size_t pass) {
     const double h = radii.empty() ? graph.radius() : radii[std::min(pass, radii.size() - 1)];

@@ -25,6 +25,11 @@ DIRFIELD_add_named_parameter(relaxation_order_t, relaxation_order, relaxation_or
 DIRFIELD_add_named_parameter(relaxation_radii_t, relaxation_radii, relaxation_radii)
 DIRFIELD_add_named_parameter(energy_tolerance_t, energy_tolerance, energy_tolerance)
 DIRFIELD_add_named_parameter(update_order_t, update_order, update_order)
+DIRFIELD_add_named_parameter(multiresolution_t, multiresolution, multiresolution)
+DIRFIELD_add_named_parameter(field_method_t, field_method, field_method)
+DIRFIELD_add_named_parameter(coarsest_level_points_t, coarsest_level_points, coarsest_level_points)
+DIRFIELD_add_named_parameter(solver_tolerance_t, solver_tolerance, solver_tolerance)
+DIRFIELD_add_named_parameter(maximum_solver_iterations_t, maximum_solver_iterations, maximum_solver_iterations)
 
 // guides
 DIRFIELD_add_named_parameter(guide_t, guide, guide)

@@ -1,0 +1,205 @@
+// Benchmark: every stage at growing sizes, against the optimum and against CGAL's plain kNN query.
+//
+//   scaling [--quick] [--table FILE]      one JSON object per line, one per input; --table also writes
+//                                         "input points stage seconds" rows for the plot (scripts/bench.sh)
+//
+// Inputs: uniform random unit-sphere samples (exact normals; a source and a sink at the poles, radius 0.1) at
+// 10k, 100k, 1M and 4M points, and 1M random points on the bunny's triangles (CGAL's
+// Random_points_in_triangle_mesh_3, seed 1; estimated normals; a source on the head, a sink under the feet).
+// --quick: 10k and 100k spheres only. Default radius (4 average spacings) throughout.
+//
+// Stages, each timed alone on 2 threads: graph build; normal estimation (jet fitting and spanning-tree
+// orientation; on the sphere timed last, the exact normals being used); the wavefront; 10 Jacobi relaxation
+// passes after it (the paper's); multiresolution relaxation from the initial directions alone (10 passes per
+// level); the exact smoothest field; polar coordinates (reusing streamlines; up to 1M points: 157 s there).
+// Per stage: time, peak memory rise, points per second, the field's energy where it makes one, and the
+// ratio to the kNN cost unit: CGAL's Orthogonal_k_neighbor_search for every point, one thread, k the
+// graph's mean degree. "pipeline" is graph + wavefront + relaxation, as a user runs it, with its peak memory
+// over the points' own; "multiresolution_pipeline" is graph + multiresolution relaxation.
+#include "bench_common.h"
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Field_sampler.h>
+#include <dirfield/MLS_projection.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/estimate_normals.h>
+#include <dirfield/initial_directions.h>
+#include <dirfield/polar_parameterization.h>
+#include <dirfield/propagate_directions.h>
+#include <dirfield/relax_directions.h>
+#include <dirfield/smoothest_field.h>
+
+#include <dirfield_data.h>
+
+#include <CGAL/Polygon_mesh_processing/IO/polygon_mesh_io.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/point_generators_3.h>
+#include <CGAL/property_map.h>
+
+#include <cstring>
+#include <optional>
+
+namespace {
+
+namespace params = dirfield::parameters;
+using bench::Point;
+using Vector = dirfield::internal::Vector;
+
+struct Input {
+  std::string name;
+  std::vector<Point> points;
+  std::vector<Vector> normals;  // empty: use the estimated ones
+  std::vector<dirfield::Discontinuity> discontinuities;
+};
+
+struct Stage {
+  std::string name;
+  double seconds = 0, peak_rise = 0, energy = -1;
+};
+
+void run(const Input& input, bool with_polar, std::ostream* table) {
+  const std::size_t count = input.points.size();
+  const double n = double(count);
+  std::vector<std::size_t> ids(count);
+  std::iota(ids.begin(), ids.end(), std::size_t(0));
+  std::vector<Stage> stages;
+  auto timed = [&](const std::string& name, const std::function<void()>& f) -> Stage& {
+    const auto m = bench::measure(1, f);
+    stages.push_back({name, m.seconds, m.peak_rise_bytes});
+    return stages.back();
+  };
+
+  // Normals are estimated last (below), so that the memory they free does not hide the later stages' peaks.
+  std::vector<Vector> normals = input.normals;
+  std::vector<Vector> estimated(count, Vector(0, 0, 0));
+  if (normals.empty()) {
+    timed("normal_estimation", [&] {
+      dirfield::estimate_normals(ids, params::point_map(CGAL::make_property_map(input.points))
+                                          .normal_map(CGAL::make_property_map(estimated)));
+    });
+    normals = std::move(estimated);
+  }
+  const auto np = params::point_map(CGAL::make_property_map(input.points)).normal_map(CGAL::make_property_map(normals));
+
+  // The pipeline as one measurement of peak memory, its stages timed one by one.
+  bench::reset_peak();
+  const double before = bench::current_bytes();
+  std::optional<dirfield::Neighborhood_graph> graph;
+  timed("graph", [&] { graph = dirfield::build_neighborhood_graph(ids, np); });
+  dirfield::Direction_field initial = dirfield::make_direction_field(ids, *graph, np);
+  dirfield::initialize_directions(ids, *graph, initial, params::discontinuities(input.discontinuities));
+  dirfield::Direction_field paper = initial;
+  timed("wavefront", [&] { dirfield::propagate_directions(*graph, paper); });
+  dirfield::Relaxation_result relaxed;
+  timed("relaxation", [&] { relaxed = dirfield::relax_directions(*graph, paper); });
+  stages.back().energy = relaxed.energy.back();  // (not in the same statement: C++17 evaluates the right side first)
+  const double pipeline_peak = bench::peak_bytes() - before;
+
+  dirfield::Direction_field multilevel = initial;
+  dirfield::Relaxation_result multilevel_result;
+  timed("multiresolution", [&] {
+    multilevel_result = dirfield::relax_directions(*graph, multilevel, params::multiresolution(true));
+  });
+  stages.back().energy = multilevel_result.energy.back();
+  dirfield::Direction_field exact = initial;
+  dirfield::Smoothest_field_result exact_result;
+  timed("exact", [&] { exact_result = dirfield::smoothest_field(*graph, exact); });
+  stages.back().energy = exact_result.energy;
+  if (with_polar) {
+    const dirfield::Field_sampler sample(*graph, paper);
+    const dirfield::MLS_projection project(*graph, paper.normals());
+    timed("polar", [&] { dirfield::polar_parameterization(*graph, sample, project, params::discontinuities(input.discontinuities)); });
+  }
+  if (!input.normals.empty())
+    timed("normal_estimation", [&] {
+      dirfield::estimate_normals(ids, params::point_map(CGAL::make_property_map(input.points))
+                                          .normal_map(CGAL::make_property_map(estimated)));
+    });
+  const double knn = bench::plain_knn_seconds(input.points, unsigned(std::lround(graph->mean_degree())));
+
+  auto seconds_of = [&](const std::string& name) {
+    for (const Stage& s : stages)
+      if (s.name == name) return s.seconds;
+    return 0.;
+  };
+  const double pipeline = seconds_of("graph") + seconds_of("wavefront") + seconds_of("relaxation");
+  const double multilevel_pipeline = seconds_of("graph") + seconds_of("multiresolution");
+  bench::Json json;
+  json.field("benchmark", "scaling").field("input", input.name).field("points", n)
+      .field("mean_neighbors", graph->mean_degree()).field("cgal_knn_seconds", knn);
+  for (const Stage& s : stages) {
+    json.field(s.name + "_seconds", s.seconds)
+        .field(s.name + "_points_per_second", n / s.seconds)
+        .field(s.name + "_over_knn", s.seconds / knn)
+        .field(s.name + "_peak_rise_bytes_per_point", s.peak_rise / n);
+    if (s.energy >= 0) json.field(s.name + "_energy", s.energy).field(s.name + "_over_optimum", s.energy / exact_result.energy);
+    if (table) *table << input.name << ' ' << count << ' ' << s.name << ' ' << s.seconds << '\n';
+  }
+  if (table) *table << input.name << ' ' << count << " pipeline " << pipeline << std::endl;
+  json.field("pipeline_seconds", pipeline)
+      .field("pipeline_over_knn", pipeline / knn)
+      .field("pipeline_peak_bytes_per_point", pipeline_peak / n)
+      .field("multiresolution_pipeline_seconds", multilevel_pipeline)
+      .field("multiresolution_pipeline_over_knn", multilevel_pipeline / knn)
+      .field("multiresolution_levels", double(multilevel_result.levels))
+      .field("exact_iterations", double(exact_result.iterations))
+      .field("exact_coarse_iterations", double(exact_result.coarse_iterations))
+      .field("exact_residual", exact_result.residual)
+      .field("exact_lower_bound", exact_result.lower_bound)
+      .field("machine", bench::machine());
+  std::cout << json.str() << std::endl;
+}
+
+Input sphere(std::size_t n) {
+  Input in;
+  in.name = "sphere";
+  in.points = bench::sphere(n);
+  for (const Point& p : in.points) in.normals.push_back(p - CGAL::ORIGIN);
+  in.discontinuities = {dirfield::Discontinuity::source(Point(0, 0, 1), 0.1).with_reference(Vector(1, 0, 0)),
+                        dirfield::Discontinuity::sink(Point(0, 0, -1), 0.1)};
+  return in;
+}
+
+/// n random points on the bunny's triangles (CGAL's generator, seed 1); normals left to the estimation.
+std::optional<Input> bunny(std::size_t n) {
+  const std::string file = dirfield_data::file("meshes/bunny00.off");
+  CGAL::Surface_mesh<Point> mesh;
+  if (!dirfield_data::available("meshes/bunny00.off") || !CGAL::IO::read_polygon_mesh(file, mesh)) return std::nullopt;
+  Input in;
+  in.name = "bunny";
+  CGAL::Random random(1);
+  CGAL::Random_points_in_triangle_mesh_3<CGAL::Surface_mesh<Point>> generator(mesh, random);
+  in.points.reserve(n);
+  std::copy_n(generator, n, std::back_inserter(in.points));
+  in.discontinuities = {dirfield::Discontinuity::source(Point(-0.33, 0.296, 0.13), 0.05),
+                        dirfield::Discontinuity::sink(Point(-0.26, -0.49, 0.0), 0.05)};
+  return in;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::optional<std::ofstream> table;
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--quick") == 0) {
+      quick = true;
+    } else if (std::strcmp(argv[i], "--table") == 0 && i + 1 < argc) {
+      table.emplace(argv[++i]);
+    } else {
+      std::cerr << "usage: scaling [--quick] [--table FILE]\n";
+      return 2;
+    }
+  }
+  std::ostream* rows = table ? &*table : nullptr;
+  for (const std::size_t n : {std::size_t(10000), std::size_t(100000), std::size_t(1000000), std::size_t(4000000)}) {
+    if (quick && n > 100000) break;
+    run(sphere(n), n <= 1000000, rows);
+  }
+  if (!quick) {
+    if (const auto input = bunny(1000000))
+      run(*input, true, rows);
+    else
+      std::cerr << "scaling: bunny00.off is missing (scripts/get-data.sh); the bunny input is skipped\n";
+  }
+}

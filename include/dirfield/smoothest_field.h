@@ -1,0 +1,178 @@
+// dirfield: the exact smoothest field (beyond the paper; after Knoeppel, Crane, Pinkall and Schroeder 2013).
+//
+// `smoothest_field(graph, field, np)` replaces the unconstrained directions by the minimizer of the quadratic
+// smoothness energy over the graph,
+//     Q(z) = sum over neighbor pairs {v, w} of w_vw |z_v - r_vw z_w|^2  +  sum over v of a_v |z_v - g_v|^2,
+// normalized afterwards. z_v is v's direction as the N-th power of a complex number in v's tangent frame;
+// w_vw the relaxation's weight exp(-|p_v - p_w|^2 / h^2) (zero where normals disagree); r_vw the N-th power of
+// the rotation that transports w's frame into v's (the smallest rotation between the normals: the connection
+// the relaxation uses); constrained vertices are fixed (hard constraints). The optional soft feature term is
+// a `guide` (see Guide.h) with a_v = `guide_weight` times its confidence times v's total neighbor weight, as
+// in relaxation. For unit z the first sum is the numerator of `smoothness_energy`, so the minimum of Q over
+// all z is a lower bound of the energy of every unit field with these constraints (`lower_bound`, without a
+// guide), and the normalized minimizer is the reference optimum for the wavefront and relaxation. It is not
+// the minimum over unit fields (normalizing moves it off the quadratic minimum): relaxation can end slightly
+// below it (4% below on a 10k-point sphere, 0.2% above at 100k).
+//
+// Solver (internal/Smoothness_system.h): conjugate gradients on the Hermitian system, matrix-free over the
+// graph's arrays, preconditioned by a multigrid V-cycle over the hierarchy of internal/Field_hierarchy.h
+// (coarsest level: `coarsest_level_points`, default 2,000, solved by Eigen's sparse LDLT), with nested
+// iteration: each level's solution prolonged to the next finer one as its starting guess. On a 100k-point
+// sphere that takes 9 iterations on the given graph (Jacobi preconditioning alone: 331), on 1M points 10.
+// Stops at a relative residual of `solver_tolerance` (default 1e-6: the energy then agrees with a 1e-9 solve
+// to 6 digits) or after `maximum_solver_iterations` (default 10,000; `converged` says which). With
+// `multiresolution(false)` the whole system is solved by the sparse LDLT (small inputs only).
+//
+// Components of the graph (over edges of nonzero weight) with no constraint and no guide have the zero
+// minimizer: they keep their directions and are counted in `unconstrained_components`. Points where the
+// minimizer vanishes (an isolated zero, a singularity falling on a point) keep theirs too (`vanishing`).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_SMOOTHEST_FIELD_H
+#define DIRFIELD_SMOOTHEST_FIELD_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Guide.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/field_analysis.h>
+#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Field_hierarchy.h>
+#include <dirfield/internal/Smoothness_system.h>
+#include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/parallel.h>
+#include <dirfield/parameters.h>
+
+#include <cmath>
+#include <complex>
+#include <vector>
+
+namespace dirfield {
+
+struct Smoothest_field_result {
+  double energy = 0;                    ///< smoothness energy of the normalized result, in [0, 2]
+  double lower_bound = 0;               ///< the quadratic energy of the minimizer (the smoothness terms), same scale
+  std::size_t iterations = 0;           ///< conjugate-gradient iterations on the given graph
+  std::size_t coarse_iterations = 0;    ///< on all coarser levels together
+  double residual = 0;                  ///< relative residual on the given graph
+  bool converged = false;
+  std::size_t levels = 1;               ///< levels solved (the coarser ones plus the given graph)
+  std::size_t free_vertices = 0;        ///< unknowns on the given graph
+  std::size_t unconstrained_components = 0;
+  std::size_t vanishing = 0;
+};
+
+/// The default relative residual of the exact solve.
+constexpr double default_solver_tolerance = 1e-6;
+
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{guide} a `Guide`: the soft feature term; default: none \cgalParamNEnd
+///   \cgalParamNBegin{guide_weight} its weight; default: 1 \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle} as in relaxation; default: 60 degrees \cgalParamNEnd
+///   \cgalParamNBegin{solver_tolerance} relative residual; default: 1e-6 \cgalParamNEnd
+///   \cgalParamNBegin{maximum_solver_iterations} per level; default: 10,000 \cgalParamNEnd
+///   \cgalParamNBegin{multiresolution} nested iteration over coarser levels; default: true \cgalParamNEnd
+///   \cgalParamNBegin{coarsest_level_points} default: 2000 \cgalParamNEnd
+/// \cgalNamedParamsEnd
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
+Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Direction_field& field,
+                                       const NamedParameters& np = parameters::default_values()) {
+  using parameters::value_or;
+  using internal::Complex;
+  const std::size_t n = graph.number_of_vertices();
+  if (field.size() != n) throw Invalid_input("smoothest_field: the graph and the field differ in size");
+  const double tolerance = value_or(np, internal_np::solver_tolerance, default_solver_tolerance);
+  if (!(tolerance > 0 && tolerance < 1)) throw Invalid_input("solver_tolerance must be in (0, 1)");
+  const std::size_t maximum_iterations = value_or(np, internal_np::maximum_solver_iterations, std::size_t(10000));
+  const double min_cos = internal::normal_agreement_cos(np);
+  const Guide* guide = nullptr;
+  double guide_weight = 0;
+  if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value) {
+    guide = &CGAL::parameters::get_parameter_reference(np, internal_np::guide);
+    guide_weight = value_or(np, internal_np::guide_weight, default_guide_weight);
+    if (!(guide_weight >= 0) || !std::isfinite(guide_weight)) throw Invalid_input("guide_weight must be nonnegative and finite");
+    if (guide->direction.size() != n) throw Invalid_input("the guide and the graph differ in size");
+  }
+
+  Smoothest_field_result result;
+  internal::Field_hierarchy hierarchy;
+  if (value_or(np, internal_np::multiresolution, true))
+    hierarchy = internal::build_field_hierarchy<ConcurrencyTag>(
+        graph, field, guide, min_cos, value_or(np, internal_np::coarsest_level_points, default_multigrid_coarsest_points));
+  const std::size_t levels = hierarchy.levels.size() + 1;
+  result.levels = levels;
+  std::vector<internal::Smoothness_system> systems;
+  for (std::size_t l = 0; l != levels; ++l)
+    systems.push_back(internal::Smoothness_system::build(
+        l == 0 ? graph : hierarchy.levels[l - 1].graph, l == 0 ? field : hierarchy.levels[l - 1].field, min_cos,
+        !guide ? nullptr : l == 0 ? guide : &hierarchy.levels[l - 1].guide, guide_weight, ConcurrencyTag()));
+  std::vector<internal::Level_transfer> transfers;
+  for (std::size_t l = 0; l + 1 < levels; ++l) transfers.emplace_back(systems[l], hierarchy.levels[l], ConcurrencyTag());
+  const internal::Direct_solver coarsest(systems.back());
+  std::vector<double> scale(levels, 1.);
+  const internal::Multigrid multigrid(systems, transfers, scale, coarsest);
+
+  // Nested iteration: the coarsest level solved directly, each solution prolonged to the next finer level as
+  // its guess, and conjugate gradients there with the V-cycle below it as preconditioner.
+  internal::Complex_array x;
+  {
+    const internal::Smoothness_system& s = systems.back();
+    internal::Complex_array b(s.size());
+    for (std::size_t v = 0; v != s.size(); ++v) b[v] = s.is_free(v) ? s.rhs(v) : internal::Complex(0, 0);
+    coarsest.solve(b, x);
+    for (std::size_t v = 0; v != s.size(); ++v)
+      if (s.is_fixed(v)) x[v] = s.fixed_value(v);
+  }
+  for (std::size_t l = levels - 1; l-- > 0;) {
+    const internal::Smoothness_system& s = systems[l];
+    const internal::Smoothness_system& coarse = systems[l + 1];
+    // The coarse system stands for P^H A P: scaled to agree with it on the (free part of the) coarse solution.
+    internal::Complex_array free_part(x.size()), prolonged(s.size(), internal::Complex(0, 0));
+    for (std::size_t v = 0; v != x.size(); ++v) free_part[v] = coarse.is_free(v) ? x[v] : internal::Complex(0, 0);
+    transfers[l].template prolong_add<ConcurrencyTag>(free_part, prolonged);
+    const double coarse_form = coarse.template quadratic_form<ConcurrencyTag>(free_part);
+    const double fine_form = s.template quadratic_form<ConcurrencyTag>(prolonged);
+    if (coarse_form > 0 && fine_form > 0) scale[l + 1] = fine_form / coarse_form;
+    internal::Complex_array guess(s.size(), internal::Complex(0, 0));
+    transfers[l].template prolong_add<ConcurrencyTag>(x, guess);
+    x = std::move(guess);
+    double residual = 0;
+    const std::size_t iterations = internal::conjugate_gradients<ConcurrencyTag>(
+        s, x, [&](const internal::Complex_array& r, internal::Complex_array& z) { multigrid.template v_cycle<ConcurrencyTag>(l, r, z); },
+        tolerance, maximum_iterations, residual);
+    if (l > 0) {
+      result.coarse_iterations += iterations;
+    } else {
+      result.iterations = iterations;
+      result.residual = residual;
+    }
+  }
+  if (levels == 1) {  // solved directly: report its residual
+    const internal::Smoothness_system& s = systems[0];
+    result.residual = std::sqrt(internal::block_sum<ConcurrencyTag>(n, [&](std::size_t v) {
+      return s.is_free(v) ? std::norm(s.rhs(v) - s.row_product(x, v)) : 0.;
+    })) / std::max(1e-300, std::sqrt(internal::block_sum<ConcurrencyTag>(n, [&](std::size_t v) {
+      return s.is_free(v) ? std::norm(s.rhs(v)) : 0.;
+    })));
+  }
+  const internal::Smoothness_system& s = systems[0];
+  result.converged = result.residual <= tolerance;
+  result.free_vertices = s.free_count();
+  result.unconstrained_components = s.unanchored_components();
+  result.lower_bound = s.template normalized_energy<ConcurrencyTag>(x);
+  std::vector<internal::Planar> z(n);
+  for (std::size_t v = 0; v != n; ++v) {
+    if (!s.is_free(v)) continue;
+    if (std::norm(x[v]) > 1e-30)
+      z[v] = internal::to_planar(x[v]);
+    else
+      ++result.vanishing;
+  }
+  internal::set_from_powers<ConcurrencyTag>(field, z);
+  result.energy = smoothness_energy<ConcurrencyTag>(graph, field, np);
+  return result;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_SMOOTHEST_FIELD_H

@@ -1,0 +1,254 @@
+// The exact smoothest field and multiresolution relaxation: against analytic solutions (a line field on a
+// strip, the meridians of the sphere), against each other and a direct solve, determinism, the soft guide
+// term, and bad input.
+#include "field_support.h"
+
+#include <dirfield/compute_direction_field.h>
+#include <dirfield/field_analysis.h>
+#include <dirfield/initial_directions.h>
+#include <dirfield/propagate_directions.h>
+#include <dirfield/relax_directions.h>
+#include <dirfield/smoothest_field.h>
+
+#include <CGAL/property_map.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
+using test::Point_with_normal;
+using Vertex = dirfield::Neighborhood_graph::Vertex;
+namespace params = dirfield::parameters;
+
+namespace {
+
+using test::nm;
+using test::pm;
+
+/// Random points on the strip [0, 1] x [0, 0.3] of the plane z = 0.
+std::vector<Point_with_normal> strip(std::size_t n, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Point_with_normal> out;
+  for (std::size_t i = 0; i != n; ++i) out.emplace_back(test::Point(u(rng), 0.3 * u(rng), 0), test::Vector(0, 0, 1));
+  return out;
+}
+
+double max_angle_degrees(const dirfield::Direction_field& a, const dirfield::Direction_field& b) {
+  double worst = 0;
+  for (Vertex v = 0; v != a.size(); ++v) worst = std::max(worst, test::angle_degrees(a.direction(v), b.direction(v)));
+  return worst;
+}
+
+struct Sphere {
+  std::vector<Point_with_normal> samples;
+  dirfield::Neighborhood_graph graph;
+  dirfield::Direction_field initial;  ///< the poles' directions only
+  explicit Sphere(std::size_t n, unsigned seed = 3) : samples(test::sphere_samples(n, seed)) {
+    graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+    initial = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+    dirfield::initialize_directions(samples, graph, initial, params::discontinuities(test::poles(0.1)));
+  }
+};
+
+void check_constraints_kept(const dirfield::Direction_field& initial, const dirfield::Direction_field& field) {
+  std::size_t changed = 0;
+  for (Vertex v = 0; v != field.size(); ++v)
+    if (initial.is_constrained(v) && !(field.direction(v) == initial.direction(v))) ++changed;
+  CHECK(changed == 0);
+}
+
+}  // namespace
+
+TEST_CASE("optimum: on a strip between two constrained line directions, the smoothest line field is the analytic one",
+          "[optimum][exact]") {
+  // Lines at 0 degrees for x < 0.05 and at 60 degrees for x > 0.95 (N = 2). The quadratic energy's minimizer is
+  // harmonic in z = exp(2 i theta): constant across the strip and linear along it between the two bands (the
+  // long sides are free), so theta(x) = arg((1 - s) + s exp(i 120 deg)) / 2 with s = (x - 0.05) / 0.9.
+  const auto samples = strip(6000, 11);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  auto field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm).symmetry_order(2));
+  const double end_angle = M_PI / 3;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const double x = graph.point(v).x();
+    if (x < 0.05 || x > 0.95) {
+      const double a = x < 0.05 ? 0 : end_angle;
+      field.set_direction(v, test::Vector(std::cos(a), std::sin(a), 0));
+      field.set_constrained(v, true);
+    }
+  }
+  const auto initial = field;
+  const auto result = dirfield::smoothest_field(graph, field);
+  CHECK(result.converged);
+  CHECK(result.residual <= 1e-6);
+  CHECK(result.levels >= 2);
+  CHECK(result.vanishing == 0);
+  CHECK(result.unconstrained_components == 0);
+  check_constraints_kept(initial, field);
+  double worst = 0, sum = 0;
+  std::size_t count = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const double x = graph.point(v).x();
+    if (x < 0.05 || x > 0.95) continue;
+    const double s = (x - 0.05) / 0.9;
+    const double expected = std::atan2(s * std::sin(2 * end_angle), 1 - s + s * std::cos(2 * end_angle)) / 2;
+    const auto& d = field.direction(v);
+    double error = std::abs(std::atan2(d.y(), d.x()) - expected);
+    error = std::min(error, M_PI - error);  // a line: theta and theta + pi are the same
+    worst = std::max(worst, error * 180 / M_PI);
+    sum += error * 180 / M_PI;
+    ++count;
+  }
+  INFO("degrees from the analytic line field: mean " << sum / double(count) << ", max " << worst);
+  // Measured 0.61 mean, 3.5 max: the random sampling's density varies, and the Gaussian weights smear the
+  // bands' edges over h.
+  CHECK(sum / double(count) < 1);
+  CHECK(worst < 5);
+  // The multigrid solve agrees with Eigen's sparse LDLT of the whole system.
+  auto direct = initial;
+  const auto direct_result = dirfield::smoothest_field(graph, direct, params::multiresolution(false));
+  CHECK(direct_result.levels == 1);
+  CHECK(direct_result.residual < 1e-9);
+  CHECK(max_angle_degrees(direct, field) < 0.01);
+  CHECK(result.lower_bound <= result.energy);
+}
+
+TEST_CASE("optimum: on the sphere the exact field is close to the meridian field; multiresolution relaxation reaches it",
+          "[optimum]") {
+  const Sphere sphere(100000);
+  auto exact = sphere.initial;
+  const auto result = dirfield::smoothest_field(sphere.graph, exact);
+  CHECK(result.converged);
+  CHECK(result.levels >= 4);
+  check_constraints_kept(sphere.initial, exact);
+  const auto deviation = test::meridian_deviation(sphere.graph, exact);
+  INFO("exact: degrees from the meridians: mean " << test::mean(deviation) << ", max "
+                                                  << *std::max_element(deviation.begin(), deviation.end()));
+  // Measured 1.76 mean, 8.7 max (the wavefront with 10 passes: 0.96 mean, at a 0.2% higher energy): on random
+  // samples the energy's optimum is not exactly the meridian field, the sampling's density varies.
+  CHECK(test::mean(deviation) < 2);
+  CHECK(*std::max_element(deviation.begin(), deviation.end()) < 10);
+  CHECK(result.energy == Approx(dirfield::smoothness_energy(sphere.graph, exact)));
+  const auto singularities = dirfield::find_singularities(sphere.graph, exact);
+  CHECK(singularities.size() == 2);
+  CHECK(dirfield::count_spurious(singularities, test::poles(0.1), sphere.graph.radius()) == 0);
+
+  // The paper's wavefront and relaxation: within 1% of the optimum, and above the quadratic lower bound.
+  auto paper = sphere.initial;
+  dirfield::propagate_directions(sphere.graph, paper);
+  const auto relaxed = dirfield::relax_directions(sphere.graph, paper);
+  INFO("energies: exact " << result.energy << ", lower bound " << result.lower_bound << ", wavefront + 10 passes "
+                          << relaxed.energy.back());
+  CHECK(relaxed.energy.back() >= result.lower_bound);
+  CHECK(relaxed.energy.back() <= 1.01 * result.energy);
+
+  // Multiresolution from the initial directions alone (no wavefront on the 100k points).
+  auto multilevel = sphere.initial;
+  const auto multi = dirfield::relax_directions(sphere.graph, multilevel, params::multiresolution(true));
+  INFO("multiresolution: " << multi.energy.back() << " after " << multi.levels << " levels");
+  CHECK(multi.levels >= 3);
+  CHECK(multi.energy.back() >= result.lower_bound);
+  CHECK(multi.energy.back() <= 1.01 * result.energy);
+  check_constraints_kept(sphere.initial, multilevel);
+  const auto multi_singularities = dirfield::find_singularities(sphere.graph, multilevel);
+  CHECK(multi_singularities.size() == 2);
+  CHECK(dirfield::count_spurious(multi_singularities, test::poles(0.1), sphere.graph.radius()) == 0);
+  // Without the levels, ten passes from the initial directions reach only a few neighborhoods past the caps.
+  auto single = sphere.initial;
+  dirfield::relax_directions(sphere.graph, single);
+  std::size_t undirected = 0;
+  for (Vertex v = 0; v != single.size(); ++v) undirected += !single.is_directed(v);
+  CHECK(undirected > single.size() / 2);
+}
+
+TEST_CASE("optimum: the exact solve and multiresolution give the same field at 1 and 2 threads", "[optimum][determinism]") {
+  const Sphere sphere(30000, 5);
+  auto run = [&] {
+    auto exact = sphere.initial, multilevel = sphere.initial;
+    dirfield::smoothest_field(sphere.graph, exact);
+    dirfield::relax_directions(sphere.graph, multilevel, params::multiresolution(true));
+    return std::make_pair(exact.directions(), multilevel.directions());
+  };
+  const auto reference = run();
+#ifdef CGAL_LINKED_WITH_TBB
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    CHECK(run() == reference);
+  }
+#endif
+  // compute_direction_field's field methods give the same fields.
+  auto samples = sphere.samples;
+  for (const auto method : {dirfield::Field_method::smoothest, dirfield::Field_method::multiresolution}) {
+    const auto r = dirfield::compute_direction_field(
+        samples, params::point_map(pm).normal_map(nm).discontinuities(test::poles(0.1)).field_method(method));
+    const auto& expected = method == dirfield::Field_method::smoothest ? reference.first : reference.second;
+    double worst = 0;
+    for (Vertex v = 0; v != r.field.size(); ++v) worst = std::max(worst, test::angle_degrees(r.field.direction(v), expected[v]));
+    CHECK(worst < 1e-4);  // not bit-equal: compute_direction_field normalizes the normals once more
+    CHECK(r.smoothest.has_value() == (method == dirfield::Field_method::smoothest));
+    CHECK(r.propagation.order.empty());
+  }
+}
+
+TEST_CASE("optimum: the guide as a soft term; components without constraint are kept and counted", "[optimum]") {
+  const auto samples = strip(3000, 12);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  const auto blank = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+  SECTION("no constraint, no guide: nothing to solve, the field is kept") {
+    auto field = blank;
+    const auto r = dirfield::smoothest_field(graph, field);
+    CHECK(r.unconstrained_components == 1);
+    CHECK(r.free_vertices == 0);
+    CHECK(field.directions() == blank.directions());
+  }
+  SECTION("a constant guide alone is followed exactly; against a constraint it is a dial") {
+    dirfield::Guide guide;
+    guide.direction.assign(graph.number_of_vertices(), test::Vector(1, 1, 0) / std::sqrt(2.));
+    auto field = blank;
+    const auto r = dirfield::smoothest_field(graph, field, params::guide(std::cref(guide)));
+    CHECK(r.unconstrained_components == 0);
+    CHECK(r.free_vertices == graph.number_of_vertices());
+    double worst = 0;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v)
+      worst = std::max(worst, test::angle_degrees(field.direction(v), guide.direction[v]));
+    CHECK(worst < 1e-4);
+    // Constrain the left end along x: a light guide leaves the field near x, a heavy one near the guide.
+    auto constrained = blank;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v)
+      if (graph.point(v).x() < 0.05) {
+        constrained.set_direction(v, test::Vector(1, 0, 0));
+        constrained.set_constrained(v, true);
+      }
+    auto mean_angle_to_x = [&](double weight) {
+      auto f = constrained;
+      dirfield::smoothest_field(graph, f, params::guide(std::cref(guide)).guide_weight(weight));
+      double sum = 0;
+      for (Vertex v = 0; v != graph.number_of_vertices(); ++v) sum += test::angle_degrees(f.direction(v), test::Vector(1, 0, 0));
+      return sum / double(graph.number_of_vertices());
+    };
+    const double light = mean_angle_to_x(1e-4), heavy = mean_angle_to_x(10);
+    INFO("mean angle to x: guide weight 1e-4 " << light << ", 10 " << heavy);
+    CHECK(light < 10);
+    CHECK(heavy > 40);
+  }
+}
+
+TEST_CASE("optimum: bad input gets a clear error", "[optimum][errors]") {
+  const Sphere sphere(2000);
+  auto field = sphere.initial;
+  CHECK_THROWS_WITH(dirfield::smoothest_field(sphere.graph, field, params::solver_tolerance(0.)),
+                    Catch::Contains("solver_tolerance"));
+  CHECK_THROWS_WITH(dirfield::relax_directions(sphere.graph, field,
+                                               params::multiresolution(true).relaxation_radii(std::vector<double>{0.1})),
+                    Catch::Contains("multiresolution"));
+  dirfield::Direction_field other(dirfield::internal::Vector_array(10, test::Vector(0, 0, 1)), 1);
+  CHECK_THROWS_AS(dirfield::smoothest_field(sphere.graph, other), dirfield::Invalid_input);
+  // A line guide on a vector field where nothing is directed yet adds nothing: every component unconstrained.
+  dirfield::Guide lines;
+  lines.symmetry = 2;
+  lines.direction.assign(sphere.graph.number_of_vertices(), test::Vector(0, 0, 0));
+  auto blank = dirfield::make_direction_field(sphere.samples, sphere.graph, params::point_map(pm).normal_map(nm));
+  const auto r = dirfield::smoothest_field(sphere.graph, blank, params::guide(std::cref(lines)));
+  CHECK(r.unconstrained_components >= 1);
+  CHECK(r.free_vertices == 0);
+}
