@@ -1,7 +1,8 @@
 // Benchmark: every stage at growing sizes, against the optimum and against CGAL's plain kNN query.
 //
-//   scaling [--quick] [--table FILE]      one JSON object per line, one per input; --table also writes
-//                                         "input points stage seconds" rows for the plot (scripts/bench.sh)
+//   scaling [--quick] [--bunny-only] [--table FILE]
+//        one JSON object per line, one per input; --table also writes "input points stage seconds" rows for
+//        the plot (scripts/bench.sh)
 //
 // Inputs: uniform random unit-sphere samples (exact normals; a source and a sink at the poles, radius 0.1) at
 // 10k, 100k, 1M and 4M points, and 1M random points on the bunny's triangles (CGAL's
@@ -11,7 +12,8 @@
 // Stages, each timed alone on 2 threads: graph build; normal estimation (jet fitting and spanning-tree
 // orientation; on the sphere timed last, the exact normals being used); the wavefront; 10 Jacobi relaxation
 // passes after it (the paper's); multiresolution relaxation from the initial directions alone (10 passes per
-// level); the exact smoothest field; polar coordinates (reusing streamlines; up to 1M points: 157 s there).
+// level); the exact smoothest field; polar coordinates (reusing streamlines; on the spheres up to 1M points,
+// about 200 s there; not on the bunny, where 1M points took more than 20 minutes).
 // Per stage: time, peak memory rise, points per second, the field's energy where it makes one, and the
 // ratio to the kNN cost unit: CGAL's Orthogonal_k_neighbor_search for every point, one thread, k the
 // graph's mean degree. "pipeline" is graph + wavefront + relaxation, as a user runs it, with its peak memory
@@ -179,26 +181,28 @@ std::optional<Input> bunny(std::size_t n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, bunny_only = false;
   std::optional<std::ofstream> table;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
+    } else if (std::strcmp(argv[i], "--bunny-only") == 0) {
+      bunny_only = true;
     } else if (std::strcmp(argv[i], "--table") == 0 && i + 1 < argc) {
       table.emplace(argv[++i]);
     } else {
-      std::cerr << "usage: scaling [--quick] [--table FILE]\n";
+      std::cerr << "usage: scaling [--quick] [--bunny-only] [--table FILE]\n";
       return 2;
     }
   }
   std::ostream* rows = table ? &*table : nullptr;
   for (const std::size_t n : {std::size_t(10000), std::size_t(100000), std::size_t(1000000), std::size_t(4000000)}) {
-    if (quick && n > 100000) break;
+    if ((quick && n > 100000) || bunny_only) break;
     run(sphere(n), n <= 1000000, rows);
   }
   if (!quick) {
     if (const auto input = bunny(1000000))
-      run(*input, true, rows);
+      run(*input, false, rows);
     else
       std::cerr << "scaling: bunny00.off is missing (scripts/get-data.sh); the bunny input is skipped\n";
   }

@@ -1,12 +1,16 @@
 #!/usr/bin/env bash
-# Runs the benchmarks (Release build) and writes their JSON lines to build/bench/results.jsonl.
+# Runs the benchmarks (Release build) and writes their JSON lines to build/bench/results.jsonl; the scaling
+# benchmark's table goes to build/bench/scaling.tsv and its plot to doc/images/scaling.png (gnuplot).
 #   scripts/bench.sh [--quick]
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
-bash scripts/build.sh graph_build field polar map texture
-mkdir -p build/bench
+bash scripts/install-deps.sh --bench
+bash scripts/build.sh graph_build field polar map texture scaling
+mkdir -p build/bench doc/images
 : > build/bench/results.jsonl
 for b in graph_build field polar map texture; do
   build/release/benchmark/$b "$@" | tee -a build/bench/results.jsonl
 done
+build/release/benchmark/scaling "$@" --table build/bench/scaling.tsv | tee -a build/bench/results.jsonl
+bash scripts/plot-scaling.sh build/bench/scaling.tsv doc/images/scaling.png

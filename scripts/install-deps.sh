@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Installs the Debian packages dirfield builds with (nothing is vendored or downloaded from elsewhere).
 # As root it runs apt-get; otherwise it prints the command and stops.
+#   scripts/install-deps.sh [--bench]     --bench: also gnuplot, for scripts/bench.sh's plot
 set -euo pipefail
 packages=(build-essential cmake libcgal-dev libeigen3-dev libboost-graph-dev libtbb-dev catch2 libbenchmark-dev
           libpng-dev ccache)
+if [ "${1:-}" = "--bench" ]; then packages+=(gnuplot-nox); fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -240,6 +240,19 @@ TEST_CASE("cli: field options and their errors", "[cli][errors]") {
   const std::string in = dir + "/sphere.xyz", out = dir + "/out.ply";
   CHECK(run("field " + in + " " + out + " --directions " + dir + "/good.txt --passes 2", dir).exit_code == 0);
   std::filesystem::remove(out);
+  // The other field methods: the same columns (dist is still Eq. 1's), their own report entries.
+  for (const std::string method : {"multiresolution", "smoothest"}) {
+    INFO(method);
+    const Run r = run("field " + in + " " + out + " --source 0,0,1,0.2 --sink 0,0,-1,0.2 --method " + method +
+                          " --report " + dir + "/method.json", dir);
+    CHECK(r.exit_code == 0);
+    CHECK_THAT(ply_header(out), Catch::Matchers::Contains("property float dist\n"));
+    const std::string report = slurp(dir + "/method.json");
+    CHECK_THAT(report, Catch::Matchers::Contains(method == "smoothest" ? "\"energy_lower_bound\"" : "\"levels\""));
+    CHECK_THAT(report, Catch::Matchers::Contains("\"singularity_index_sum\": 2"));
+    CHECK_FALSE(report.find("\"wavefront\"") != std::string::npos);
+    std::filesystem::remove(out);
+  }
   struct Case {
     std::string options, message;
     int code;
@@ -261,6 +274,7 @@ TEST_CASE("cli: field options and their errors", "[cli][errors]") {
            {"--symmetry 3", "expected 1, 2 or 4", 2},
            {"--symmetry 8", "out of range", 2},
            {"--guide smooth", "none, curvature or harmonic", 2},
+           {"--method fastest", "wavefront, multiresolution or smoothest", 2},
            {"--guide-weight 1", "needs --guide", 2},
            {"--guide curvature --guide-weight -1", "out of range", 2},
            {"--guide harmonic --source 0,0,1,0.2", "at least one source and one sink", 1},

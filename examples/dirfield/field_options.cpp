@@ -18,7 +18,10 @@ std::vector<Option> field_options() {
       {"directions", "FILE", "constrained directions, lines 'INDEX DX DY DZ' ('... free': unconstrained)"},
       {"random-seed", "S", "seed for components with no initial direction (default 0)"},
       {"radius", "H", "the neighborhood radius h (default 4 average spacings)"},
-      {"passes", "N", "relaxation passes (default 10)"},
+      {"passes", "N", "relaxation passes (default 10; per level with --method multiresolution)"},
+      {"method", "wavefront|multiresolution|smoothest",
+       "the paper's wavefront then relaxation (default); multiresolution relaxation from the initial\n"
+       "directions (fast on large clouds); or the exact smoothest field (the energy's optimum)"},
       {"normals", "estimate|input", "estimate normals, or use the input's (default: input if it has them)"},
       {"symmetry", "1|2|4", "a vector field (1, default), a line field (2) or a cross field (4)"},
       {"guide", "none|curvature|harmonic",
@@ -109,6 +112,13 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
     setup.guide = Field_setup::Guide::harmonic;
   else if (guide != "none")
     throw Usage_error("--guide: expected none, curvature or harmonic, got '" + guide + "'");
+  const std::string method = args.text("method", "wavefront");
+  if (method == "multiresolution")
+    setup.method = dirfield::Field_method::multiresolution;
+  else if (method == "smoothest")
+    setup.method = dirfield::Field_method::smoothest;
+  else if (method != "wavefront")
+    throw Usage_error("--method: expected wavefront, multiresolution or smoothest, got '" + method + "'");
   setup.guide_weight = args.real("guide-weight", dirfield::default_guide_weight, 0, 1e6);
   if (args.has("guide-weight") && setup.guide == Field_setup::Guide::none)
     throw Usage_error("--guide-weight needs --guide curvature or --guide harmonic");
@@ -165,18 +175,43 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
                             : dirfield::initialize_directions(cloud.indices, run.graph, run.field, initial);
     report.count("random_seeds", double(init.random_seeds));
     report.count("directions_from_guide", double(init.from_guide));
-    report.stage("wavefront");
-    run.propagation = dirfield::propagate_directions(run.graph, run.field);
-    report.count("wavefront_deferrals", double(run.propagation.deferrals));
-    report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
-    report.stage("relaxation");
     const auto passes = params::number_of_iterations(setup.passes);
-    run.relaxation = guide ? dirfield::relax_directions(run.graph, run.field,
-                                                        passes.guide(std::cref(*guide)).guide_weight(setup.guide_weight))
-                           : dirfield::relax_directions(run.graph, run.field, passes);
+    const auto guided = [&](const auto& base, const auto& step) {
+      return guide ? step(params::extend(base).guide(std::cref(*guide)).guide_weight(setup.guide_weight)) : step(base);
+    };
+    if (setup.method == dirfield::Field_method::wavefront_relaxation) {
+      report.stage("wavefront");
+      run.propagation = dirfield::propagate_directions(run.graph, run.field);
+      report.count("wavefront_deferrals", double(run.propagation.deferrals));
+      report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
+      report.stage("relaxation");
+      run.relaxation = guided(passes, [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
+      report.count("energy_after_wavefront", run.relaxation.energy.front());
+      report.count("energy_after_relaxation", run.relaxation.energy.back());
+    } else {
+      // No wavefront: dist is still Eq. 1's, the graph distance from the initially directed points.
+      std::vector<std::uint8_t> seeds(run.graph.number_of_vertices());
+      for (dirfield::Neighborhood_graph::Vertex v = 0; v != seeds.size(); ++v) seeds[v] = run.field.is_directed(v);
+      run.propagation.dist = dirfield::internal::seed_distances(run.graph, seeds);
+      if (setup.method == dirfield::Field_method::multiresolution) {
+        report.stage("multiresolution_relaxation");
+        run.relaxation = guided(passes.multiresolution(true),
+                                [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
+        report.count("levels", double(run.relaxation.levels));
+        report.count("energy_after_relaxation", run.relaxation.energy.back());
+      } else {
+        report.stage("smoothest_field");
+        const auto exact = guided(params::default_values(),
+                                  [&](const auto& p) { return dirfield::smoothest_field(run.graph, run.field, p); });
+        report.count("solver_iterations", double(exact.iterations));
+        report.count("solver_residual", exact.residual);
+        report.count("energy_lower_bound", exact.lower_bound);
+        report.count("energy", exact.energy);
+        report.count("unconstrained_components", double(exact.unconstrained_components));
+        run.relaxation.energy.assign(1, exact.energy);
+      }
+    }
     if (guide) report.count("guide_discrepancy", dirfield::guide_discrepancy(run.field, *guide));
-    report.count("energy_after_wavefront", run.relaxation.energy.front());
-    report.count("energy_after_relaxation", run.relaxation.energy.back());
     report.stage("singularities");
     run.singularities = dirfield::find_singularities(run.graph, run.field);
     run.spurious = dirfield::count_spurious(run.singularities, setup.discontinuities, run.graph.radius());

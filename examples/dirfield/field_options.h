@@ -1,5 +1,5 @@
 // The dirfield program: the field options every field-based command shares (--source, --sink, --directions,
-// --random-seed, --radius, --passes, --normals, --symmetry, --guide, --guide-weight), and running the field
+// --random-seed, --radius, --passes, --method, --normals, --symmetry, --guide, --guide-weight), and running the field
 // pipeline on a point cloud.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -21,6 +21,8 @@
 #include <dirfield/principal_curvatures.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
+#include <dirfield/compute_direction_field.h>
+#include <dirfield/smoothest_field.h>
 #include <dirfield/trace_streamline.h>
 
 namespace cli {
@@ -40,6 +42,7 @@ struct Field_setup {
   int symmetry = 1;
   enum class Guide { none, curvature, harmonic } guide = Guide::none;
   double guide_weight = dirfield::default_guide_weight;
+  dirfield::Field_method method = dirfield::Field_method::wavefront_relaxation;
 };
 
 /// Parses the field options (Usage_error for malformed values; IO_error for an unreadable --directions file).
@@ -50,8 +53,8 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
 struct Field_run {
   dirfield::Neighborhood_graph graph;
   dirfield::Direction_field field;
-  dirfield::Propagation_result propagation;
-  dirfield::Relaxation_result relaxation;
+  dirfield::Propagation_result propagation;  ///< without the wavefront (--method): only dist, Eq. 1's
+  dirfield::Relaxation_result relaxation;    ///< --method smoothest: only the energy
   std::optional<dirfield::Harmonic_guidance> harmonic;      ///< with --guide harmonic
   std::optional<dirfield::Principal_curvatures> curvatures;  ///< with --guide curvature
   dirfield::Guide curvature_guide;
