@@ -56,6 +56,18 @@ dirfield::Discontinuity parse_discontinuity(const std::string& option, dirfield:
   return d;
 }
 
+/// The value of a named choice (the first is the default): "--NAME: expected a, b or c, got 'x'" otherwise.
+template <class T>
+T choice(const Arguments& args, const std::string& name, const std::vector<std::pair<std::string, T>>& choices) {
+  const std::string text = args.text(name, choices.front().first);
+  std::string expected;
+  for (std::size_t i = 0; i != choices.size(); ++i) {
+    if (choices[i].first == text) return choices[i].second;
+    expected += (i == 0 ? "" : i + 1 == choices.size() ? " or " : ", ") + choices[i].first;
+  }
+  throw Usage_error("--" + name + ": expected " + expected + ", got '" + text + "'");
+}
+
 void read_directions(const std::string& file, std::size_t points, Field_setup& setup) {
   std::ifstream in(file);
   if (!in) throw dirfield::IO_error(file + ": cannot open (missing or unreadable)");
@@ -105,20 +117,12 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
   setup.estimate_normals = normals == "estimate";
   setup.symmetry = int(args.integer("symmetry", 1, 1, 4));
   if (setup.symmetry == 3) throw Usage_error("--symmetry: expected 1, 2 or 4, got 3");
-  const std::string guide = args.text("guide", "none");
-  if (guide == "curvature")
-    setup.guide = Field_setup::Guide::curvature;
-  else if (guide == "harmonic")
-    setup.guide = Field_setup::Guide::harmonic;
-  else if (guide != "none")
-    throw Usage_error("--guide: expected none, curvature or harmonic, got '" + guide + "'");
-  const std::string method = args.text("method", "wavefront");
-  if (method == "multiresolution")
-    setup.method = dirfield::Field_method::multiresolution;
-  else if (method == "smoothest")
-    setup.method = dirfield::Field_method::smoothest;
-  else if (method != "wavefront")
-    throw Usage_error("--method: expected wavefront, multiresolution or smoothest, got '" + method + "'");
+  using Guide = Field_setup::Guide;
+  setup.guide = choice<Guide>(args, "guide", {{"none", Guide::none}, {"curvature", Guide::curvature}, {"harmonic", Guide::harmonic}});
+  using Method = dirfield::Field_method;
+  setup.method = choice<Method>(args, "method", {{"wavefront", Method::wavefront_relaxation},
+                                         {"multiresolution", Method::multiresolution},
+                                         {"smoothest", Method::smoothest}});
   setup.guide_weight = args.real("guide-weight", dirfield::default_guide_weight, 0, 1e6);
   if (args.has("guide-weight") && setup.guide == Field_setup::Guide::none)
     throw Usage_error("--guide-weight needs --guide curvature or --guide harmonic");
