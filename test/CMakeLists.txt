@@ -1,9 +1,14 @@
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
-# Few translation units: CGAL's templates compile slowly.
+# Few translation units: CGAL's templates compile slowly, and the test files share most of their
+# instantiations, so they are compiled as two unity batches, one per core (two test files together
+# compile in the time of one; test names and helpers must therefore be unique across files).
 add_executable(dirfield_tests
-  main.cpp test_graph.cpp test_normals.cpp test_io.cpp test_generic.cpp test_cli.cpp test_field.cpp test_guides.cpp test_surface.cpp test_map.cpp test_texture.cpp test_optimum.cpp)
+  main.cpp test_graph.cpp test_field.cpp test_map.cpp test_generic.cpp test_cli.cpp
+  test_normals.cpp test_io.cpp test_guides.cpp test_surface.cpp test_texture.cpp test_optimum.cpp)
+set_target_properties(dirfield_tests PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+set_source_files_properties(main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)  # Catch's main, compiled once
 target_link_libraries(dirfield_tests PRIVATE dirfield_programs Catch2::Catch2)
 target_compile_definitions(dirfield_tests PRIVATE DIRFIELD_CLI="$<TARGET_FILE:dirfield_cli>")
 add_dependencies(dirfield_tests dirfield_cli)

@@ -2,6 +2,7 @@
 #ifndef DIRFIELD_TEST_SUPPORT_H
 #define DIRFIELD_TEST_SUPPORT_H
 
+#include <dirfield/Neighborhood_graph.h>
 #include <dirfield_data.h>
 
 #include <CGAL/Simple_cartesian.h>
@@ -13,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -26,6 +28,14 @@ using Point_with_normal = std::pair<Point, Vector>;
 /// The maps of a Point_with_normal.
 inline const auto pm = CGAL::First_of_pair_property_map<Point_with_normal>();
 inline const auto nm = CGAL::Second_of_pair_property_map<Point_with_normal>();
+
+/// The neighbors of each input point, as input indices.
+inline std::vector<std::set<std::size_t>> neighbor_sets(const dirfield::Neighborhood_graph& graph) {
+  std::vector<std::set<std::size_t>> sets(graph.number_of_vertices());
+  for (dirfield::Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
+    for (auto w : graph.neighbors(v)) sets[graph.input_index(v)].insert(graph.input_index(w));
+  return sets;
+}
 
 /// Tests that need the real data skip (with a message) only when the data folder is missing.
 #define DIRFIELD_REQUIRE_DATA(relative)                                                              \

@@ -4,11 +4,15 @@
 
 #include <dirfield/IO/PNG.h>
 
+#include <chrono>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace {
 
@@ -24,12 +28,15 @@ std::string slurp(const std::string& file) {
   return s.str();
 }
 
-Run run(const std::string& arguments, const std::string& dir) {
-  const std::string command =
-      std::string(DIRFIELD_CLI) + " " + arguments + " > " + dir + "/stdout 2> " + dir + "/stderr";
+/// Runs a shell command line, its streams captured in dir/stdout and dir/stderr.
+Run run_shell(const std::string& command_line, const std::string& dir) {
+  const std::string command = command_line + " > " + dir + "/stdout 2> " + dir + "/stderr";
   const int status = std::system(command.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(dir + "/stdout"), slurp(dir + "/stderr")};
 }
+
+/// Runs the dirfield program with these arguments.
+Run run(const std::string& arguments, const std::string& dir) { return run_shell(std::string(DIRFIELD_CLI) + " " + arguments, dir); }
 
 std::size_t lines(const std::string& s) { return std::size_t(std::count(s.begin(), s.end(), '\n')); }
 
@@ -382,4 +389,45 @@ TEST_CASE("cli: texture from a PNG exemplar, and its errors", "[cli][texture]") 
   CHECK(broken.exit_code == 1);
   CHECK_THAT(broken.err, Catch::Matchers::Contains("broken.pat: not a GIMP pattern"));
   CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
+}
+
+TEST_CASE("cli: a progress bar on a terminal; Ctrl-C stops with exit code 130 and no output file", "[cli][interrupt]") {
+  const std::string dir = test::scratch_folder("cli_interrupt");
+  write_sphere_xyz(dir + "/sphere.xyz", 200000, 12);
+  const std::string field = std::string(DIRFIELD_CLI) + " field " + dir + "/sphere.xyz " + dir +
+                            "/out.ply --source 0,0,1,0.1 --sink 0,0,-1,0.1 --passes 30";
+
+  // On a terminal (script(1) gives it one) the stages show with their bars; piped, stderr stays empty.
+  const Run shown = run_shell("script -qec '" + field + "' /dev/null", dir);
+  CHECK(shown.exit_code == 0);
+  CHECK_THAT(shown.out, Catch::Matchers::Contains("wavefront [") && Catch::Matchers::Contains("relaxation [") &&
+                            Catch::Matchers::Contains("] 100%"));
+  CHECK(std::filesystem::exists(dir + "/out.ply"));
+  std::filesystem::remove(dir + "/out.ply");
+  CHECK(run_shell(field, dir).err.empty());
+  std::filesystem::remove(dir + "/out.ply");
+
+  // SIGINT while it runs (at any stage: reading, the graph, the wavefront or relaxation).
+  for (const int delay_ms : {200, 1500}) {
+    INFO("SIGINT after " << delay_ms << " ms");
+    const pid_t child = fork();
+    REQUIRE(child >= 0);
+    if (child == 0) {
+      std::freopen((dir + "/stderr").c_str(), "w", stderr);
+      std::freopen("/dev/null", "w", stdout);
+      execl("/bin/sh", "sh", "-c", ("exec " + field).c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    kill(child, SIGINT);
+    int status = 0;
+    waitpid(child, &status, 0);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 130);
+    CHECK(slurp(dir + "/stderr") == "dirfield field: interrupted\n");
+    CHECK_FALSE(std::filesystem::exists(dir + "/out.ply"));
+  }
+  std::size_t files = 0;  // the input and the captured streams: no temporary file left
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file();
+  CHECK(files == 3);
 }

@@ -65,13 +65,6 @@ void guided_field(PointRange& points, const NP& np, Outcome& out) {
   }
 }
 
-std::vector<std::set<std::size_t>> neighbor_sets(const dirfield::Neighborhood_graph& graph) {
-  std::vector<std::set<std::size_t>> sets(graph.number_of_vertices());
-  for (std::uint32_t v = 0; v != graph.number_of_vertices(); ++v)
-    for (auto w : graph.neighbors(v)) sets[graph.input_index(v)].insert(graph.input_index(w));
-  return sets;
-}
-
 /// Sphere samples rounded to float, so that every kernel gets exactly the same coordinates.
 std::vector<test::Point> input_points(std::size_t n) {
   std::vector<test::Point> out;
@@ -90,7 +83,7 @@ Outcome run_with_kernel(const std::vector<test::Point>& input, const std::string
   const auto np = params::point_map(CGAL::First_of_pair_property_map<PN>()).normal_map(CGAL::Second_of_pair_property_map<PN>());
   Outcome out;
   const auto graph = dirfield::build_neighborhood_graph(points, np);
-  out.neighbors = neighbor_sets(graph);
+  out.neighbors = test::neighbor_sets(graph);
   out.radius = graph.radius();
   dirfield::estimate_normals(points, np);
   for (const auto& p : points)
@@ -188,7 +181,7 @@ TEST_CASE("generic: a user's point struct through property maps", "[generic]") {
   for (std::size_t i = 0; i != input.size(); ++i)
     points.push_back({{float(input[i].x()), float(input[i].y()), float(input[i].z())}, {0, 0, 0}, int(i)});
   const auto np = params::point_map(My_position_map()).normal_map(My_normal_map());
-  CHECK(neighbor_sets(dirfield::build_neighborhood_graph(points, np)) == reference.neighbors);
+  CHECK(test::neighbor_sets(dirfield::build_neighborhood_graph(points, np)) == reference.neighbors);
   dirfield::estimate_normals(points, np);
   for (std::size_t i = 0; i != points.size(); ++i) {
     REQUIRE(points[i].label == int(i));  // not reordered
@@ -211,7 +204,7 @@ TEST_CASE("generic: CGAL::Point_set_3 with its own parameters()", "[generic]") {
   const Outcome reference = run_with_kernel<CGAL::Simple_cartesian<double>>(input, test::scratch_folder("ps3"));
   CGAL::Point_set_3<CGAL::Epick::Point_3> points(true);
   for (const auto& p : input) points.insert(CGAL::Epick::Point_3(p.x(), p.y(), p.z()));
-  CHECK(neighbor_sets(dirfield::build_neighborhood_graph(points, points.parameters())) == reference.neighbors);
+  CHECK(test::neighbor_sets(dirfield::build_neighborhood_graph(points, points.parameters())) == reference.neighbors);
   // A CGAL chain continues with dirfield's names through extend().
   dirfield::estimate_normals(points, params::extend(points.parameters()).normal_neighbors(18));
   std::size_t i = 0;

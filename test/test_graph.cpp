@@ -18,14 +18,6 @@ namespace params = dirfield::parameters;
 
 namespace {
 
-/// The neighbors of each input point, as input indices.
-std::vector<std::set<std::size_t>> neighbor_sets(const Neighborhood_graph& graph) {
-  std::vector<std::set<std::size_t>> sets(graph.number_of_vertices());
-  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
-    for (auto w : graph.neighbors(v)) sets[graph.input_index(v)].insert(graph.input_index(w));
-  return sets;
-}
-
 std::vector<std::set<std::size_t>> brute_force_radius(const std::vector<test::Point>& points, double h) {
   std::vector<std::set<std::size_t>> sets(points.size());
   for (std::size_t i = 0; i != points.size(); ++i)
@@ -64,7 +56,7 @@ TEST_CASE("radius graph: neighbor lists equal a brute-force radius search on 2k 
   for (double h : {0.05, 0.12}) {
     const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_radius(h).minimum_neighbors(0));
     CHECK(graph.radius() == h);
-    CHECK(neighbor_sets(graph) == brute_force_radius(points, h));
+    CHECK(test::neighbor_sets(graph) == brute_force_radius(points, h));
   }
 }
 
@@ -82,7 +74,7 @@ TEST_CASE("radius graph: sparse points are joined to their nearest neighbors, bo
         expected[i].insert(j);
         expected[j].insert(i);
       }
-  CHECK(neighbor_sets(graph) == expected);
+  CHECK(test::neighbor_sets(graph) == expected);
   for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) CHECK(graph.degree(v) >= m);
 }
 
@@ -98,7 +90,7 @@ TEST_CASE("k-nearest graph: the symmetric union of brute-force k nearest neighbo
       expected[j].insert(i);
       longest = std::max(longest, std::sqrt(CGAL::squared_distance(points[i], points[j])));
     }
-  CHECK(neighbor_sets(graph) == expected);
+  CHECK(test::neighbor_sets(graph) == expected);
   CHECK(graph.radius() == Approx(longest).epsilon(1e-12));
 }
 

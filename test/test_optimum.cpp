@@ -40,11 +40,12 @@ double max_angle_degrees(const dirfield::Direction_field& a, const dirfield::Dir
   return worst;
 }
 
-struct Sphere {
+/// Sphere samples with the poles' directions only.
+struct Poles_sphere {
   std::vector<Point_with_normal> samples;
   dirfield::Neighborhood_graph graph;
   dirfield::Direction_field initial;  ///< the poles' directions only
-  explicit Sphere(std::size_t n, unsigned seed = 3) : samples(test::sphere_samples(n, seed)) {
+  explicit Poles_sphere(std::size_t n, unsigned seed = 3) : samples(test::sphere_samples(n, seed)) {
     graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
     initial = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
     dirfield::initialize_directions(samples, graph, initial, params::discontinuities(test::poles(0.1)));
@@ -115,7 +116,7 @@ TEST_CASE("optimum: on a strip between two constrained line directions, the smoo
 
 TEST_CASE("optimum: on the sphere the exact field is close to the meridian field; multiresolution relaxation reaches it",
           "[optimum]") {
-  const Sphere sphere(100000);
+  const Poles_sphere sphere(100000);
   auto exact = sphere.initial;
   const auto result = dirfield::smoothest_field(sphere.graph, exact);
   CHECK(result.converged);
@@ -162,7 +163,7 @@ TEST_CASE("optimum: on the sphere the exact field is close to the meridian field
 }
 
 TEST_CASE("optimum: the exact solve and multiresolution give the same field at 1 and 2 threads", "[optimum][determinism]") {
-  const Sphere sphere(30000, 5);
+  const Poles_sphere sphere(30000, 5);
   auto run = [&] {
     auto exact = sphere.initial, multilevel = sphere.initial;
     dirfield::smoothest_field(sphere.graph, exact);
@@ -188,6 +189,21 @@ TEST_CASE("optimum: the exact solve and multiresolution give the same field at 1
     CHECK(r.smoothest.has_value() == (method == dirfield::Field_method::smoothest));
     CHECK(r.propagation.order.empty());
   }
+  // The callback follows the finest level's solve and can stop it.
+  std::vector<double> progress;
+  auto followed = sphere.initial, stopped = sphere.initial;
+  const auto full = dirfield::smoothest_field(sphere.graph, followed, params::callback([&](double p) {
+    progress.push_back(p);
+    return true;
+  }));
+  CHECK_FALSE(full.cancelled);
+  CHECK(progress.size() + 1 == full.iterations);  // after every iteration but the converged one
+  CHECK(std::is_sorted(progress.begin(), progress.end()));
+  CHECK(followed.directions() == reference.first);
+  const auto cut = dirfield::smoothest_field(sphere.graph, stopped, params::callback([](double) { return false; }));
+  CHECK(cut.cancelled);
+  CHECK(cut.iterations == 1);
+  CHECK_FALSE(cut.converged);
 }
 
 TEST_CASE("optimum: the guide as a soft term; components without constraint are kept and counted", "[optimum]") {
@@ -234,7 +250,7 @@ TEST_CASE("optimum: the guide as a soft term; components without constraint are 
 }
 
 TEST_CASE("optimum: bad input gets a clear error", "[optimum][errors]") {
-  const Sphere sphere(2000);
+  const Poles_sphere sphere(2000);
   auto field = sphere.initial;
   CHECK_THROWS_WITH(dirfield::smoothest_field(sphere.graph, field, params::solver_tolerance(0.)),
                     Catch::Contains("solver_tolerance"));

@@ -219,6 +219,13 @@ TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude
   const dirfield::Field_sampler sample(s.graph, guided);
   const auto polar = dirfield::polar_parameterization(s.graph, sample, project, options);
   const auto errors = sphere_polar_errors(s.graph, polar);
+  std::size_t calls = 0;
+  const auto stopped = dirfield::polar_parameterization(s.graph, sample, project, options.callback([&](double p) {
+    CHECK(p < 1);
+    return ++calls < 3;
+  }));
+  CHECK(stopped.cancelled);
+  CHECK(stopped.without_source > s.graph.number_of_vertices() / 2);  // stopped early: most have none
   const auto traced = dirfield::polar_parameterization(
       s.graph, sample, project, options.polar_method(dirfield::Polar_method::trace_every_point));
   const auto traced_errors = sphere_polar_errors(s.graph, traced);

@@ -247,6 +247,19 @@ TEST_CASE("texture: disconnected parts, undirected points and an empty graph", "
   const dirfield::Neighborhood_graph empty;
   const auto none = dirfield::synthesize_texture(empty, dirfield::Direction_field({}, 1), waves(8, 8));
   CHECK(none.color.empty());
+
+  // The callback sees the progress grow and can stop the synthesis: every vertex still gets an exemplar color.
+  std::vector<double> progress;
+  const auto stopped = dirfield::synthesize_texture(graph, field, waves(32, 32), params::callback([&](double p) {
+    progress.push_back(p);
+    return p < 0.2;  // within the first pass (a third of the work): the vertices not reached take pixel 0
+  }));
+  CHECK(stopped.cancelled);
+  CHECK(std::is_sorted(progress.begin(), progress.end()));
+  CHECK(progress.size() >= 20);
+  CHECK(progress.back() < 0.21);
+  CHECK(stopped.color.size() == points.size());
+  CHECK(in_exemplar(waves(32, 32), stopped.color));
 }
 
 TEST_CASE("texture: bad parameters get a clear error", "[texture]") {

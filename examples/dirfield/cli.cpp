@@ -3,11 +3,17 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli.h"
 
+#include <algorithm>
+#include <csignal>
 #include <cmath>
+#include <cstdio>
 #include <iomanip>
+#include <iostream>
 #include <limits>
 #include <sstream>
 #include <type_traits>
+
+#include <unistd.h>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
@@ -149,16 +155,65 @@ double Arguments::real(const std::string& name, double fallback, double min, dou
   return has(name) ? parse_real("--" + name, text(name), min, max) : fallback;
 }
 
+namespace {
+
+volatile std::sig_atomic_t interrupt_requested = 0;
+
+extern "C" void on_interrupt(int) { interrupt_requested = 1; }
+
+bool status_line() {
+  static const bool terminal = isatty(STDERR_FILENO) == 1;
+  return terminal;
+}
+
+}  // namespace
+
+void catch_interrupts() {
+  struct sigaction action {};
+  action.sa_handler = on_interrupt;
+  sigemptyset(&action.sa_mask);
+  action.sa_flags = SA_RESTART | SA_RESETHAND;  // reads go on; the second signal takes the default action
+  for (const int signal : {SIGINT, SIGTERM}) {
+    struct sigaction before {};
+    sigaction(signal, nullptr, &before);
+    if (before.sa_handler != SIG_IGN) sigaction(signal, &action, nullptr);  // a shell's background job ignores SIGINT
+  }
+}
+
+bool interrupted() { return interrupt_requested != 0; }
+
+Report::~Report() {
+  if (!current_.empty() && status_line()) std::cerr << "\r\033[K" << std::flush;
+}
+
 void Report::stage(const std::string& name) {
   end_stage();
+  if (interrupted()) throw Interrupted();
   current_ = name;
   start_ = std::chrono::steady_clock::now();
+  if (status_line()) std::cerr << "\r\033[K" << name << " ..." << std::flush;
 }
 
 void Report::end_stage() {
   if (current_.empty()) return;
   stages_.emplace_back(current_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
   current_.clear();
+  shown_percent_ = -1;
+  if (status_line()) std::cerr << "\r\033[K" << std::flush;
+}
+
+std::function<bool(double)> Report::progress() {
+  return [this](double fraction) {
+    const int percent = int(std::clamp(fraction, 0., 1.) * 100);
+    if (status_line() && percent != shown_percent_) {
+      constexpr int width = 30;
+      const int filled = percent * width / 100;
+      std::cerr << "\r\033[K" << current_ << " [" << std::string(std::size_t(filled), '#')
+                << std::string(std::size_t(width - filled), '.') << "] " << std::setw(3) << percent << '%' << std::flush;
+      shown_percent_ = percent;
+    }
+    return !interrupted();
+  };
 }
 
 void Report::write(const std::string& filename) {

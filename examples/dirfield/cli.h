@@ -12,6 +12,7 @@
 #include <CGAL/property_map.h>
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -69,14 +70,32 @@ std::string usage(const Command& command);
 long parse_integer(const std::string& what, const std::string& text, long min, long max);
 double parse_real(const std::string& what, const std::string& text, double min, double max);
 
-/// Stage timings and counts, written as JSON to --report FILE when the command succeeds.
+/// Ctrl-C stopped the command (exit code 130; the output file is not written).
+struct Interrupted : std::runtime_error {
+  Interrupted() : std::runtime_error("interrupted") {}
+};
+
+/// From now on, the first Ctrl-C (SIGINT) or SIGTERM asks the running command to stop: the library's
+/// callbacks return false and the next stage throws Interrupted. A second one ends the program at once.
+void catch_interrupts();
+/// Whether Ctrl-C was pressed.
+bool interrupted();
+
+/// Stage timings and counts, written as JSON to --report FILE when the command succeeds. When stderr is a
+/// terminal, the current stage is shown there, with a progress bar where the library reports progress.
 class Report {
  public:
+  Report() = default;
+  Report(const Report&) = delete;
+  Report& operator=(const Report&) = delete;
+  ~Report();  ///< clears the status line (an error message follows on a clean line)
   void count(const std::string& name, double value) { numbers_.emplace_back(name, value); }
   void text(const std::string& name, const std::string& value) { texts_.emplace_back(name, value); }
-  /// Starts timing a stage; it ends at the next `stage()` or `end_stage()`.
+  /// Starts timing a stage; it ends at the next `stage()` or `end_stage()`. Throws Interrupted after Ctrl-C.
   void stage(const std::string& name);
   void end_stage();
+  /// The library's `callback` for the current stage: draws the bar, and returns false after Ctrl-C.
+  std::function<bool(double)> progress();
   void write(const std::string& filename);
 
  private:
@@ -84,6 +103,7 @@ class Report {
   std::vector<std::pair<std::string, std::string>> texts_;
   std::string current_;
   std::chrono::steady_clock::time_point start_;
+  int shown_percent_ = -1;  ///< on the terminal's status line; -1: no bar yet
 };
 
 class Thread_limit;

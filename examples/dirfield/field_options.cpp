@@ -179,17 +179,19 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
                             : dirfield::initialize_directions(cloud.indices, run.graph, run.field, initial);
     report.count("random_seeds", double(init.random_seeds));
     report.count("directions_from_guide", double(init.from_guide));
+    // Each stage's callback draws its progress bar and stops it after Ctrl-C (the next stage then throws).
     const auto passes = params::number_of_iterations(setup.passes);
     const auto guided = [&](const auto& base, const auto& step) {
       return guide ? step(params::extend(base).guide(std::cref(*guide)).guide_weight(setup.guide_weight)) : step(base);
     };
     if (setup.method == dirfield::Field_method::wavefront_relaxation) {
       report.stage("wavefront");
-      run.propagation = dirfield::propagate_directions(run.graph, run.field);
+      run.propagation = dirfield::propagate_directions(run.graph, run.field, params::callback(report.progress()));
       report.count("wavefront_deferrals", double(run.propagation.deferrals));
       report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
       report.stage("relaxation");
-      run.relaxation = guided(passes, [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
+      run.relaxation = guided(passes.callback(report.progress()),
+                              [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
       report.count("energy_after_wavefront", run.relaxation.energy.front());
       report.count("energy_after_relaxation", run.relaxation.energy.back());
     } else {
@@ -199,13 +201,13 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
       run.propagation.dist = dirfield::internal::seed_distances(run.graph, seeds);
       if (setup.method == dirfield::Field_method::multiresolution) {
         report.stage("multiresolution_relaxation");
-        run.relaxation = guided(passes.multiresolution(true),
+        run.relaxation = guided(passes.multiresolution(true).callback(report.progress()),
                                 [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
         report.count("levels", double(run.relaxation.levels));
         report.count("energy_after_relaxation", run.relaxation.energy.back());
       } else {
         report.stage("smoothest_field");
-        const auto exact = guided(params::default_values(),
+        const auto exact = guided(params::callback(report.progress()),
                                   [&](const auto& p) { return dirfield::smoothest_field(run.graph, run.field, p); });
         report.count("solver_iterations", double(exact.iterations));
         report.count("solver_residual", exact.residual);

@@ -2,7 +2,8 @@
 //
 //   dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]
 //
-// Exit codes: 0 on success, 1 on bad input (a one-line reason on stderr), 2 on a usage error.
+// Exit codes: 0 on success, 1 on bad input (a one-line reason on stderr), 2 on a usage error, 130 when
+// Ctrl-C stopped it (no output file is written).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "commands.h"
@@ -51,15 +52,19 @@ int main(int argc, char** argv) {
       std::cout << cli::usage(*command);
       return 0;
     }
+    cli::catch_interrupts();
     return command->run(args);
   } catch (const cli::Usage_error& e) {
     std::cerr << "dirfield " << name << ": " << e.what() << " (try dirfield " << name << " --help)\n";
     return 2;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "dirfield " << name << ": out of memory\n";
-    return 1;
   } catch (const std::exception& e) {
-    std::cerr << "dirfield " << name << ": " << e.what() << '\n';
+    // After Ctrl-C a stage may fail on what the interrupted one left (a cancelled solve): report the interrupt.
+    if (cli::interrupted()) {
+      std::cerr << "dirfield " << name << ": interrupted\n";
+      return 130;
+    }
+    const bool memory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+    std::cerr << "dirfield " << name << ": " << (memory ? "out of memory" : e.what()) << '\n';
     return 1;
   }
 }

@@ -27,7 +27,7 @@ int run_polar_command(const Arguments& args) {
   dirfield::Polar_coordinates polar;
   about_input(cloud, [&] {
     with_projection(run, tracing, [&](const auto& project) {
-      polar = dirfield::polar_parameterization(run.graph, sample, project, tracing_parameters(setup, tracing, run));
+      polar = dirfield::polar_parameterization(run.graph, sample, project, tracing_parameters(setup, tracing, run).callback(report.progress()));
     });
   });
   report.count("polar_traced_points", double(polar.traced_points));

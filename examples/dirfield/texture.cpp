@@ -32,7 +32,8 @@ int run_texture_command(const Arguments& args) {
                 .texel_spacing(texel)
                 .texture_direction(direction)
                 .texture_search(exhaustive ? dirfield::Texture_search::exhaustive : dirfield::Texture_search::accelerated)
-                .random_seed(setup.random_seed);
+                .random_seed(setup.random_seed)
+                .callback(report.progress());
   const dirfield::Texture_result texture =
       passes >= 0 ? dirfield::synthesize_texture(run.graph, run.field, exemplar, np.refinement_passes(passes))
                   : dirfield::synthesize_texture(run.graph, run.field, exemplar, np);

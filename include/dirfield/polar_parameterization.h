@@ -40,6 +40,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <vector>
 
@@ -54,6 +55,7 @@ struct Polar_coordinates {
   internal::Large_vector<float> r, theta, t;       ///< per vertex (graph order); 0 where there is none
   std::size_t without_source = 0, without_sink = 0;
   std::size_t traced_points = 0;  ///< vertices whose own streamlines were traced
+  bool cancelled = false;         ///< the callback stopped it (the vertices not reached have no source nor sink)
 
   bool has_source(std::size_t v) const { return source[v] >= 0; }
   bool has_sink(std::size_t v) const { return sink[v] >= 0; }
@@ -140,7 +142,13 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
     std::vector<std::size_t> seeds;
     std::vector<std::pair<Half, Half>> halves;
     std::vector<std::uint32_t> found;
+    const std::function<bool(double)> callback =
+        parameters::value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
     for (std::size_t next = 0; next != n;) {
+      if (callback && !callback(double(next) / double(n))) {
+        out.cancelled = true;
+        break;
+      }
       seeds.clear();
       for (; next != n && seeds.size() != batch; ++next)
         if (offset[next] == std::numeric_limits<double>::infinity()) seeds.push_back(next);

@@ -44,6 +44,7 @@
 
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <vector>
 
 namespace dirfield {
@@ -59,6 +60,7 @@ struct Smoothest_field_result {
   std::size_t free_vertices = 0;        ///< unknowns on the given graph
   std::size_t unconstrained_components = 0;
   std::size_t vanishing = 0;
+  bool cancelled = false;  ///< the callback stopped the solve (the field is the last iterate's)
 };
 
 /// The default relative residual of the exact solve.
@@ -72,6 +74,8 @@ constexpr double default_solver_tolerance = 1e-6;
 ///   \cgalParamNBegin{maximum_solver_iterations} per level; default: 10,000 \cgalParamNEnd
 ///   \cgalParamNBegin{multiresolution} nested iteration over coarser levels; default: true \cgalParamNEnd
 ///   \cgalParamNBegin{coarsest_level_points} default: 2000 \cgalParamNEnd
+///   \cgalParamNBegin{callback} `std::function<bool(double)>`, called during the finest level's solve with
+///     its progress in [0, 1]; returning false stops it (`cancelled`) \cgalParamNEnd
 /// \cgalNamedParamsEnd
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
@@ -85,6 +89,8 @@ Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Directio
   if (!(tolerance > 0 && tolerance < 1)) throw Invalid_input("solver_tolerance must be in (0, 1)");
   const std::size_t maximum_iterations = value_or(np, internal_np::maximum_solver_iterations, std::size_t(10000));
   const double min_cos = internal::normal_agreement_cos(np);
+  const std::function<bool(double)> callback =
+      value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
   const Guide* guide = nullptr;
   double guide_weight = 0;
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value) {
@@ -137,9 +143,14 @@ Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Directio
     transfers[l].template prolong_add<ConcurrencyTag>(x, guess);
     x = std::move(guess);
     double residual = 0;
+    const std::function<bool(double)> keep_going = [&](double progress) {
+      if (!callback || callback(progress)) return true;
+      result.cancelled = true;
+      return false;
+    };
     const std::size_t iterations = internal::conjugate_gradients<ConcurrencyTag>(
         s, x, [&](const internal::Complex_array& r, internal::Complex_array& z) { multigrid.template v_cycle<ConcurrencyTag>(l, r, z); },
-        tolerance, maximum_iterations, residual);
+        tolerance, maximum_iterations, residual, l == 0 ? keep_going : std::function<bool(double)>());
     if (l > 0) {
       result.coarse_iterations += iterations;
     } else {

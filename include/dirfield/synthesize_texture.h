@@ -57,6 +57,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -79,6 +80,7 @@ struct Texture_result {
   std::size_t windows_compared = 0;                ///< over all passes
   double setup_seconds = 0;   ///< wall-clock: order, axes, grids and (accelerated) similarity sets
   double search_seconds = 0;  ///< wall-clock: the passes
+  bool cancelled = false;     ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
 
   double mean_matching_error() const {
     double sum = 0;
@@ -105,6 +107,8 @@ constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
 ///   \cgalParamNBegin{coherence_candidates} similar windows per k-coherence candidate; default 4 \cgalParamNEnd
 ///   \cgalParamNBegin{color_deviation} sigma of the likelihood, in the color range; default 0.02 \cgalParamNEnd
 ///   \cgalParamNBegin{random_seed} default 0 \cgalParamNEnd
+///   \cgalParamNBegin{callback} `std::function<bool(double)>` called with the progress in [0, 1] during the
+///     passes; returning false stops the synthesis (`cancelled`) \cgalParamNEnd
 /// Throws `Invalid_input` for an empty exemplar or one above `maximum_exemplar_pixels`, a field of another
 /// size than the graph, or a parameter out of its range.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class NamedParameters = parameters::Default_named_parameters>
@@ -136,6 +140,14 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   const internal::Exemplar_torus torus(exemplar, size / 2);
 
   Texture_result result;
+  const std::function<bool(double)> callback =
+      value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
+  // The first pass and each refinement pass count alike; false once the callback asked to stop.
+  const auto keep_going = [&](int pass, std::size_t done) {
+    if (callback && !result.cancelled && !callback((pass + double(done) / double(std::max<std::size_t>(n, 1))) / (passes + 1)))
+      result.cancelled = true;
+    return !result.cancelled;
+  };
   result.neighborhood = size;
   result.passes = 1 + passes;
   result.texel_spacing = value_or(np, internal_np::texel_spacing, 0.);
@@ -171,7 +183,10 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     std::vector<internal::Grid_cell> grid;
     std::vector<std::uint32_t> candidates, stamp(torus.pixels(), 0), causal(std::size_t(size * size));
     std::vector<float> errors;
-    for (const auto v : order.order) {
+    const std::size_t report_every = std::max<std::size_t>(1, n / 100);
+    for (std::size_t k = 0; k != order.order.size(); ++k) {
+      if (k % report_every == 0 && !keep_going(0, k)) break;
+      const auto v = order.order[k];
       const std::uint32_t center = order.patch_center[v];
       if (center == v) {
         result.source[v] = torus.random_pixel(internal::texture_uniform(seed, 0, v));
@@ -196,7 +211,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     }
   }
   // Refinement: every vertex again, with all its neighbors as the previous pass left them.
-  for (int pass = 1; pass <= passes; ++pass) {
+  for (int pass = 1; pass <= passes && keep_going(pass, 0); ++pass) {
     std::vector<std::uint32_t> next(n);
     std::vector<std::size_t> compared((n + 255) / 256, 0);
     internal::for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t b, std::size_t begin, std::size_t end) {
@@ -211,6 +226,8 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     result.source.swap(next);
   }
   result.search_seconds = seconds_since(search_start);
+  if (result.cancelled)  // stopped in the first pass: the vertices not reached take the exemplar's first pixel
+    std::replace(result.source.begin(), result.source.end(), internal::no_cell, std::uint32_t(0));
   result.color.resize(n);
   for (std::size_t v = 0; v != n; ++v) {
     const std::uint8_t* c = exemplar.pixel(int(result.source[v] % std::uint32_t(exemplar.width)),

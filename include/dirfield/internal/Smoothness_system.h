@@ -32,6 +32,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -377,10 +378,12 @@ class Multigrid {
 
 /// Preconditioned conjugate gradients on s from the guess x (its entries that are not free are set to the
 /// fixed values or zero); `precondition(r, z)` sets z = M^-1 r. Returns the iterations; `residual` gets
-/// |b - A x| / |b|.
+/// |b - A x| / |b|. `keep_going` (if set) is called after each iteration with the progress towards the
+/// tolerance (in the logarithm of the residual); it stops the iteration by returning false.
 template <class ConcurrencyTag, class Precondition>
 std::size_t conjugate_gradients(const Smoothness_system& s, Complex_array& x, const Precondition& precondition,
-                                double tolerance, std::size_t maximum_iterations, double& residual) {
+                                double tolerance, std::size_t maximum_iterations, double& residual,
+                                const std::function<bool(double)>& keep_going = {}) {
   const std::size_t n = s.size();
   for (std::size_t v = 0; v != n; ++v)
     if (!s.is_free(v)) x[v] = s.is_fixed(v) ? s.fixed_value(v) : Complex(0, 0);
@@ -416,6 +419,7 @@ std::size_t conjugate_gradients(const Smoothness_system& s, Complex_array& x, co
     });
     residual = norm_of(r) / b_norm;
     if (residual <= tolerance) break;
+    if (keep_going && !keep_going(std::clamp(std::log(residual) / std::log(tolerance), 0., 1.))) break;
     precondition(r, z);
     const double rz_next = dot(r, z);
     const double beta = rz_next / rz;
