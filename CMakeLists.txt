@@ -10,6 +10,7 @@ option(DIRFIELD_WITH_TBB "Run dirfield's parallel loops with TBB (through CGAL::
 option(DIRFIELD_BUILD_TESTS "Build the Catch2 test suite" ${DIRFIELD_TOP_LEVEL})
 option(DIRFIELD_BUILD_EXAMPLES "Build the examples and the dirfield command-line program" ${DIRFIELD_TOP_LEVEL})
 option(DIRFIELD_BUILD_BENCHMARKS "Build the benchmark programs" ${DIRFIELD_TOP_LEVEL})
+option(DIRFIELD_BUILD_FUZZERS "Build the libFuzzer target (clang; the fuzz preset, scripts/fuzz.sh)" OFF)
 
 if(DIRFIELD_TOP_LEVEL)
   set(CMAKE_CXX_STANDARD 17)
@@ -76,6 +77,9 @@ if(DIRFIELD_BUILD_TESTS AND BUILD_TESTING)
 endif()
 if(DIRFIELD_BUILD_BENCHMARKS)
   add_subdirectory(benchmark)
+endif()
+if(DIRFIELD_BUILD_FUZZERS)
+  add_subdirectory(test/fuzz)
 endif()
 
 # Installation: headers, the command-line program, and a package config for find_package(dirfield).

@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
 # Installs the Debian packages dirfield builds with (nothing is vendored or downloaded from elsewhere).
 # As root it runs apt-get; otherwise it prints the command and stops.
-#   scripts/install-deps.sh [--bench]     --bench: also gnuplot, for scripts/bench.sh's plot
+#   scripts/install-deps.sh [--bench | --fuzz | --docs]
+#     --bench: also gnuplot, for scripts/bench.sh's plot; --fuzz: clang and its libFuzzer runtime, for
+#     scripts/fuzz.sh; --docs: doxygen, for scripts/docs.sh
 set -euo pipefail
 packages=(build-essential cmake libcgal-dev libeigen3-dev libboost-graph-dev libtbb-dev catch2 libbenchmark-dev
           libpng-dev ccache)
-if [ "${1:-}" = "--bench" ]; then packages+=(gnuplot-nox); fi
+case "${1:-}" in
+  --bench) packages+=(gnuplot-nox) ;;
+  --fuzz) packages+=(clang libclang-rt-14-dev) ;;
+  --docs) packages+=(doxygen) ;;
+  "") ;;
+  *) echo "install-deps.sh: unknown option '$1' (--bench, --fuzz or --docs)" >&2; exit 2 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite, from a fresh clone: dependencies, data, Release build, ctest, and a consumer
-# project built against the installed package. CI runs exactly this (.ci/run).
+# The whole test suite, from a fresh clone: dependencies, data, Release build, ctest, the suite again under
+# ASan and UBSan (without TBB), the API reference, and a consumer project built against the installed
+# package. CI runs exactly this (.ci/run).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -9,10 +10,14 @@ jobs=${DIRFIELD_JOBS:-2}
 bash scripts/build.sh
 ctest --preset release -j "$jobs"
 
-# The build still works without TBB (everything sequential): the suite again, without it.
-cmake --preset no-tbb >/dev/null
-cmake --build --preset no-tbb -j "$jobs" --target dirfield_tests dirfield_cli
-ctest --preset no-tbb -j "$jobs"
+# The suite again under AddressSanitizer and UndefinedBehaviorSanitizer, built without TBB: memory errors,
+# undefined behaviour and the sequential build (no TBB) in one run.
+cmake --preset asan >/dev/null
+cmake --build --preset asan -j "$jobs" --target dirfield_tests dirfield_cli
+ctest --preset asan -j "$jobs"
+
+# The API reference builds without a warning.
+bash scripts/docs.sh >/dev/null
 
 # find_package(dirfield) from another project, against the installed tree.
 prefix=$(mktemp -d)

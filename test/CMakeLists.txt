@@ -12,4 +12,14 @@ set_source_files_properties(main.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)  
 target_link_libraries(dirfield_tests PRIVATE dirfield_programs Catch2::Catch2)
 target_compile_definitions(dirfield_tests PRIVATE DIRFIELD_CLI="$<TARGET_FILE:dirfield_cli>")
 add_dependencies(dirfield_tests dirfield_cli)
-catch_discover_tests(dirfield_tests)
+# Test names must not hold ';' (CMake would split them into names that match no test). --warn NoTests
+# makes a name that matches nothing fail instead of passing silently.
+# The sanitizer build leaves out the tests on the real scans ([data]: the bunny, the hand, the kitten) and the
+# two [slow] ones (every point traced on a 20k sphere; two sphere maps): they run the same code as the other
+# tests on larger inputs, and take most of an hour under ASan without threads.
+option(DIRFIELD_TESTS_WITHOUT_DATA "Leave out the [data] and [slow] tests (the asan preset does)" OFF)
+if(DIRFIELD_TESTS_WITHOUT_DATA)
+  catch_discover_tests(dirfield_tests TEST_SPEC "~[data]~[slow]" EXTRA_ARGS --warn NoTests)
+else()
+  catch_discover_tests(dirfield_tests EXTRA_ARGS --warn NoTests)
+endif()

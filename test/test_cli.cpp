@@ -391,7 +391,7 @@ TEST_CASE("cli: texture from a PNG exemplar, and its errors", "[cli][texture]") 
   CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
 }
 
-TEST_CASE("cli: a progress bar on a terminal; Ctrl-C stops with exit code 130 and no output file", "[cli][interrupt]") {
+TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 130 and no output file", "[cli][interrupt]") {
   const std::string dir = test::scratch_folder("cli_interrupt");
   write_sphere_xyz(dir + "/sphere.xyz", 200000, 12);
   const std::string field = std::string(DIRFIELD_CLI) + " field " + dir + "/sphere.xyz " + dir +
@@ -430,4 +430,122 @@ TEST_CASE("cli: a progress bar on a terminal; Ctrl-C stops with exit code 130 an
   std::size_t files = 0;  // the input and the captured streams: no temporary file left
   for (const auto& entry : std::filesystem::directory_iterator(dir)) files += entry.is_regular_file();
   CHECK(files == 3);
+}
+
+namespace {
+
+/// Whether every float and double of a binary little-endian PLY's vertices is finite (uchar, int too).
+bool ply_values_finite(const std::string& file) {
+  const std::string text = slurp(file), end = "end_header\n";
+  const std::size_t body = text.find(end);
+  if (body == std::string::npos) return false;
+  std::istringstream header(text.substr(0, body));
+  std::size_t count = 0;
+  std::vector<std::string> types;
+  for (std::string line; std::getline(header, line);) {
+    std::istringstream words(line);
+    std::string first, type, name;
+    words >> first;
+    if (first == "element") words >> name >> count;
+    if (first == "property") words >> type, types.push_back(type);
+  }
+  const char* p = text.data() + body + end.size();
+  const char* const stop = text.data() + text.size();
+  for (std::size_t row = 0; row != count; ++row)
+    for (const std::string& type : types) {
+      const std::size_t size = type == "double" ? 8 : type == "float" || type == "int" || type == "uint" ? 4 : 1;
+      if (p + size > stop) return false;
+      if (type == "float") {
+        float v;
+        std::memcpy(&v, p, 4);
+        if (!std::isfinite(v)) return false;
+      } else if (type == "double") {
+        double v;
+        std::memcpy(&v, p, 8);
+        if (!std::isfinite(v)) return false;
+      }
+      p += size;
+    }
+  return p == stop;
+}
+
+}  // namespace
+
+// Every bad input of the manual's list ("Bad input"), through the program: a clear one-line error (exit 1,
+// or 2 for a usage mistake) and no output file, or a reported fallback and an output without NaN.
+TEST_CASE("cli: each kind of bad input gets a clear error or a reported fallback", "[cli][errors]") {
+  const std::string dir = test::scratch_folder("cli_bad_kinds");
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::string plane, line, duplicated, zero_normal;
+  for (int i = 0; i != 2000; ++i) {
+    const std::string xy = std::to_string(unit(rng)) + " " + std::to_string(unit(rng)) + " 0";
+    plane += xy + " 0 0 1\n";
+    if (i < 500) duplicated += xy + " 0 0 1\n" + xy + " 0 0 1\n";
+    if (i < 500) zero_normal += xy + (i == 7 ? " 0 0 0\n" : " 0 0 1\n");
+    if (i < 200) line += std::to_string(0.01 * i) + " " + std::to_string(0.02 * i) + " 0\n";
+  }
+  std::string big;  // 100,000 points in a unit cube
+  for (int i = 0; i != 100000; ++i)
+    big += std::to_string(unit(rng)) + " " + std::to_string(unit(rng)) + " " + std::to_string(unit(rng)) + "\n";
+  test::write_text(dir + "/plane.xyz", plane);
+  test::write_text(dir + "/line.xyz", line);
+  test::write_text(dir + "/duplicated.xyz", duplicated);
+  test::write_text(dir + "/zero_normal.xyz", zero_normal);
+  test::write_text(dir + "/big.xyz", big);
+  test::write_text(dir + "/one.xyz", "0 0 0 0 0 1\n");
+  test::write_text(dir + "/inf.xyz", "0 0 0\n1 inf 0\n0 1 0\n");
+  test::write_text(dir + "/nan_normal.xyz", "0 0 0 0 0 1\n1 0 0 nan 0 1\n0 1 0 0 0 1\n");
+  test::write_text(dir + "/truncated.ply", "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+                                           "property float y\nproperty float z\nend_header\nabc");
+  test::write_text(dir + "/no_y.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nend_header\n1\n2\n3\n");
+  test::write_text(dir + "/unterminated.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
+  test::write_text(dir + "/malformed.off", "OFF\nthree 0 0\n");
+  test::write_text(dir + "/not_a.png", "this is text\n");
+  const std::string out = dir + "/out.ply", in = dir + "/";
+  struct Case {
+    std::string what, arguments;
+    int exit_code;
+    std::string message;  ///< in stderr; "" for none
+  };
+  const std::vector<Case> cases = {
+      {"one point", "field " + in + "one.xyz " + out, 1, "one point has no neighbors"},
+      {"collinear points: estimated normals, any perpendicular", "field " + in + "line.xyz " + out, 0, ""},
+      {"coplanar points", "field " + in + "plane.xyz " + out + " --normals estimate", 0, ""},
+      {"duplicate points", "field " + in + "duplicated.xyz " + out + " --source 0.5,0.5,0,0.2", 0, ""},
+      {"an infinite coordinate", "field " + in + "inf.xyz " + out, 1, "malformed"},
+      {"a zero normal", "field " + in + "zero_normal.xyz " + out, 1, "normal 7 is zero or not finite"},
+      {"a NaN normal", "field " + in + "nan_normal.xyz " + out, 1, "normal 1 is zero or not finite"},
+      {"a radius so small the weights vanish", "field " + in + "plane.xyz " + out + " --radius 1e-6", 0,
+       "points got a fallback direction"},
+      {"a radius so large the graph would not fit", "field " + in + "big.xyz " + out + " --radius 10", 1, "smaller radius"},
+      {"a source with no point inside", "field " + in + "plane.xyz " + out + " --source 5,5,5,0.1", 1, "contains no point"},
+      {"a source and no sink: polar reports the points without a sink",
+       "polar " + in + "plane.xyz " + out + " --source 0.5,0.5,0,0.1", 0, ""},
+      {"a source and no sink on one surface of a map", "map " + in + "plane.xyz " + in + "plane.xyz " + out +
+       " --a-source 0.5,0.5,0,0.1 --a-sink 0.1,0.1,0,0.1 --b-source 0.5,0.5,0,0.1", 1, "sink"},
+      {"symmetry 3", "field " + in + "plane.xyz " + out + " --symmetry 3", 2, "expected 1, 2 or 4"},
+      {"a truncated PLY", "field " + in + "truncated.ply " + out, 1, "truncated"},
+      {"a PLY without y", "field " + in + "no_y.ply " + out, 1, "no y property"},
+      {"a PLY header without end", "field " + in + "unterminated.ply " + out, 1, "not terminated"},
+      {"a malformed OFF", "field " + in + "malformed.off " + out, 1, "not a number"},
+      {"a missing exemplar", "texture " + in + "plane.xyz " + in + "missing.png " + out, 1, "cannot open"},
+      {"an exemplar that is not a PNG", "texture " + in + "plane.xyz " + in + "not_a.png " + out, 1, "cannot read PNG"},
+      {"an output folder that does not exist", "field " + in + "plane.xyz " + in + "no/such/folder/out.ply", 1,
+       "does not exist"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.what << ": dirfield " << c.arguments);
+    std::filesystem::remove(out);
+    const Run r = run(c.arguments, dir);
+    CHECK(r.exit_code == c.exit_code);
+    if (c.message.empty()) {
+      CHECK(r.err.empty());
+    } else {
+      CHECK(lines(r.err) == 1);
+      CHECK_THAT(r.err, Catch::Matchers::Contains(c.message));
+    }
+    CHECK(std::filesystem::exists(out) == (c.exit_code == 0));
+    if (c.exit_code == 0) CHECK(ply_values_finite(out));
+  }
 }

@@ -199,7 +199,7 @@ TEST_CASE("field: a torus with one constrained direction along the tube has no s
   CHECK(dirfield::find_singularities(graph, field).empty());
 }
 
-TEST_CASE("field: wavefront dist is Dijkstra's; constrained points never change", "[field][exact]") {
+TEST_CASE("field: wavefront dist is Dijkstra's, and constrained points never change", "[field][exact]") {
   const auto samples = test::sphere_samples(8000, 30);
   for (auto order : {dirfield::Wavefront_order::geodesic, dirfield::Wavefront_order::graph_distance}) {
   Sphere_run run = sphere_wavefront(samples, params::wavefront_order(order));

@@ -40,7 +40,7 @@ std::vector<double> doubling_errors(const std::vector<Point_with_normal>& points
 
 }  // namespace
 
-TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with two sources and sinks", "[map][sphere]") {
+TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with two sources and sinks", "[map][sphere][slow]") {
   auto a = test::sphere_samples(20000, 1, 1), b = test::sphere_samples(30000, 2, 2);
   const double s = std::sqrt(0.5);
   std::vector<dirfield::Discontinuity> ds;

@@ -114,7 +114,7 @@ TEST_CASE("optimum: on a strip between two constrained line directions, the smoo
   CHECK(result.lower_bound <= result.energy);
 }
 
-TEST_CASE("optimum: on the sphere the exact field is close to the meridian field; multiresolution relaxation reaches it",
+TEST_CASE("optimum: on the sphere the exact field is close to the meridian field, and multiresolution relaxation reaches it",
           "[optimum]") {
   const Poles_sphere sphere(100000);
   auto exact = sphere.initial;
@@ -206,7 +206,7 @@ TEST_CASE("optimum: the exact solve and multiresolution give the same field at 1
   CHECK_FALSE(cut.converged);
 }
 
-TEST_CASE("optimum: the guide as a soft term; components without constraint are kept and counted", "[optimum]") {
+TEST_CASE("optimum: the guide as a soft term, and components without constraint are kept and counted", "[optimum]") {
   const auto samples = strip(3000, 12);
   const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
   const auto blank = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));

@@ -204,7 +204,7 @@ Polar_errors sphere_polar_errors(const dirfield::Neighborhood_graph& graph, cons
 
 }  // namespace
 
-TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude", "[surface][polar]") {
+TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude", "[surface][polar][slow]") {
   const Sphere& s = sphere();
   const std::vector<dirfield::Discontinuity> poles = {
       dirfield::Discontinuity::source(test::Point(0, 0, 1), 0.1).with_reference(test::Vector(1, 0, 0)),

@@ -1,4 +1,5 @@
-add_executable(dirfield_cli main.cpp cli.cpp info.cpp normals.cpp field.cpp field_options.cpp polar.cpp map.cpp render.cpp streamlines.cpp texture.cpp)
+include(sources.cmake)
+add_executable(dirfield_cli main.cpp ${DIRFIELD_CLI_SOURCES})
 # Two unity batches (one per core): the commands share the field pipeline's instantiations.
 set_target_properties(dirfield_cli PROPERTIES OUTPUT_NAME dirfield UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
 target_link_libraries(dirfield_cli PRIVATE dirfield_programs)

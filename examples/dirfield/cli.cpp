@@ -182,6 +182,10 @@ void catch_interrupts() {
 
 bool interrupted() { return interrupt_requested != 0; }
 
+void warn(const std::string& message) {
+  std::cerr << (status_line() ? "\r\033[K" : "") << "dirfield: warning: " << message << std::endl;
+}
+
 Report::~Report() {
   if (!current_.empty() && status_line()) std::cerr << "\r\033[K" << std::flush;
 }

@@ -81,6 +81,9 @@ void catch_interrupts();
 /// Whether Ctrl-C was pressed.
 bool interrupted();
 
+/// Prints "dirfield: warning: MESSAGE" on its own line of stderr (a reported fallback; the command goes on).
+void warn(const std::string& message);
+
 /// Stage timings and counts, written as JSON to --report FILE when the command succeeds. When stderr is a
 /// terminal, the current stage is shown there, with a progress bar where the library reports progress.
 class Report {

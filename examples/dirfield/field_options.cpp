@@ -150,6 +150,14 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
                                  : dirfield::build_neighborhood_graph(cloud.indices, np);
     report.count("radius", run.graph.radius());
     report.count("mean_neighbors", run.graph.mean_degree());
+    const std::size_t parts = run.graph.connected_components().count();
+    report.count("graph_components", double(parts));
+    if (parts > 1) {
+      std::ostringstream message;
+      message << "the neighborhood graph falls into " << parts << " parts at h = " << run.graph.radius()
+              << "; each part is directed on its own (a larger --radius joins them)";
+      warn(message.str());
+    }
     run.field = dirfield::make_direction_field(cloud.indices, run.graph, np.symmetry_order(setup.symmetry));
     const dirfield::Guide* guide = nullptr;
     if (setup.guide == Field_setup::Guide::harmonic) {
@@ -189,6 +197,13 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
       run.propagation = dirfield::propagate_directions(run.graph, run.field, params::callback(report.progress()));
       report.count("wavefront_deferrals", double(run.propagation.deferrals));
       report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
+      if (run.propagation.fallbacks > 0) {
+        std::ostringstream message;
+        message << run.propagation.fallbacks << " of " << cloud.points.size()
+                << " points got a fallback direction: no weight from a directed neighbor at h = " << run.graph.radius()
+                << " (a larger --radius avoids it)";
+        warn(message.str());
+      }
       report.stage("relaxation");
       run.relaxation = guided(passes.callback(report.progress()),
                               [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });

@@ -25,10 +25,13 @@
 
 namespace dirfield {
 
+/// A direction field on the vertices of a `Neighborhood_graph`: per vertex a unit normal and a unit tangent
+/// direction (zero while not directed) standing for `symmetry()` directions, and a constrained flag. Arrays
+/// are in graph order.
 class Direction_field {
  public:
-  using Vertex = Neighborhood_graph::Vertex;
-  using Vector = internal::Vector;
+  using Vertex = Neighborhood_graph::Vertex;  ///< a vertex index of the graph
+  using Vector = internal::Vector;            ///< the library's 3D vector type
 
   Direction_field() = default;
   /// A field with no direction yet. `normals` are per vertex, in graph order; they are normalized, and a
@@ -46,11 +49,17 @@ class Direction_field {
     constrained_.assign(normals_.size(), 0);
   }
 
+  /// The number of vertices.
   std::size_t size() const { return normals_.size(); }
+  /// The symmetry N: 1 (vector field), 2 (line field) or 4 (cross field).
   int symmetry() const { return symmetry_; }
+  /// The unit normal of v.
   const Vector& normal(Vertex v) const { return normals_[v]; }
+  /// The representative direction of v: a unit tangent vector, or zero if v is not directed yet.
   const Vector& direction(Vertex v) const { return directions_[v]; }
+  /// Whether v has a direction (a nonzero one).
   bool is_directed(Vertex v) const { return directions_[v] != CGAL::NULL_VECTOR; }
+  /// Whether v is constrained, that is keeps its direction in every algorithm.
   bool is_constrained(Vertex v) const { return constrained_[v] != 0; }
 
   /// Sets the direction of v to the tangential part of d, normalized; returns false (and leaves v
@@ -61,7 +70,9 @@ class Direction_field {
     directions_[v] = t;
     return true;
   }
+  /// Marks v as constrained (or not).
   void set_constrained(Vertex v, bool constrained) { constrained_[v] = constrained ? 1 : 0; }
+  /// Makes v undirected again (a zero direction).
   void clear_direction(Vertex v) { directions_[v] = Vector(0, 0, 0); }
 
   /// The N directions v stands for, the representative first.
@@ -76,9 +87,13 @@ class Direction_field {
     return out;
   }
 
+  /// The unit normals, per vertex, in graph order.
   const internal::Vector_array& normals() const { return normals_; }
+  /// The representative directions, per vertex, in graph order (zero where not directed).
   const internal::Vector_array& directions() const { return directions_; }
+  /// The representative directions, writable: values written must be unit tangent vectors or zero.
   internal::Vector_array& directions() { return directions_; }
+  /// The constrained flags (1 or 0), per vertex, in graph order.
   const internal::Large_vector<std::uint8_t>& constrained() const { return constrained_; }
 
  private:

@@ -22,12 +22,15 @@
 
 namespace dirfield {
 
+/// A source or a sink of the field: a center (not necessarily a sample) and a radius; the points within the
+/// radius get the direction away from (toward) the center and, unless the discontinuity is `free()`, keep it.
 struct Discontinuity {
+  /// Whether the directions point away from the center (source) or toward it (sink).
   enum class Kind { source, sink };
 
-  Kind kind = Kind::source;
-  internal::Point center;
-  double radius = 0;
+  Kind kind = Kind::source;  ///< source or sink
+  internal::Point center;    ///< the center, which need not be a sample
+  double radius = 0;         ///< positive: the points within this distance of the center are directed
   std::optional<internal::Vector> reference;  ///< a tangent direction where polar angles start
   bool constrained = true;                    ///< whether the points inside keep their direction
 
@@ -36,10 +39,12 @@ struct Discontinuity {
   static Discontinuity source(const Point& center, double radius) {
     return make(Kind::source, center, radius);
   }
+  /// A sink at `center` (any CGAL point type) with radius `radius`.
   template <class Point>
   static Discontinuity sink(const Point& center, double radius) {
     return make(Kind::sink, center, radius);
   }
+  /// A copy with the reference direction `direction` (any CGAL vector type), where polar angles start.
   template <class Vector>
   Discontinuity with_reference(const Vector& direction) const {
     Discontinuity d = *this;

@@ -36,13 +36,15 @@ namespace dirfield {
 /// first-order correction, a weighted least-squares linear fit (default).
 enum class Field_interpolation { mean, linear };
 
+/// The direction field anywhere near the surface (a model of FieldSampler): the samples' directions near a
+/// point, brought into its tangent plane, weighted and normalized (the paper's Eq. 2, or a linear fit).
 class Field_sampler {
  public:
   /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
   static constexpr unsigned minimum_samples = 6;
 
-  using Point = internal::Point;
-  using Vector = internal::Vector;
+  using Point = internal::Point;    ///< the library's 3D point type
+  using Vector = internal::Vector;  ///< the library's 3D vector type
 
   /// The graph and the field must outlive the sampler.
   template <class NamedParameters = parameters::Default_named_parameters>
@@ -58,7 +60,9 @@ class Field_sampler {
     if (!(vanishing_ >= 0 && vanishing_ < 1)) throw Invalid_input("Field_sampler: vanishing_fraction must be in [0, 1)");
   }
 
+  /// The radius of the support (`neighbor_radius`, default the graph's radius h).
   double radius() const { return radius_; }
+  /// The field's symmetry N.
   int symmetry() const { return field_->symmetry(); }
 
   /// The unit field direction at x (normal n), or zero.

@@ -18,6 +18,8 @@
 
 namespace dirfield {
 
+/// A guide field: a direction and a confidence per vertex, in graph order, with its own symmetry. It fills
+/// undirected points in `initialize_directions` and pulls the field toward it in `relax_directions`.
 struct Guide {
   internal::Vector_array direction;          ///< per vertex: a unit tangent vector, or zero
   internal::Large_vector<float> confidence;  ///< per vertex in [0, 1]; empty means 1 everywhere
@@ -25,12 +27,16 @@ struct Guide {
 
   Guide() = default;
   // Move-only: as a named parameter a guide is then held by reference, never copied along the chain.
+  /// Moves a guide.
   Guide(Guide&&) = default;
+  /// Move-assigns a guide.
   Guide& operator=(Guide&&) = default;
   Guide(const Guide&) = delete;
   Guide& operator=(const Guide&) = delete;
 
+  /// The confidence of vertex v, in [0, 1] (1 if `confidence` is empty).
   double confidence_of(std::size_t v) const { return confidence.empty() ? 1. : double(confidence[v]); }
+  /// Whether the guide has a direction (a nonzero one) at vertex v.
   bool has_direction(std::size_t v) const { return direction[v] != CGAL::NULL_VECTOR; }
 };
 

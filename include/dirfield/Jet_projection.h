@@ -32,10 +32,12 @@
 
 namespace dirfield {
 
+/// Projection onto a point-set surface (a model of SurfaceProjection) through a jet, CGAL's
+/// `Monge_via_jet_fitting`, fitted to the samples nearest the query point.
 class Jet_projection {
  public:
-  using Point = internal::Point;
-  using Vector = internal::Vector;
+  using Point = internal::Point;    ///< the library's 3D point type
+  using Vector = internal::Vector;  ///< the library's 3D vector type
 
   /// `normals`: one per graph vertex (for instance `field.normals()`); both must outlive the projection.
   template <class NamedParameters = parameters::Default_named_parameters>
@@ -50,6 +52,8 @@ class Jet_projection {
     if (graph.number_of_vertices() < needed) throw Invalid_input("Jet_projection: too few points for the jet");
   }
 
+  /// The point of the jet nearest q and the jet's unit normal there, or nothing when q is farther than the
+  /// graph's radius from every sample (or is not finite, or the fit fails).
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
     std::vector<std::pair<std::uint32_t, double>> near;

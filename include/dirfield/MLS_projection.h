@@ -84,13 +84,15 @@ class Height_fit {
 
 }  // namespace internal
 
+/// Levin's moving-least-squares projection onto a point-set surface (a model of SurfaceProjection), as in
+/// Alexa et al., "Point Set Surfaces" (2001): a local reference plane, then a polynomial height over it.
 class MLS_projection {
  public:
   /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
   static constexpr unsigned minimum_samples = 10;
 
-  using Point = internal::Point;
-  using Vector = internal::Vector;
+  using Point = internal::Point;    ///< the library's 3D point type
+  using Vector = internal::Vector;  ///< the library's 3D vector type
 
   /// `normals`: one per graph vertex (for instance `field.normals()`); both must outlive the projection.
   template <class NamedParameters = parameters::Default_named_parameters>
@@ -103,8 +105,11 @@ class MLS_projection {
     if (degree_ < 1 || degree_ > 4) throw Invalid_input("MLS_projection: degree_fitting must be 1 to 4");
   }
 
+  /// The radius of the support (`neighbor_radius`, default the graph's radius h).
   double radius() const { return radius_; }
 
+  /// The foot of q on the surface and the unit normal there, or nothing when no surface is near q (fewer
+  /// than 3 samples in the support, q not finite, or the fit fails).
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
     std::vector<std::uint32_t> near;

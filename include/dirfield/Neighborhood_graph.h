@@ -36,22 +36,31 @@ namespace dirfield {
 struct Graph_components {
   std::vector<std::uint32_t> component_of;  ///< per vertex; components are numbered by their first vertex
   std::vector<std::size_t> size;            ///< per component
+  /// The number of components.
   std::size_t count() const { return size.size(); }
 };
 
+/// The neighborhood graph of a point set: each point's neighbors within a radius h (or its k nearest), in
+/// compressed sparse row arrays, with its own copy of the points in spatial order.
 class Neighborhood_graph {
  public:
-  using Vertex = std::uint32_t;
-  using Point = internal::Point;
+  using Vertex = std::uint32_t;    ///< a vertex index, 0 to `number_of_vertices()` - 1, in graph order
+  using Point = internal::Point;  ///< the library's 3D point type (double precision)
 
   /// The neighbors of one vertex: a contiguous, sorted range of vertices.
   class Neighbor_range {
    public:
+    /// The vertices from b up to (not including) e.
     Neighbor_range(const Vertex* b, const Vertex* e) : begin_(b), end_(e) {}
+    /// The first neighbor.
     const Vertex* begin() const { return begin_; }
+    /// Past the last neighbor.
     const Vertex* end() const { return end_; }
+    /// The number of neighbors.
     std::size_t size() const { return std::size_t(end_ - begin_); }
+    /// Whether there is no neighbor.
     bool empty() const { return begin_ == end_; }
+    /// The i-th neighbor, in sorted order.
     Vertex operator[](std::size_t i) const { return begin_[i]; }
 
    private:
@@ -75,18 +84,22 @@ class Neighborhood_graph {
       if (t >= n) throw Invalid_input("neighborhood graph: neighbor index out of range");
   }
 
+  /// The number of vertices, one per input point.
   std::size_t number_of_vertices() const { return points_.size(); }
   /// Directed edges: a symmetric pair of neighbors counts twice.
   std::size_t number_of_edges() const { return targets_.size(); }
+  /// The neighbors of v, sorted by vertex.
   Neighbor_range neighbors(Vertex v) const {
     return {targets_.data() + offsets_[v], targets_.data() + offsets_[v + 1]};
   }
+  /// The number of neighbors of v.
   std::size_t degree(Vertex v) const { return offsets_[v + 1] - offsets_[v]; }
   /// The index of v's first edge: v's neighbors are edges first_edge(v) .. first_edge(v + 1) - 1, in the
   /// order of `neighbors(v)`. Per-edge data (weights) is stored in that order.
   std::size_t first_edge(Vertex v) const { return offsets_[v]; }
   /// The position of vertex v (working precision).
   const Point& point(Vertex v) const { return points_[v]; }
+  /// The positions of all vertices, in graph order (working precision).
   const internal::Point_array& points() const { return points_; }
   /// The index, in the user's range, of the point that vertex v stands for.
   std::size_t input_index(Vertex v) const { return input_index_[v]; }
@@ -99,7 +112,9 @@ class Neighborhood_graph {
   /// h: the search radius (for a k-nearest graph, its longest edge). Edges added for `minimum_neighbors`
   /// may be longer.
   double radius() const { return radius_; }
+  /// The distance between the points of u and v (computed, not stored).
   double edge_length(Vertex u, Vertex v) const { return std::sqrt(CGAL::squared_distance(points_[u], points_[v])); }
+  /// The mean number of neighbors per vertex (0 for an empty graph).
   double mean_degree() const { return points_.empty() ? 0. : double(targets_.size()) / double(points_.size()); }
 
   /// Connected components by breadth-first search; deterministic (numbered in vertex order).

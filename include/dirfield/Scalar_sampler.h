@@ -28,11 +28,16 @@
 
 namespace dirfield {
 
+/// A scalar given per graph vertex (a potential, a distance, ...), evaluated anywhere on the surface by a
+/// weighted least-squares fit of the nearby samples' values in a tangent plane. Calls are thread-safe.
 template <class ValueArray>
 class Scalar_sampler {
  public:
+  /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
   static constexpr unsigned minimum_samples = 6;
 
+  /// `values`: one per graph vertex, in graph order; named parameter `neighbor_radius` (default: the
+  /// graph's radius h). The graph, the normals and the values must outlive the sampler.
   template <class NamedParameters = parameters::Default_named_parameters>
   Scalar_sampler(const Neighborhood_graph& graph, const internal::Vector_array& normals, const ValueArray& values,
                  const NamedParameters& np = parameters::default_values())
@@ -42,6 +47,7 @@ class Scalar_sampler {
     if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("Scalar_sampler: the radius must be positive");
   }
 
+  /// The value at x (near the surface), or NaN if no sample lies within the radius.
   double operator()(const internal::Point& x) const {
     std::vector<std::uint32_t> found;
     const double support = samples_.gather(x, radius_, minimum_samples, found);

@@ -61,8 +61,10 @@ enum class Fan_region { none, source, way, sink };
 
 /// A point's polar coordinates in a fan.
 struct Fan_coordinates {
-  Fan_region region = Fan_region::none;
-  int source = -1, sink = -1;  ///< indices in the discontinuities
+  Fan_region region = Fan_region::none;  ///< where the point lies; `Fan_region::none`: it has no coordinates
+  ///@{
+  int source = -1, sink = -1;  ///< indices in the discontinuities (-1: none)
+  ///@}
   double theta = 0;            ///< the angle at the source, in [0, 2 pi)
   double t = 0;                ///< distance from the source's center / (that + distance to the sink's), along the way
   /// In a source's or sink's sphere: the distance to its center / its radius. On the way: the fraction of
@@ -76,7 +78,7 @@ struct Fan_line {
   double start_angle = 0;  ///< the angle about the source's center where it leaves the source's sphere
   double theta = 0;        ///< its angle coordinate: about the source's center where it crosses the reading circle
   int sink = -1;     ///< the sink it reaches, or -1
-  Streamline streamline;
+  Streamline streamline;  ///< the traced streamline; one that reaches a sink ends on its sphere
   double up = 0;          ///< from the source's center to the start, straight
   double down = 0;        ///< from the end to the sink's center, straight
   double sink_angle = 0;  ///< where it enters the sink's sphere, about the sink's center
@@ -85,6 +87,7 @@ struct Fan_line {
   /// the growth of the fan's `progress` scalar.
   std::vector<double> progress;
 
+  /// The length from the source's center to the sink's: `up` plus the streamline's length plus `down`.
   double total() const { return up + streamline.length() + down; }
   /// t at progress `along`.
   double t(double along) const {
@@ -111,8 +114,10 @@ struct Fan_line {
 /// A sector of a source's fan: the streamlines from angle `begin` counter-clockwise to `end` all reach
 /// `sink` (the whole circle when a source has one sector; then begin == end == 0).
 struct Fan_sector {
-  int sink = -1;
-  double begin = 0, end = 0;
+  int sink = -1;  ///< the sink the sector's streamlines reach (its index in the discontinuities)
+  ///@{
+  double begin = 0, end = 0;  ///< the angle coordinates (theta) it spans, counter-clockwise, in [0, 2 pi)
+  ///@}
 };
 
 namespace internal {
@@ -131,14 +136,19 @@ inline double angle_between(double a, double b, double w) {
 
 }  // namespace internal
 
+/// Fans of streamlines from the sources, traced once: the polar coordinates (`Fan_coordinates`) of any point
+/// on the surface, and the point at given coordinates, which is what a map between surfaces needs.
 template <class FieldSampler, class SurfaceProjection>
 class Streamline_fan {
  public:
-  using Point = internal::Point;
-  using Vector = internal::Vector;
+  using Point = internal::Point;    ///< the library's 3D point type
+  using Vector = internal::Vector;  ///< the library's 3D vector type
   /// Neighbors closer in angle than this are not split further (the resolution of a separatrix).
   static constexpr double minimum_angle = 1e-5;
 
+  /// Traces the fans of the sources among the named parameter `discontinuities` (with `fan_angles`,
+  /// `fan_spacing`, `maximum_fan_lines`, `line_progress` and trace_streamline's named parameters). The
+  /// sampler, the projection and the progress scalar must outlive the fan.
   template <class NamedParameters = parameters::Default_named_parameters>
   Streamline_fan(const FieldSampler& sample, const SurfaceProjection& project,
                  const NamedParameters& np = parameters::default_values())
@@ -208,14 +218,18 @@ class Streamline_fan {
 
   Streamline_fan(const Streamline_fan&) = delete;
   Streamline_fan& operator=(const Streamline_fan&) = delete;
+  /// Moves a fan.
   Streamline_fan(Streamline_fan&&) = default;
+  /// Move-assigns a fan.
   Streamline_fan& operator=(Streamline_fan&&) = default;
 
   /// The discontinuities, re-centered on the surface.
   const std::vector<Discontinuity>& discontinuities() const { return discontinuities_; }
+  /// Whether discontinuity i is a source (else a sink).
   bool is_source(std::size_t i) const { return discontinuities_[i].kind == Discontinuity::Kind::source; }
   /// Source i's streamlines in angle order (empty for a sink).
   const std::vector<Fan_line>& lines(std::size_t source) const { return lines_[source]; }
+  /// The number of streamlines, over all sources.
   std::size_t number_of_lines() const {
     std::size_t n = 0;
     for (const auto& lines : lines_) n += lines.size();
@@ -225,7 +239,9 @@ class Streamline_fan {
   bool complete() const { return complete_; }
   /// Whether some source's angles had to be read on its rim (its streamlines' readings were inconsistent).
   bool angles_read_at_rim() const { return angles_at_rim_; }
+  /// The `fan_spacing`: neighbors farther apart than this at equal progress got a streamline between them.
   double spacing() const { return spacing_; }
+  /// The surface projection the fan was built with.
   const SurfaceProjection& projection() const { return *project_; }
 
   /// Source i's sectors in angle order, from the streamlines that reach a sink (the others are skipped:

@@ -48,10 +48,12 @@ namespace dirfield {
 
 /// A point's image under a Surface_map, with its coordinates on the first surface.
 struct Map_image {
-  std::optional<Surface_point> image;
-  Fan_coordinates coordinates;
+  std::optional<Surface_point> image;  ///< the image on the second surface, or nothing if the point is unmapped
+  Fan_coordinates coordinates;         ///< the point's polar coordinates in the first surface's fan
 };
 
+/// A map from one surface (A) onto another (B) with the same sources and sinks, through their streamline
+/// fans: a point of A goes to the point of B with the matched polar coordinates.
 template <class FanA, class FanB>
 class Surface_map {
  public:
@@ -173,7 +175,7 @@ struct Mapped_points {
   internal::Vector_array normal;     ///< the second surface's normal there (zero where unmapped)
   std::vector<std::uint8_t> mapped;  ///< whether the point has an image
   std::vector<Fan_coordinates> coordinates;  ///< on the first surface
-  std::size_t unmapped = 0;
+  std::size_t unmapped = 0;  ///< the number of points without an image
 };
 
 /// Maps every point of `points` (any kernel, through `point_map` in `np`), in parallel; the same at any

@@ -20,8 +20,8 @@ namespace dirfield {
 
 /// A point on the surface with its unit normal.
 struct Surface_point {
-  internal::Point point;
-  internal::Vector normal;
+  internal::Point point;    ///< the foot point on the surface
+  internal::Vector normal;  ///< the unit surface normal there, oriented as the cloud's normals
 };
 
 }  // namespace dirfield

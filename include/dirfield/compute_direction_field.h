@@ -34,6 +34,8 @@
 
 #include <optional>
 
+/// Direction fields over point-sampled geometry: the neighborhood graph, normals, the wavefront and
+/// relaxation, guides, analysis, streamlines, polar coordinates, maps between surfaces and texture synthesis.
 namespace dirfield {
 
 /// The guide `compute_direction_field` builds (named parameter `guidance`).
@@ -42,19 +44,27 @@ enum class Guidance { none, curvature, harmonic };
 /// How `compute_direction_field` computes the field from the initial directions (named parameter `field_method`).
 enum class Field_method { wavefront_relaxation, multiresolution, smoothest };
 
+/// What `compute_direction_field` returns: the graph and the field, for further algorithms, and what each
+/// step reported.
 struct Direction_field_result {
-  Neighborhood_graph graph;
-  Direction_field field;
+  Neighborhood_graph graph;  ///< the neighborhood graph of the points
+  Direction_field field;     ///< the computed field, on the graph's vertices
   std::optional<Harmonic_guidance> harmonic;      ///< with Guidance::harmonic: the potential and its gradient
   std::optional<Principal_curvatures> curvatures;  ///< with Guidance::curvature
   Guide curvature_guide;                           ///< with Guidance::curvature: the guide followed
-  Normal_estimation_result normals;
-  Initialization_result initialization;
+  Normal_estimation_result normals;      ///< what preparing or estimating the normals did
+  Initialization_result initialization;  ///< what the initial directions were
   Propagation_result propagation;  ///< empty unless the method is wavefront_relaxation
   Relaxation_result relaxation;    ///< empty with Field_method::smoothest
   std::optional<Smoothest_field_result> smoothest;  ///< with Field_method::smoothest
 };
 
+/// Computes a direction field on `points` in one call: the normals (`prepare_normals`, or `estimate_normals`
+/// without a `normal_map`), the neighborhood graph, the guide asked for by `guidance` (default
+/// `Guidance::none`), the initial directions, then the field by `field_method` (default
+/// `Field_method::wavefront_relaxation`: the wavefront, then `number_of_iterations` relaxation passes, 10 by
+/// default). Writes the directions through `direction_map` if given. Every named parameter of the steps is
+/// accepted. Throws `Invalid_input` if both a `guide` and a `guidance` are given, and what the steps throw.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Direction_field_result compute_direction_field(PointRange& points,

@@ -53,7 +53,7 @@ struct Normal_estimation_result {
   std::size_t fallbacks = 0;           ///< degenerate fits (a zero or non-finite normal) replaced by +z
   std::size_t oriented_by_mst = 0;     ///< oriented by the spanning tree from the highest point
   std::size_t extra_components = 0;    ///< further components, each oriented from its own highest point
-  std::size_t points_in_extra_components = 0;
+  std::size_t points_in_extra_components = 0;  ///< the points in those further components
   std::size_t repaired = 0;            ///< with `Input_normals::repair`: given normals that were replaced
 };
 

@@ -35,6 +35,7 @@
 
 namespace dirfield {
 
+/// A singularity of the field, found by `find_singularities`: where it lies and its index.
 struct Singularity {
   internal::Point position;                   ///< where it lies: the centroid of the points that see it
   double index = 0;                           ///< a multiple of 1/N

@@ -37,13 +37,18 @@
 
 namespace dirfield {
 
+/// How `harmonic_guidance` solves the Laplace system (named parameter `harmonic_solver`): `direct` by
+/// sparse Cholesky, `iterative` by preconditioned conjugate gradients, `automatic` (default) direct up to
+/// 4,000,000 free points and iterative above.
 enum class Harmonic_solver { automatic, direct, iterative };
 
+/// What `harmonic_guidance` returns: the harmonic potential (0 in the sources, 1 in the sinks), its gradient
+/// as a guide, and how the solve went.
 struct Harmonic_guidance {
   internal::Large_vector<double> potential;  ///< per vertex: 0 at sources, 1 at sinks
   Guide guide;                               ///< the potential's normalized tangential gradient (symmetry 1)
   std::size_t boundary_points = 0;           ///< points inside a source or a sink
-  std::size_t components_without_boundary = 0;
+  std::size_t components_without_boundary = 0;  ///< components with no source and no sink (u = 0.5, no direction)
   std::size_t open_umbrellas = 0;            ///< points on the border of their own neighborhood
   bool direct = true;                        ///< solved by Cholesky (else conjugate gradients)
   std::size_t iterations = 0;                ///< conjugate-gradient iterations
@@ -92,6 +97,11 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
 
 }  // namespace internal
 
+/// The harmonic potential u (0 at the points inside the sources, 1 inside the sinks, L u = 0 elsewhere, L the
+/// umbrellas' cotangent Laplacian) and its normalized tangential gradient as a vector `Guide`. Named
+/// parameters: `discontinuities`, `harmonic_solver` (default `Harmonic_solver::automatic`) and
+/// `normal_agreement_angle` (default 60 degrees). Throws `Invalid_input` if the graph and the field differ
+/// in size, if no point lies inside a source or none inside a sink, or if the Laplacian cannot be factored.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direction_field& field,

@@ -31,10 +31,11 @@
 
 namespace dirfield {
 
+/// What `initialize_directions` did: how many points each source of initial directions directed.
 struct Initialization_result {
   std::vector<std::size_t> inside_discontinuity;  ///< per discontinuity: points directed by it
   std::size_t undirectable_in_discontinuities = 0;  ///< inside one, but radial to their normal (left to the wavefront)
-  std::size_t from_direction_map = 0;
+  std::size_t from_direction_map = 0;               ///< points given the user's direction (`direction_map`)
   std::size_t from_guide = 0;                       ///< points given the guide's direction
   std::size_t random_seeds = 0;                     ///< components seeded at a random vertex
   std::vector<Neighborhood_graph::Vertex> seeds;    ///< every directed vertex, in vertex order
@@ -69,6 +70,12 @@ inline Graph_components agreeing_components(const Neighborhood_graph& graph, con
 
 }  // namespace internal
 
+/// Gives `field` the directions the wavefront grows from, in this order: the points inside the
+/// `discontinuities` (constrained unless the discontinuity is free), the user's directions (`direction_map`;
+/// constrained where `point_is_constrained_map` says so, by default all), the `guide`'s direction at every
+/// point with none yet, and a random direction at a random vertex (`random_seed`, default 0) of every
+/// component still without one. Throws `Invalid_input` for inputs of different sizes, a discontinuity that
+/// contains no point, or a user direction that is not finite or is parallel to its normal.
 template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
 Initialization_result initialize_directions(const PointRange& points, const Neighborhood_graph& graph,
                                             Direction_field& field,

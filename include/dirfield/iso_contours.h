@@ -25,17 +25,25 @@
 
 namespace dirfield {
 
+/// A polyline on the surface, open or closed.
 struct Polyline {
-  std::vector<internal::Point> points;
+  std::vector<internal::Point> points;  ///< its vertices, in order
   bool closed = false;  ///< the last point joins the first
 };
 
+/// What `iso_contours` returns: the M streamlines leaving a source or a sink at equal angles, and the
+/// contours joining their points at K distances from the center (the paper's Figure 5).
 struct Iso_contours {
   std::vector<Streamline> streamlines;  ///< the M radial streamlines, in angle order
   std::vector<double> distances;        ///< the K distances from the center
   std::vector<std::vector<Polyline>> contours;  ///< per distance: one closed polyline, or open pieces
 };
 
+/// The iso-contours around `center` (the paper's Figure 5): `angles` (M, at least 3) streamlines leaving it at
+/// equal angles and running away from its center, traced with the named parameters of `trace_streamline`,
+/// and the contours at `distances` (K, at least 1) distances equally spaced between its radius and the
+/// shortest streamline's reach. Throws `Invalid_input` if M or K is too small or if the circle the
+/// streamlines start from leaves the surface.
 template <class FieldSampler, class SurfaceProjection, class NamedParameters = parameters::Default_named_parameters>
 Iso_contours iso_contours(const FieldSampler& sample, const SurfaceProjection& project, const Discontinuity& center,
                           std::size_t angles, std::size_t distances,

@@ -29,9 +29,11 @@ namespace internal_np {
 /// `dirfield::Named_function_parameters` whatever order the parameters are given in.
 template <class T, class Tag, class Base = CGAL::internal_np::No_property>
 struct Named_function_parameters : CGAL::Named_function_parameters<T, Tag, Base> {
-  using Cgal_parameters = CGAL::Named_function_parameters<T, Tag, Base>;
+  using Cgal_parameters = CGAL::Named_function_parameters<T, Tag, Base>;  ///< the CGAL chain it derives from
+  /// This chain's type, the base of the chains its builders return.
   using Self = Named_function_parameters;  // not `base`: CGAL's lookups read `NP::base`
   using Cgal_parameters::Cgal_parameters;
+  /// Converts a CGAL chain of the same parameters (implicit, so that it continues with dirfield's names).
   Named_function_parameters(const Cgal_parameters& np) : Cgal_parameters(np) {}
 
 #define CGAL_add_named_parameter(X, Y, Z)                                  \
@@ -47,8 +49,11 @@ struct Named_function_parameters : CGAL::Named_function_parameters<T, Tag, Base>
 #undef DIRFIELD_add_named_parameter
 };
 
+/// Named parameters: the functions that start a chain (`dirfield::parameters::point_map(pm)`, one per CGAL
+/// and dirfield parameter), and the helpers that read one.
 namespace parameters {
 
+/// CGAL's type of the empty chain: the default type of every `NamedParameters` template parameter.
 using Default_named_parameters = CGAL::parameters::Default_named_parameters;
 using CGAL::parameters::choose_parameter;
 using CGAL::parameters::get_parameter;

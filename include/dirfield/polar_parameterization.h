@@ -50,18 +50,33 @@ namespace dirfield {
 /// shared by the vertices close to them.
 enum class Polar_method { trace_every_point, reuse_streamlines };
 
+/// What `polar_parameterization` returns: per vertex, the source and sink its streamline joins and its polar
+/// coordinates r (distance from the source), theta (angle at the source, in [0, 2 pi)) and t (in [0, 1]).
 struct Polar_coordinates {
+  ///@{
   std::vector<int> source, sink;                   ///< per vertex: the discontinuities reached, or -1
+  ///@}
+  ///@{
   internal::Large_vector<float> r, theta, t;       ///< per vertex (graph order); 0 where there is none
-  std::size_t without_source = 0, without_sink = 0;
+  ///@}
+  ///@{
+  std::size_t without_source = 0, without_sink = 0;  ///< vertices whose streamline reached no source (no sink)
+  ///@}
   std::size_t traced_points = 0;  ///< vertices whose own streamlines were traced
   bool cancelled = false;         ///< the callback stopped it (the vertices not reached have no source nor sink)
 
+  /// Whether vertex v's streamline reached a source (r, theta and t are 0 where not).
   bool has_source(std::size_t v) const { return source[v] >= 0; }
+  /// Whether vertex v's streamline reached a sink (t is 0 where not).
   bool has_sink(std::size_t v) const { return sink[v] >= 0; }
 };
 
 
+/// Polar coordinates around the sources and sinks for every graph vertex: the streamlines traced backward and
+/// forward from it (with the named parameters of `trace_streamline`, `discontinuities` among them) give the
+/// source and the sink it joins, r, theta and t. `polar_method` (default `Polar_method::reuse_streamlines`)
+/// and `reuse_tolerance` (default 0.1 degree) decide which vertices trace their own streamlines; `callback`
+/// reports the progress and can stop it. The results are the same at any thread count.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FieldSampler, class SurfaceProjection,
           class NamedParameters = parameters::Default_named_parameters>
 Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const FieldSampler& sample,
@@ -160,7 +175,7 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
         }
       });
       for (std::size_t i = 0; i != seeds.size(); ++i) {
-        const auto& [source, sink] = halves[i];
+        const Half &source = halves[i].first, &sink = halves[i].second;  // not a structured binding: lambdas use them
         assign(seeds[i], source, sink, source.length, sink.length);
         offset[seeds[i]] = 0;
         ++out.traced_points;

@@ -32,19 +32,25 @@
 
 namespace dirfield {
 
+/// One surface made ready to be mapped by a `Surface_map`: its direction field, with the field sampler, the
+/// MLS projection and the streamline fan over it, and the singularities found in the field.
 struct Map_surface {
-  using Fan = Streamline_fan<Field_sampler, MLS_projection>;
+  using Fan = Streamline_fan<Field_sampler, MLS_projection>;  ///< the type of `fan`
 
   // Held by pointer: each refers to the ones before it, and a move must not change their addresses.
   std::unique_ptr<Direction_field_result> field;  ///< the graph, the field and what computing them reported
-  std::unique_ptr<Field_sampler> sample;
-  std::unique_ptr<MLS_projection> project;
+  std::unique_ptr<Field_sampler> sample;    ///< the field sampler over the field
+  std::unique_ptr<MLS_projection> project;  ///< the MLS projection onto the points' surface
   std::unique_ptr<Scalar_sampler<internal::Large_vector<double>>> potential;  ///< with harmonic guidance
-  std::unique_ptr<Fan> fan;
+  std::unique_ptr<Fan> fan;  ///< the streamline fan from the sources, what a `Surface_map` is built from
   std::vector<Singularity> singularities;  ///< all that were found, the user's discontinuities included
   std::vector<Singularity> spurious;       ///< those away from every discontinuity
 };
 
+/// Makes `points` ready to be mapped: `compute_direction_field` (with `Guidance::harmonic` unless `guidance`
+/// is given), `find_singularities`, then the field sampler, the MLS projection and the streamline fan over
+/// the result, whose progress along the streamlines is the harmonic potential unless `line_progress` is
+/// given (or there is no harmonic guidance). Every named parameter is passed on.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = parameters::default_values()) {

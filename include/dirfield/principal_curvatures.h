@@ -27,9 +27,16 @@
 
 namespace dirfield {
 
+/// What `principal_curvatures` returns, per vertex (graph order): the principal curvatures and directions
+/// from jet fitting, and the anisotropy confidence.
 struct Principal_curvatures {
-  internal::Large_vector<double> k1, k2;  ///< k1 >= k2
-  internal::Vector_array d1, d2;          ///< unit, tangent
+  ///@{
+  internal::Large_vector<double> k1, k2;  ///< k1 >= k2; positive where the surface bends toward the normal
+  ///@}
+  ///@{
+  internal::Vector_array d1, d2;          ///< unit, tangent: the directions of k1 and k2
+  ///@}
+  /// (|k_a| - |k_b|) / (|k_a| + |k_b|) in [0, 1], k_a the curvature of larger magnitude: 0 at umbilics.
   internal::Large_vector<float> confidence;
 
   /// The line field of the direction of larger curvature magnitude, with the anisotropy as confidence.
@@ -43,8 +50,13 @@ struct Principal_curvatures {
   }
 };
 
+/// The default `curvature_neighbors`: the number of nearest points each jet is fitted to.
 constexpr unsigned default_curvature_neighbors = 40;
 
+/// The principal curvatures and directions at every vertex, from a jet (`CGAL::Monge_via_jet_fitting` of
+/// degree `degree_fitting`, default 2) fitted to its `curvature_neighbors` (default 40) nearest points, with
+/// the Monge frame made to agree with the vertex's normal. Throws `Invalid_input` for a degree outside 2 to
+/// 4 or fewer points than the jet needs.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Principal_curvatures principal_curvatures(const Neighborhood_graph& graph, const Direction_field& field,

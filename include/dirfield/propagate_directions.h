@@ -35,6 +35,7 @@
 
 namespace dirfield {
 
+/// What `propagate_directions` (the wavefront) did, with every vertex's distance and order of conquest.
 struct Propagation_result {
   std::size_t seeds = 0;      ///< vertices directed before the wavefront
   std::size_t resolved = 0;   ///< vertices the wavefront directed by their neighbors
@@ -130,10 +131,10 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 /// The wavefront itself is sequential; with `CGAL::Parallel_tag` its preparation (weights, Dijkstra's
 /// distances and their smoothing) runs in parallel. The result does not depend on the tag.
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{wavefront_order} `Wavefront_order::geodesic` or `::graph_distance` (Eq. 1);
-///     default: geodesic \cgalParamNEnd
-///   \cgalParamNBegin{direction_estimator} `Direction_estimator::linear_fit` or `::average` (Eq. 2);
-///     default: linear_fit \cgalParamNEnd
+///   \cgalParamNBegin{wavefront_order} `Wavefront_order::geodesic` or `Wavefront_order::graph_distance`
+///     (Eq. 1); default: geodesic \cgalParamNEnd
+///   \cgalParamNBegin{direction_estimator} `Direction_estimator::linear_fit` or
+///     `Direction_estimator::average` (Eq. 2); default: linear_fit \cgalParamNEnd
 ///   \cgalParamNBegin{transport_directions} bring neighbors' directions into the tangent plane by the
 ///     smallest rotation between the normals (true) or by the paper's projection (false); default: true \cgalParamNEnd
 ///   \cgalParamNBegin{normal_agreement_angle} neighbors whose normals differ by more (degrees) are not

@@ -49,8 +49,11 @@
 
 namespace dirfield {
 
+/// The order of the updates in a relaxation pass (named parameter `relaxation_order`): `jacobi` (default),
+/// every vertex from the previous pass's field, in parallel; `gauss_seidel`, in place, in `update_order`.
 enum class Relaxation_order { jacobi, gauss_seidel };
 
+/// What `relax_directions` did: the passes run and the smoothness energy along the way.
 struct Relaxation_result {
   std::size_t passes = 0;       ///< passes run
   std::vector<double> energy;   ///< smoothness energy before the first pass and after each pass run
@@ -59,6 +62,12 @@ struct Relaxation_result {
   std::size_t levels = 1;       ///< levels relaxed (with `multiresolution`: the coarser ones plus the given graph)
 };
 
+/// Relaxation: `number_of_iterations` passes (default 10) that recompute every unconstrained vertex from its
+/// neighbors whose normals agree, weighted by exp(-|p_i - p|^2 / h^2), in the `relaxation_order` (default
+/// `Relaxation_order::jacobi`). Further named parameters: `update_order`, `relaxation_radii`,
+/// `energy_tolerance`, `guide` and `guide_weight`, `multiresolution`, and `callback`, called after each pass.
+/// Constrained vertices never change. Throws `Invalid_input` for inputs of different sizes or a parameter out
+/// of its range.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,

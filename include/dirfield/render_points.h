@@ -27,28 +27,35 @@
 
 namespace dirfield {
 
+/// An RGB color, 0 to 255 per channel.
 using Color = std::array<std::uint8_t, 3>;
 
 /// A dot drawn over the picture where visible, for instance at a singularity.
 struct Marker {
-  internal::Point position;
-  Color color{220, 30, 30};
+  internal::Point position;  ///< where it lies, in world coordinates
+  Color color{220, 30, 30};  ///< red by default
 };
 
 /// A polyline drawn over the picture where visible, two pixels wide (streamlines, contours).
 struct Render_polyline {
-  std::vector<internal::Point> points;
-  bool closed = false;
-  Color color{20, 20, 20};
+  std::vector<internal::Point> points;  ///< its vertices, in world coordinates
+  bool closed = false;                  ///< the last point joins the first
+  Color color{20, 20, 20};              ///< near-black by default
 };
 
+/// How `render_points` and `render_field` draw: the image size, the camera, the sizes of splats and streaks,
+/// and what is drawn over the picture.
 struct Render_options {
-  int width = 900, height = 900;
+  ///@{
+  int width = 900, height = 900;  ///< the image size, in pixels
+  ///@}
+  ///@{
   double azimuth = 0, elevation = 0;  ///< degrees; azimuth 0 looks along -z, elevation 90 from above
+  ///@}
   double splat_radius = 0;            ///< world units; 0: from the points' spacing
   double streak_length = 0;           ///< world units; 0: from the spacing; negative: no streaks
   int streak_spacing = 14;            ///< pixels between streaks
-  std::vector<Render_polyline> polylines;
+  std::vector<Render_polyline> polylines;  ///< drawn two pixels wide where visible
   std::vector<Marker> markers;        ///< drawn as dots of 5 pixels' radius
 };
 
@@ -78,6 +85,10 @@ inline std::vector<Color> colors_of(const std::vector<double>& values) {
   return out;
 }
 
+/// Draws `points` with their `normals` as shaded splats, seen by an orthographic camera (`options`), colored
+/// by `colors` (default light gray), with the field `directions` of symmetry `symmetry` as streaks if given,
+/// then `options.polylines` and `options.markers`. Every array has one entry per point. Throws
+/// `Invalid_input` for no points, arrays of different sizes, or an image size outside 8 to 16384 pixels.
 inline IO::Image render_points(const std::vector<internal::Point>& points, const std::vector<internal::Vector>& normals,
                                const Render_options& options, const std::vector<Color>* colors = nullptr,
                                const std::vector<internal::Vector>* directions = nullptr, int symmetry = 1) {

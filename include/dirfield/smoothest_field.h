@@ -49,17 +49,18 @@
 
 namespace dirfield {
 
+/// What `smoothest_field` did: the energy reached, its lower bound, and how the solve went.
 struct Smoothest_field_result {
   double energy = 0;                    ///< smoothness energy of the normalized result, in [0, 2]
   double lower_bound = 0;               ///< the quadratic energy of the minimizer (the smoothness terms), same scale
   std::size_t iterations = 0;           ///< conjugate-gradient iterations on the given graph
   std::size_t coarse_iterations = 0;    ///< on all coarser levels together
   double residual = 0;                  ///< relative residual on the given graph
-  bool converged = false;
+  bool converged = false;               ///< reached `solver_tolerance` within `maximum_solver_iterations`
   std::size_t levels = 1;               ///< levels solved (the coarser ones plus the given graph)
   std::size_t free_vertices = 0;        ///< unknowns on the given graph
-  std::size_t unconstrained_components = 0;
-  std::size_t vanishing = 0;
+  std::size_t unconstrained_components = 0;  ///< components with no constraint and no guide: left unchanged
+  std::size_t vanishing = 0;                 ///< points where the minimizer vanishes: left unchanged
   bool cancelled = false;  ///< the callback stopped the solve (the field is the last iterate's)
 };
 

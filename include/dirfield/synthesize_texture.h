@@ -66,13 +66,15 @@ namespace dirfield {
 /// How `synthesize_texture` searches the exemplar.
 enum class Texture_search { exhaustive, accelerated };
 
+/// What `synthesize_texture` returns: per vertex, the color and the exemplar pixel it came from, with the
+/// grid's axis and matching error, and statistics of the run.
 struct Texture_result {
   std::vector<std::array<std::uint8_t, 3>> color;  ///< per vertex (graph order)
   std::vector<std::uint32_t> source;               ///< per vertex: the exemplar pixel, y * width + x
   internal::Vector_array axis;                     ///< per vertex: the grid's x axis (unit, tangent)
   std::vector<float> matching_error;               ///< per vertex: E of its final choice, in its final grid
   int neighborhood = 0;                            ///< N
-  double texel_spacing = 0;
+  double texel_spacing = 0;                        ///< the spacing of the grid cells used, in world units
   int passes = 0;                                  ///< 1 plus the refinement passes
   std::size_t seeds = 0;                           ///< components started at a random pixel
   std::size_t random_choices = 0;                  ///< vertices with no colored neighbor in reach (seeds too)
@@ -82,6 +84,7 @@ struct Texture_result {
   double search_seconds = 0;  ///< wall-clock: the passes
   bool cancelled = false;     ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
 
+  /// The mean of `matching_error` over the vertices (0 if there are none).
   double mean_matching_error() const {
     double sum = 0;
     for (float e : matching_error) sum += double(e);
@@ -99,6 +102,7 @@ constexpr double default_texel_spacings = 2;
 constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
 
 /// Synthesizes the texture; see the header comment for the method and the named parameters:
+/// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{texture_neighborhood} N, odd, 3 to 31; default 7 \cgalParamNEnd
 ///   \cgalParamNBegin{texel_spacing} the grid spacing; default `default_texel_spacings` average spacings \cgalParamNEnd
 ///   \cgalParamNBegin{texture_direction} which of the field's N directions is the texture's x axis; default 0 \cgalParamNEnd
@@ -109,6 +113,7 @@ constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
 ///   \cgalParamNBegin{random_seed} default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{callback} `std::function<bool(double)>` called with the progress in [0, 1] during the
 ///     passes; returning false stops the synthesis (`cancelled`) \cgalParamNEnd
+/// \cgalNamedParamsEnd
 /// Throws `Invalid_input` for an empty exemplar or one above `maximum_exemplar_pixels`, a field of another
 /// size than the graph, or a parameter out of its range.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class NamedParameters = parameters::Default_named_parameters>

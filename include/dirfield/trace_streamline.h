@@ -38,11 +38,14 @@
 
 namespace dirfield {
 
+/// How `trace_streamline` steps (named parameter `integrator`): `euler`, the paper's x' = P(x + e v(x))
+/// (default), or `rk4`, the classical fourth-order scheme with every stage projected onto the surface.
 enum class Integrator { euler, rk4 };
 
 /// Why a streamline ended.
 enum class Streamline_end { discontinuity, left_surface, singularity, closed_loop, maximum_length };
 
+/// Why a streamline ended, in words ("left the surface"), for messages.
 inline const char* to_string(Streamline_end end) {
   switch (end) {
     case Streamline_end::discontinuity: return "discontinuity";
@@ -54,13 +57,16 @@ inline const char* to_string(Streamline_end end) {
   return "";
 }
 
+/// A streamline traced on the surface by `trace_streamline`: a polyline with the surface normals at its
+/// points, and why it ended.
 struct Streamline {
   std::vector<internal::Point> points;    ///< on the surface, the projected start first
   std::vector<internal::Vector> normals;  ///< the surface normals there
   std::vector<double> arc_length;         ///< from the start, along the polyline
-  Streamline_end end = Streamline_end::left_surface;
+  Streamline_end end = Streamline_end::left_surface;  ///< why tracing ended
   int discontinuity = -1;                 ///< with Streamline_end::discontinuity: its index in `discontinuities`
 
+  /// The length of the polyline (0 if it is empty).
   double length() const { return arc_length.empty() ? 0 : arc_length.back(); }
 };
 

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -21,15 +22,20 @@ namespace IO {
 
 /// An 8-bit RGB image, row-major from the top-left pixel.
 struct Image {
-  int width = 0, height = 0;
+  ///@{
+  int width = 0, height = 0;  ///< in pixels
+  ///@}
   std::vector<std::uint8_t> rgb;  ///< 3 bytes per pixel
 
   Image() = default;
+  /// A w x h image filled with `background` (white by default).
   Image(int w, int h, std::array<std::uint8_t, 3> background = {255, 255, 255}) : width(w), height(h) {
     rgb.resize(std::size_t(w) * std::size_t(h) * 3);
     for (std::size_t i = 0; i != rgb.size(); ++i) rgb[i] = background[i % 3];
   }
+  /// The 3 bytes (R, G, B) of pixel (x, y), x from the left and y from the top.
   std::uint8_t* pixel(int x, int y) { return rgb.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3; }
+  /// The 3 bytes (R, G, B) of pixel (x, y), read-only.
   const std::uint8_t* pixel(int x, int y) const {
     return rgb.data() + (std::size_t(y) * std::size_t(width) + std::size_t(x)) * 3;
   }
@@ -70,6 +76,7 @@ inline void write_PNG(const std::string& filename, const Image& image) {
 inline Image read_PNG(const std::string& filename) {
   namespace gil = boost::gil;
   gil::rgb8_image_t read;
+  if (!std::ifstream(filename, std::ios::binary)) throw IO_error(filename + ": cannot open (missing or unreadable)");
   try {
     gil::read_and_convert_image(filename, read, gil::png_tag());
   } catch (const std::exception& e) {

@@ -33,13 +33,15 @@
 #include <vector>
 
 namespace dirfield {
+/// Files: point sets (read PLY, OFF, XYZ, PWN; write PLY), polylines (OBJ), images (PNG) and texture
+/// exemplars.
 namespace IO {
 
 /// What `read_points` found in a file.
 struct Point_file_info {
   std::string format;        ///< "ply", "off", "xyz" or "pwn"
-  std::size_t points = 0;
-  bool has_normals = false;
+  std::size_t points = 0;    ///< the number of points read
+  bool has_normals = false;  ///< whether the file has normals (else none were written)
 };
 
 namespace internal {
@@ -65,12 +67,14 @@ inline Point_file_header read_ply_header(std::istream& in, const std::string& fi
   Point_file_header header{"ply", false, std::nullopt};
   std::string line, word;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw IO_error(filename + ": not a PLY file");
-  bool in_vertex = false, normal[3] = {false, false, false};
+  bool in_vertex = false, normal[3] = {false, false, false}, coordinate[3] = {false, false, false};
   while (std::getline(in, line)) {
     std::istringstream words(line);
     words >> word;
     if (word == "end_header") {
       if (!header.declared_points) throw IO_error(filename + ": the PLY header has no vertex element");
+      for (int i = 0; i != 3; ++i)
+        if (!coordinate[i]) throw IO_error(filename + ": the PLY vertex element has no " + "xyz"[i] + " property");
       header.has_normals = normal[0] && normal[1] && normal[2];
       return header;
     }
@@ -83,8 +87,10 @@ inline Point_file_header read_ply_header(std::istream& in, const std::string& fi
     } else if (word == "property" && in_vertex) {
       std::string type, name;
       words >> type >> name;
-      for (int i = 0; i != 3; ++i)
+      for (int i = 0; i != 3; ++i) {
         if (name == std::string("n") + "xyz"[i]) normal[i] = true;
+        if (name == std::string(1, "xyz"[i])) coordinate[i] = true;
+      }
     }
   }
   throw IO_error(filename + ": the PLY header is not terminated by end_header");
@@ -211,6 +217,7 @@ Point_file_info read_points(const std::string& filename, OutputIterator output, 
   return {header.format, read.size(), header.has_normals};
 }
 
+/// The same, with the element type deduced from `output` (the value type of the output iterator).
 template <class OutputIterator, class NamedParameters = parameters::Default_named_parameters>
 Point_file_info read_points(const std::string& filename, OutputIterator output,
                             const NamedParameters& np = parameters::default_values()) {

@@ -20,10 +20,12 @@ namespace IO {
 
 /// A polyline to write: its points, and whether the last joins the first.
 struct OBJ_polyline {
-  const std::vector<dirfield::internal::Point>* points;
-  bool closed = false;
+  const std::vector<dirfield::internal::Point>* points;  ///< not owned: must outlive the write
+  bool closed = false;                                  ///< the last point joins the first
 };
 
+/// Writes `polylines` to `filename` as OBJ lines (polylines of fewer than 2 points get no `l` line), whole
+/// or not at all. Throws `Invalid_input` for a non-finite point, `IO_error` if the file cannot be written.
 inline void write_OBJ_polylines(const std::string& filename, const std::vector<OBJ_polyline>& polylines) {
   dirfield::internal::Atomic_file file(filename, std::ios::out);
   std::ostream& out = file.stream();

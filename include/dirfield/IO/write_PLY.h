@@ -101,12 +101,14 @@ class Ply_value_writer {
 /// (N = 3). `Map` is a readable property map over the range's elements.
 template <class T, std::size_t N, class Map>
 struct Ply_property {
-  std::array<std::string, N> names;
-  Map map;
+  std::array<std::string, N> names;  ///< the PLY property names, one per value
+  Map map;                           ///< the property map the values are read from
 
+  /// Writes the header's `property` lines, one per name.
   void write_header(std::ostream& out) const {
     for (const std::string& name : names) out << "property " << internal::ply_type_name<T>() << ' ' << name << '\n';
   }
+  /// Writes the N values of `element` through `writer` (`write_PLY` calls it for every point).
   template <class Element>
   void write(internal::Ply_value_writer& writer, const Element& element) const {
     const auto value = get(map, element);
