@@ -27,6 +27,8 @@ printf '\007\002in.xyz\000out.ply\000--source\0000,0,1,0.1,1,0,0\000--sink\0000,
 printf '\007\004a.xyz\000b.xyz\000out.ply\000--a-source\0001,2,3,0.5\000--b-sink\0000,0,0,1\000--step\0000.01\000--integrator=rk4' > "$corpus/seed_map"
 
 cd build/fuzz
+# The whole log is in build/fuzz/fuzz.log; a crash's input is written to build/fuzz (crash-*, leak-*, ...).
 ./test/fuzz/fuzz_inputs corpus -max_total_time="$seconds" -timeout=20 -rss_limit_mb=4096 -max_len=4096 \
-  -print_final_stats=1 2>&1 | tail -25
+  -print_final_stats=1 > fuzz.log 2>&1 || { tail -60 fuzz.log; echo "fuzz.sh: a crash; see build/fuzz/fuzz.log" >&2; exit 1; }
+tail -8 fuzz.log
 echo "fuzz.sh: no crash in $seconds s"

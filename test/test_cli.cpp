@@ -502,6 +502,19 @@ TEST_CASE("cli: each kind of bad input gets a clear error or a reported fallback
   test::write_text(dir + "/unterminated.ply", "ply\nformat ascii 1.0\nelement vertex 3\n");
   test::write_text(dir + "/malformed.off", "OFF\nthree 0 0\n");
   test::write_text(dir + "/not_a.png", "this is text\n");
+  test::write_text(dir + "/integer_x.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty uchar x\nproperty float y\n"
+                                           "property float z\nend_header\n1 0 0\n2 0 0\n3 0 0\n");
+  test::write_text(dir + "/property_first.ply", "ply\nformat ascii 1.0\nproperty float x\nelement vertex 1\n"
+                                                "property float y\nproperty float z\nend_header\n1 0 0\n");
+  {  // a 2 x 2 PNG whose image data is damaged (found by fuzzing: the reader leaked its row buffer)
+    dirfield::IO::Image image(2, 2, {200, 10, 10});
+    dirfield::IO::write_PNG(dir + "/damaged.png", image);
+    std::string bytes = slurp(dir + "/damaged.png");
+    const std::size_t data = bytes.find("IDAT");
+    REQUIRE(data != std::string::npos);
+    bytes[data + 6] = char(bytes[data + 6] ^ 0x5a);
+    test::write_text(dir + "/damaged.png", bytes);
+  }
   const std::string out = dir + "/out.ply", in = dir + "/";
   struct Case {
     std::string what, arguments;
@@ -531,6 +544,11 @@ TEST_CASE("cli: each kind of bad input gets a clear error or a reported fallback
       {"a malformed OFF", "field " + in + "malformed.off " + out, 1, "not a number"},
       {"a missing exemplar", "texture " + in + "plane.xyz " + in + "missing.png " + out, 1, "cannot open"},
       {"an exemplar that is not a PNG", "texture " + in + "plane.xyz " + in + "not_a.png " + out, 1, "cannot read PNG"},
+      {"a damaged PNG", "texture " + in + "plane.xyz " + in + "damaged.png " + out, 1, "cannot read PNG"},
+      {"a PLY with integer coordinates (CGAL's reader would crash)", "field " + in + "integer_x.ply " + out, 1,
+       "the PLY property x has type uchar"},
+      {"a PLY property before any element (CGAL's reader would crash)", "field " + in + "property_first.ply " + out, 1,
+       "comes before any element"},
       {"an output folder that does not exist", "field " + in + "plane.xyz " + in + "no/such/folder/out.ply", 1,
        "does not exist"},
   };

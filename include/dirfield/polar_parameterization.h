@@ -99,7 +99,7 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
   struct Half {
     int discontinuity = -1;
     double length = 0;
-    internal::Point entry;
+    internal::Point entry = CGAL::ORIGIN;  // initialized: a default Point_3 is not (copies warned)
     Streamline line;
   };
   const auto half = [&](const internal::Point& p, Discontinuity::Kind kind) {

@@ -1,4 +1,4 @@
-// dirfield: RGB images and PNG files (Boost.GIL with libpng; link PNG::PNG).
+// dirfield: RGB images and PNG files (written with Boost.GIL, read with libpng; link PNG::PNG).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_IO_PNG_H
@@ -9,6 +9,7 @@
 
 #include <boost/gil.hpp>
 #include <boost/gil/extension/io/png.hpp>
+#include <png.h>
 
 #include <algorithm>
 #include <array>
@@ -72,26 +73,31 @@ inline void write_PNG(const std::string& filename, const Image& image) {
   file.commit();
 }
 
-/// Reads a PNG as RGB (gray and palette images are converted); throws `IO_error` naming the file.
+/// The largest PNG `read_PNG` accepts, in pixels (8192 x 8192): a larger header is refused before any
+/// allocation.
+constexpr std::size_t maximum_png_pixels = std::size_t(1) << 26;
+
+/// Reads a PNG as RGB (gray, palette and alpha images are converted; 16-bit channels are reduced to 8);
+/// throws `IO_error` naming the file. libpng's simplified API: its errors come back as a message, so
+/// nothing is left allocated (Boost.GIL's reader leaked its row buffer on a corrupt file: found by fuzzing).
 inline Image read_PNG(const std::string& filename) {
-  namespace gil = boost::gil;
-  gil::rgb8_image_t read;
   if (!std::ifstream(filename, std::ios::binary)) throw IO_error(filename + ": cannot open (missing or unreadable)");
-  try {
-    gil::read_and_convert_image(filename, read, gil::png_tag());
-  } catch (const std::exception& e) {
-    throw IO_error(filename + ": cannot read PNG: " + e.what());
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (!png_image_begin_read_from_file(&png, filename.c_str()))
+    throw IO_error(filename + ": cannot read PNG: " + png.message);
+  if (std::size_t(png.width) * png.height > maximum_png_pixels) {
+    png_image_free(&png);
+    throw IO_error(filename + ": PNG of " + std::to_string(png.width) + " x " + std::to_string(png.height) +
+                   " pixels (at most " + std::to_string(maximum_png_pixels) + ")");
   }
-  Image image(int(read.width()), int(read.height()));
-  const auto view = gil::const_view(read);
-  for (int y = 0; y != image.height; ++y)
-    for (int x = 0; x != image.width; ++x) {
-      const auto& p = view(x, y);
-      std::uint8_t* q = image.pixel(x, y);
-      q[0] = gil::at_c<0>(p);
-      q[1] = gil::at_c<1>(p);
-      q[2] = gil::at_c<2>(p);
-    }
+  png.format = PNG_FORMAT_RGB;
+  Image image(int(png.width), int(png.height));
+  if (!png_image_finish_read(&png, nullptr, image.rgb.data(), 0, nullptr)) {
+    const std::string message = png.message;
+    png_image_free(&png);
+    throw IO_error(filename + ": cannot read PNG: " + message);
+  }
   return image;
 }
 

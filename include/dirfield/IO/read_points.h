@@ -68,9 +68,22 @@ inline Point_file_header read_ply_header(std::istream& in, const std::string& fi
   std::string line, word;
   if (!std::getline(in, line) || line.rfind("ply", 0) != 0) throw IO_error(filename + ": not a PLY file");
   bool in_vertex = false, normal[3] = {false, false, false}, coordinate[3] = {false, false, false};
+  bool format = false, element = false;  // seen (CGAL's reader crashes on a property before any element)
   while (std::getline(in, line)) {
     std::istringstream words(line);
+    word.clear();  // an empty line is no keyword
     words >> word;
+    if (word == "format") {
+      std::string kind;
+      words >> kind;
+      if (kind != "ascii" && kind != "binary_little_endian" && kind != "binary_big_endian")
+        throw IO_error(filename + ": unknown PLY format '" + kind + "'");
+      format = true;
+      continue;
+    }
+    if (!format && (word == "element" || word == "property" || word == "end_header"))
+      throw IO_error(filename + ": the PLY header has no format line before its elements");
+    if (word == "property" && !element) throw IO_error(filename + ": a PLY property comes before any element");
     if (word == "end_header") {
       if (!header.declared_points) throw IO_error(filename + ": the PLY header has no vertex element");
       for (int i = 0; i != 3; ++i)
@@ -82,14 +95,19 @@ inline Point_file_header read_ply_header(std::istream& in, const std::string& fi
       std::string name;
       std::size_t count = 0;
       words >> name >> count;
+      element = true;
       in_vertex = name == "vertex";
       if (in_vertex) header.declared_points = count;
     } else if (word == "property" && in_vertex) {
       std::string type, name;
       words >> type >> name;
       for (int i = 0; i != 3; ++i) {
-        if (name == std::string("n") + "xyz"[i]) normal[i] = true;
-        if (name == std::string(1, "xyz"[i])) coordinate[i] = true;
+        const bool is_coordinate = name == std::string(1, "xyz"[i]), is_normal = name == std::string("n") + "xyz"[i];
+        // CGAL's reader takes coordinates and normals as float or double only (another type crashes it).
+        if ((is_coordinate || is_normal) && type != "float" && type != "float32" && type != "double" && type != "float64")
+          throw IO_error(filename + ": the PLY property " + name + " has type " + type + " (expected float or double)");
+        coordinate[i] = coordinate[i] || is_coordinate;
+        normal[i] = normal[i] || is_normal;
       }
     }
   }
