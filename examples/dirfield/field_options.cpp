@@ -197,7 +197,7 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
       run.propagation = dirfield::propagate_directions(run.graph, run.field, params::callback(report.progress()));
       report.count("wavefront_deferrals", double(run.propagation.deferrals));
       report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
-      if (run.propagation.fallbacks > 0) {
+      if (run.propagation.fallbacks > 0 && !run.propagation.cancelled) {  // cancelled: Ctrl-C, not the radius
         std::ostringstream message;
         message << run.propagation.fallbacks << " of " << cloud.points.size()
                 << " points got a fallback direction: no weight from a directed neighbor at h = " << run.graph.radius()
