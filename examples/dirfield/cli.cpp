@@ -166,6 +166,9 @@ bool status_line() {
   return terminal;
 }
 
+/// What starts a new status line: back to its start and clear it (nothing when stderr is not a terminal).
+const char* clear_status() { return status_line() ? "\r\033[K" : ""; }
+
 }  // namespace
 
 void catch_interrupts() {
@@ -183,11 +186,11 @@ void catch_interrupts() {
 bool interrupted() { return interrupt_requested != 0; }
 
 void warn(const std::string& message) {
-  std::cerr << (status_line() ? "\r\033[K" : "") << "dirfield: warning: " << message << std::endl;
+  std::cerr << clear_status() << "dirfield: warning: " << message << std::endl;
 }
 
 Report::~Report() {
-  if (!current_.empty() && status_line()) std::cerr << "\r\033[K" << std::flush;
+  if (!current_.empty()) std::cerr << clear_status() << std::flush;
 }
 
 void Report::stage(const std::string& name) {
@@ -195,7 +198,7 @@ void Report::stage(const std::string& name) {
   if (interrupted()) throw Interrupted();
   current_ = name;
   start_ = std::chrono::steady_clock::now();
-  if (status_line()) std::cerr << "\r\033[K" << name << " ..." << std::flush;
+  if (status_line()) std::cerr << clear_status() << name << " ..." << std::flush;
 }
 
 void Report::end_stage() {
@@ -203,7 +206,7 @@ void Report::end_stage() {
   stages_.emplace_back(current_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
   current_.clear();
   shown_percent_ = -1;
-  if (status_line()) std::cerr << "\r\033[K" << std::flush;
+  std::cerr << clear_status() << std::flush;
 }
 
 std::function<bool(double)> Report::progress() {
@@ -212,7 +215,7 @@ std::function<bool(double)> Report::progress() {
     if (status_line() && percent != shown_percent_) {
       constexpr int width = 30;
       const int filled = percent * width / 100;
-      std::cerr << "\r\033[K" << current_ << " [" << std::string(std::size_t(filled), '#')
+      std::cerr << clear_status() << current_ << " [" << std::string(std::size_t(filled), '#')
                 << std::string(std::size_t(width - filled), '.') << "] " << std::setw(3) << percent << '%' << std::flush;
       shown_percent_ = percent;
     }

@@ -14,14 +14,9 @@
 
 namespace {
 
-const std::vector<const cli::Command*>& commands() {
-  static const std::vector<const cli::Command*> all = {&cli::info_command(), &cli::normals_command(), &cli::field_command(), &cli::polar_command(), &cli::map_command(), &cli::streamlines_command(), &cli::texture_command(), &cli::render_command()};
-  return all;
-}
-
 void print_overview(std::ostream& out) {
   out << "usage: dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]\n\ncommands:\n";
-  for (const cli::Command* command : commands())
+  for (const cli::Command* command : cli::all_commands())
     out << "  " << command->name << std::string(12 - std::min<std::size_t>(11, command->name.size()), ' ')
         << command->summary.substr(0, command->summary.find('\n')) << '\n';
   out << "\n'dirfield COMMAND --help' describes a command.\n";
@@ -40,7 +35,7 @@ int main(int argc, char** argv) {
     return 0;
   }
   const cli::Command* command = nullptr;
-  for (const cli::Command* c : commands())
+  for (const cli::Command* c : cli::all_commands())
     if (c->name == name) command = c;
   if (!command) {
     std::cerr << "dirfield: unknown command '" << name << "' (try dirfield --help)\n";

@@ -17,6 +17,8 @@
 #include <CGAL/Named_function_parameters.h>
 #include <CGAL/boost/graph/named_params_helper.h>
 
+#include <functional>
+
 namespace dirfield {
 
 namespace internal_np {
@@ -85,6 +87,12 @@ Named_function_parameters<T, Tag, Base> extend(const CGAL::Named_function_parame
 template <class NP, class Tag, class D>
 auto value_or(const NP& np, Tag tag, const D& default_value) {
   return choose_parameter(get_parameter(np, tag), default_value);
+}
+
+/// The `callback` of `np` (called with the progress in [0, 1]; returning false stops), or an empty function.
+template <class NP>
+std::function<bool(double)> progress_callback(const NP& np) {
+  return value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());
 }
 
 }  // namespace parameters

@@ -157,8 +157,7 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
     std::vector<std::size_t> seeds;
     std::vector<std::pair<Half, Half>> halves;
     std::vector<std::uint32_t> found;
-    const std::function<bool(double)> callback =
-        parameters::value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
+    const std::function<bool(double)> callback = parameters::progress_callback(np);
     for (std::size_t next = 0; next != n;) {
       if (callback && !callback(double(next) / double(n))) {
         out.cancelled = true;

@@ -151,9 +151,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   if (field.size() != n) throw Invalid_input("propagate_directions: the graph and the field differ in size");
   const internal::Estimate_options options = internal::wavefront_options(field, np);
   const double min_cos = internal::normal_agreement_cos(np);
-  // Read by value: a reference to get_parameter's temporary would dangle (CGAL-NOTES.md section 6).
-  const std::function<bool(double)> callback =
-      parameters::value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());
+  const std::function<bool(double)> callback = parameters::progress_callback(np);
 
   const double infinity = std::numeric_limits<double>::infinity();
   const std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();

@@ -144,8 +144,7 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
     if (options.guide->direction.size() != n) throw Invalid_input("the guide and the graph differ in size");
   }
   const double min_cos = internal::normal_agreement_cos(np);
-  const std::function<bool(double)> callback =
-      value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
+  const std::function<bool(double)> callback = parameters::progress_callback(np);
 
   std::vector<Vertex> update_order;
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {

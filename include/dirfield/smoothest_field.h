@@ -90,8 +90,7 @@ Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Directio
   if (!(tolerance > 0 && tolerance < 1)) throw Invalid_input("solver_tolerance must be in (0, 1)");
   const std::size_t maximum_iterations = value_or(np, internal_np::maximum_solver_iterations, std::size_t(10000));
   const double min_cos = internal::normal_agreement_cos(np);
-  const std::function<bool(double)> callback =
-      value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
+  const std::function<bool(double)> callback = parameters::progress_callback(np);
   const Guide* guide = nullptr;
   double guide_weight = 0;
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value) {

@@ -145,8 +145,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   const internal::Exemplar_torus torus(exemplar, size / 2);
 
   Texture_result result;
-  const std::function<bool(double)> callback =
-      value_or(np, CGAL::internal_np::callback, std::function<bool(double)>());  // by value (CGAL-NOTES.md 6)
+  const std::function<bool(double)> callback = parameters::progress_callback(np);
   // The first pass and each refinement pass count alike; false once the callback asked to stop.
   const auto keep_going = [&](int pass, std::size_t done) {
     if (callback && !result.cancelled && !callback((pass + double(done) / double(std::max<std::size_t>(n, 1))) / (passes + 1)))

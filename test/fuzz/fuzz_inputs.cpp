@@ -50,9 +50,7 @@ void read_image(const std::string& extension, const std::uint8_t* data, std::siz
 
 /// The rest as NUL-separated words: a command's arguments, parsed and validated as the command would.
 void parse_command_line(const std::uint8_t* data, std::size_t size) {
-  static const std::vector<const cli::Command*> commands = {
-      &cli::info_command(), &cli::normals_command(), &cli::field_command(), &cli::polar_command(), &cli::map_command(),
-      &cli::streamlines_command(), &cli::texture_command(), &cli::render_command()};
+  const std::vector<const cli::Command*>& commands = cli::all_commands();
   if (size == 0) return;
   const cli::Command& command = *commands[data[0] % commands.size()];
   std::vector<std::string> words = {"dirfield", command.name};
