@@ -14,10 +14,7 @@ ctest --preset release -j "$jobs"
 # undefined behaviour and the sequential build (no TBB) in one run.
 cmake --preset asan >/dev/null
 cmake --build --preset asan -j "$jobs" --target dirfield_tests dirfield_cli
-# Left out here, both open in issue 9: ASan reports a SEGV in normal estimation on degenerate input (30 equal
-# or collinear points) inside CGAL's jet fitting; and the bad-input table's map case computes both surfaces'
-# fields before it refuses them, which takes over 20 minutes under ASan. Both pass in the Release suite above.
-ctest --preset asan -j "$jobs" -E "normals: tiny and degenerate inputs|cli: each kind of bad input"
+ctest --preset asan -j "$jobs"
 
 # The API reference builds without a warning.
 bash scripts/docs.sh >/dev/null

@@ -337,9 +337,8 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
   const Run one_sink = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --a-source 0,0,1,0.15 "
                            "--a-sink 0,0,-1,0.15 --b-source 0,0,2,0.3 --b-sink 0,0,-2,0.3 --b-sink 2,0,0,0.3", dir);
   CHECK(one_sink.exit_code == 1);
-  // The second sphere's field has a saddle (two sinks, one source), which is warned about; then the error.
-  CHECK_THAT(one_sink.err, Catch::Matchers::Contains("warning: ") && Catch::Matchers::EndsWith("and 2)\n"));
-  CHECK_THAT(one_sink.err, Catch::Matchers::Contains("as many sources"));
+  // Refused before either field is computed: the one line, no warning about the saddle B's field would have.
+  CHECK(one_sink.err == "dirfield map: Surface_map: the two surfaces need as many sources (1 and 1) and sinks (1 and 2)\n");
   CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
   const Run none = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --b-source 0,0,2,0.3", dir);
   CHECK(none.exit_code == 2);
@@ -523,7 +522,8 @@ TEST_CASE("cli: each kind of bad input gets a clear error or a reported fallback
   };
   const std::vector<Case> cases = {
       {"one point", "field " + in + "one.xyz " + out, 1, "one point has no neighbors"},
-      {"collinear points: estimated normals, any perpendicular", "field " + in + "line.xyz " + out, 0, ""},
+      {"collinear points: the fallback normal +z, reported", "field " + in + "line.xyz " + out, 0,
+       "200 of 200 points got the normal +z"},
       {"coplanar points", "field " + in + "plane.xyz " + out + " --normals estimate", 0, ""},
       {"duplicate points", "field " + in + "duplicated.xyz " + out + " --source 0.5,0.5,0,0.2", 0, ""},
       {"an infinite coordinate", "field " + in + "inf.xyz " + out, 1, "malformed"},

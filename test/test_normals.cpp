@@ -168,8 +168,10 @@ TEST_CASE("normals: tiny and degenerate inputs give finite normals or a clear er
   std::vector<Point_with_normal> line, same;
   for (int i = 0; i != 30; ++i) line.push_back({test::Point(i, 2 * i, 0), {}});
   for (int i = 0; i != 30; ++i) same.push_back({test::Point(1, 1, 1), {}});
+  // No tangent plane to fit (CGAL's jet fitting divided by zero on the equal points): the fallback +z.
   for (auto* points : {&line, &same}) {
-    dirfield::estimate_normals(*points, params::point_map(pm).normal_map(nm));
+    const auto result = dirfield::estimate_normals(*points, params::point_map(pm).normal_map(nm));
+    CHECK(result.fallbacks == 30);
     for (const auto& p : *points) {
       REQUIRE(std::isfinite(p.second.squared_length()));
       REQUIRE(p.second.squared_length() == Approx(1));

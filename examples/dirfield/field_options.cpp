@@ -141,6 +141,10 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
       const auto result = dirfield::estimate_normals(cloud.indices, np);
       report.count("normals_estimated", double(result.estimated));
       report.count("normal_components_oriented_separately", double(result.extra_components));
+      report.count("normal_fallbacks", double(result.fallbacks));
+      if (result.fallbacks > 0)
+        warn(std::to_string(result.fallbacks) + " of " + std::to_string(cloud.points.size()) +
+             " points got the normal +z: their neighbors are equal or on a line, with no tangent plane to fit");
     } else {
       dirfield::prepare_normals(cloud.indices, np);  // the input's; a zero or NaN one is an error
     }

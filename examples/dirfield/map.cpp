@@ -26,13 +26,16 @@ struct Side {
   std::unique_ptr<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>> potential;
   std::unique_ptr<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>> fan;
 
-  Side(const std::string& file, const Arguments& args, const std::string& prefix, Report& report) : cloud(read_point_cloud(file)) {
+  Side(const std::string& file, const Arguments& args, const std::string& prefix) : cloud(read_point_cloud(file)) {
     setup = parse_field_options(args, cloud.points.size(), prefix);
     if (args.text("guide", "").empty()) setup.guide = Field_setup::Guide::harmonic;
     if (setup.discontinuities.empty()) throw Usage_error("map needs --" + prefix + "source and --" + prefix + "sink");
+  }
+
+  void compute(Report& report) {
     run = run_field(cloud, setup, report);
     if (run.spurious > 0)
-      std::cerr << "map: warning: " << file << ": " << run.spurious
+      std::cerr << "map: warning: " << cloud.filename << ": " << run.spurious
                 << " singularities besides the sources and sinks (saddles, where there are several of each?)\n";
     about_input(cloud, [&] {
       sample = std::make_unique<dirfield::Field_sampler>(run.graph, run.field);
@@ -53,10 +56,13 @@ struct Side {
 int run_map_command(const Arguments& args) {
   const Thread_limit threads(args.integer("threads", 0, 0, 1024));
   Report report;
+  Side a(args.positional[0], args, "a-"), b(args.positional[1], args, "b-");
+  // Before the fields are computed: a mismatch is cheap to find and costly to find late.
+  dirfield::require_matching_discontinuities(a.setup.discontinuities, b.setup.discontinuities);
   report.stage("first surface");
-  Side a(args.positional[0], args, "a-", report);
+  a.compute(report);
   report.stage("second surface");
-  Side b(args.positional[1], args, "b-", report);
+  b.compute(report);
   report.stage("map");
   const dirfield::Surface_map a_to_b(*a.fan, *b.fan);
   for (const std::size_t s : a_to_b.unmatched_sources())

@@ -21,9 +21,8 @@
 #include <dirfield/Surface_projection.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/Sample_search.h>
+#include <dirfield/internal/jet_fit.h>
 #include <dirfield/parameters.h>
-
-#include <CGAL/Monge_via_jet_fitting.h>
 
 #include <array>
 #include <cmath>
@@ -61,9 +60,9 @@ class Jet_projection {
     if (near.empty() || near.front().second > samples_.graph->radius() * samples_.graph->radius()) return std::nullopt;
     std::vector<Point> patch;
     for (const auto& [i, d2] : near) patch.push_back(samples_.point(i));
-    using Monge = CGAL::Monge_via_jet_fitting<internal::Work_kernel>;
-    Monge fitter;
-    Monge::Monge_form form = fitter(patch.begin(), patch.end(), degree_, degree_);
+    std::optional<internal::Monge_form> fitted = internal::fit_jet(patch, degree_, degree_);
+    if (!fitted) return std::nullopt;
+    internal::Monge_form& form = *fitted;
     form.comply_wrt_given_normal(samples_.normal(near.front().first));
     const Point o = form.origin();
     const Vector d1 = form.maximal_principal_direction(), d2 = form.minimal_principal_direction(),
@@ -71,8 +70,6 @@ class Jet_projection {
     std::array<double, 11> c{};  // k1 k2 | b0..b3 | c0..c4, zero beyond the degree
     const auto& coefficients = form.coefficients();
     for (std::size_t i = 0; i != std::min(c.size(), coefficients.size()); ++i) c[i] = coefficients[i];
-    for (const double v : c)
-      if (!std::isfinite(v)) return std::nullopt;
 
     // The jet z(x, y) and its gradient.
     const auto jet = [&](double x, double y, double& zx, double& zy) {

@@ -41,6 +41,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -52,27 +53,39 @@ struct Map_image {
   Fan_coordinates coordinates;         ///< the point's polar coordinates in the first surface's fan
 };
 
+namespace internal {
+
+/// The indices of the sources ([0]) and of the sinks ([1]), in order.
+inline std::array<std::vector<std::size_t>, 2> indices_by_kind(const std::vector<Discontinuity>& ds) {
+  std::array<std::vector<std::size_t>, 2> by_kind;
+  for (std::size_t i = 0; i != ds.size(); ++i) by_kind[ds[i].kind == Discontinuity::Kind::sink].push_back(i);
+  return by_kind;
+}
+
+}  // namespace internal
+
+/// Throws `Invalid_input` unless the discontinuities of two surfaces can be matched: as many sources and as
+/// many sinks, and at least one source. Cheap, so a program can check before it computes the fields.
+inline void require_matching_discontinuities(const std::vector<Discontinuity>& a, const std::vector<Discontinuity>& b) {
+  const auto ra = internal::indices_by_kind(a), rb = internal::indices_by_kind(b);
+  if (ra[0].size() != rb[0].size() || ra[1].size() != rb[1].size())
+    throw Invalid_input("Surface_map: the two surfaces need as many sources (" + std::to_string(ra[0].size()) +
+                        " and " + std::to_string(rb[0].size()) + ") and sinks (" + std::to_string(ra[1].size()) +
+                        " and " + std::to_string(rb[1].size()) + ")");
+  if (ra[0].empty()) throw Invalid_input("Surface_map: the surfaces have no source");
+}
+
 /// A map from one surface (A) onto another (B) with the same sources and sinks, through their streamline
 /// fans: a point of A goes to the point of B with the matched polar coordinates.
 template <class FanA, class FanB>
 class Surface_map {
  public:
-  /// Both fans must outlive the map. Throws `Invalid_input` if they do not have as many sources and as
-  /// many sinks.
+  /// Both fans must outlive the map. Throws `Invalid_input` if their discontinuities do not match
+  /// (`require_matching_discontinuities`).
   Surface_map(const FanA& a, const FanB& b) : a_(&a), b_(&b) {
     const auto& da = a.discontinuities();
-    const auto& db = b.discontinuities();
-    const auto ranks = [](const std::vector<Discontinuity>& ds) {
-      std::vector<std::vector<std::size_t>> by_kind(2);
-      for (std::size_t i = 0; i != ds.size(); ++i) by_kind[ds[i].kind == Discontinuity::Kind::sink].push_back(i);
-      return by_kind;
-    };
-    const auto ra = ranks(da), rb = ranks(db);
-    if (ra[0].size() != rb[0].size() || ra[1].size() != rb[1].size())
-      throw Invalid_input("Surface_map: the two surfaces need as many sources (" + std::to_string(ra[0].size()) +
-                          " and " + std::to_string(rb[0].size()) + ") and sinks (" + std::to_string(ra[1].size()) +
-                          " and " + std::to_string(rb[1].size()) + ")");
-    if (ra[0].empty()) throw Invalid_input("Surface_map: the surfaces have no source");
+    require_matching_discontinuities(da, b.discontinuities());
+    const auto ra = internal::indices_by_kind(da), rb = internal::indices_by_kind(b.discontinuities());
     match_.assign(da.size(), -1);
     for (int kind = 0; kind != 2; ++kind)
       for (std::size_t k = 0; k != ra[kind].size(); ++k) match_[ra[kind][k]] = int(rb[kind][k]);

@@ -1,7 +1,8 @@
 // dirfield: oriented normals for a point set.
 //
-// `estimate_normals` computes a unit normal per point with CGAL's jet fitting (`CGAL::jet_estimate_normals`)
-// and orients them with CGAL's minimum spanning tree propagation (`CGAL::mst_orient_normals`). The points the
+// `estimate_normals` computes a unit normal per point with CGAL's jet fitting (`CGAL::Monge_via_jet_fitting`
+// over the k nearest points, as `CGAL::jet_estimate_normals` does, but skipping neighborhoods that do not
+// span a plane: internal/jet_fit.h) and orients them with CGAL's minimum spanning tree propagation (`CGAL::mst_orient_normals`). The points the
 // spanning tree cannot reach (another connected component of its k-nearest graph) are not dropped: each such
 // component is oriented in turn by the same method, seeded at its highest point, whose normal is made to
 // point up (+z). On a closed surface that makes every normal point outward.
@@ -18,11 +19,12 @@
 
 #include <dirfield/errors.h>
 #include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/jet_fit.h>
 #include <dirfield/internal/kernel.h>
+#include <dirfield/internal/parallel.h>
 #include <dirfield/internal/spatial_order.h>
 #include <dirfield/parameters.h>
 
-#include <CGAL/jet_estimate_normals.h>
 #include <CGAL/mst_orient_normals.h>
 #include <CGAL/pca_estimate_normals.h>
 #include <CGAL/tags.h>
@@ -49,8 +51,8 @@ enum class Normal_estimator {
 
 /// What normal estimation did.
 struct Normal_estimation_result {
-  std::size_t estimated = 0;           ///< normals computed by jet fitting
-  std::size_t fallbacks = 0;           ///< degenerate fits (a zero or non-finite normal) replaced by +z
+  std::size_t estimated = 0;           ///< normals computed by fitting
+  std::size_t fallbacks = 0;           ///< degenerate neighborhoods (equal or collinear points) given +z
   std::size_t oriented_by_mst = 0;     ///< oriented by the spanning tree from the highest point
   std::size_t extra_components = 0;    ///< further components, each oriented from its own highest point
   std::size_t points_in_extra_components = 0;  ///< the points in those further components
@@ -82,6 +84,25 @@ using Index_point_map = boost::iterator_property_map<const Point*, boost::typed_
 using Index_vector_map = boost::iterator_property_map<Vector*, boost::typed_identity_property_map<std::uint32_t>,
                                                       Vector, Vector&>;
 
+/// The normal of the jet of `degree` fitted to each point and its k nearest neighbors (zero where they do
+/// not span a plane).
+template <class ConcurrencyTag>
+void jet_normals(const Point_array& points, unsigned k, unsigned degree, Vector_array& normals) {
+  const Point_tree tree(points, ConcurrencyTag());
+  for_each_block<ConcurrencyTag>(points.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    std::vector<std::pair<std::uint32_t, double>> near;
+    std::vector<Point> patch;
+    for (std::size_t i = begin; i != end; ++i) {
+      near.clear();
+      tree.nearest(points[i], k + 1, near);
+      patch.assign(1, points[i]);  // first: the fit's origin
+      for (const auto& neighbor : near)
+        if (neighbor.first != i) patch.push_back(points[neighbor.first]);
+      if (const auto form = fit_jet(patch, degree, 1)) normals[i] = form->normal_direction();
+    }
+  });
+}
+
 /// Estimates and orients normals for `points` (working copies, user order) into `normals`.
 template <class ConcurrencyTag>
 Normal_estimation_result estimate_normals(const Point_array& points, const Normal_options& options,
@@ -101,7 +122,7 @@ Normal_estimation_result estimate_normals(const Point_array& points, const Norma
   const Index_vector_map normal_map(normals.data());
   const auto np = CGAL::parameters::point_map(point_map).normal_map(normal_map).geom_traits(Work_kernel());
   if (options.estimator == Normal_estimator::pca) CGAL::pca_estimate_normals<ConcurrencyTag>(ids, k, np);
-  else CGAL::jet_estimate_normals<ConcurrencyTag>(ids, k, np.degree_fitting(degree));
+  else jet_normals<ConcurrencyTag>(points, k, unsigned(degree), normals);
   result.estimated = n;
   for (Vector& normal : normals) {
     const double length2 = normal.squared_length();

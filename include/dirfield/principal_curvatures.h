@@ -16,13 +16,14 @@
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/jet_fit.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/internal/tangent.h>
 #include <dirfield/parameters.h>
 
-#include <CGAL/Monge_via_jet_fitting.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace dirfield {
@@ -63,7 +64,6 @@ Principal_curvatures principal_curvatures(const Neighborhood_graph& graph, const
                                           const NamedParameters& np = parameters::default_values()) {
   using Vertex = Neighborhood_graph::Vertex;
   using internal::Vector;
-  using Monge = CGAL::Monge_via_jet_fitting<internal::Work_kernel>;
   const std::size_t n = graph.number_of_vertices();
   const unsigned degree = unsigned(parameters::value_or(np, CGAL::internal_np::degree_fitting, 2));
   unsigned k = unsigned(parameters::value_or(np, internal_np::curvature_neighbors, default_curvature_neighbors));
@@ -91,16 +91,14 @@ Principal_curvatures principal_curvatures(const Neighborhood_graph& graph, const
       patch.push_back(graph.point(v));  // first: the fit's origin
       for (const auto& [w, d2] : near)
         if (w != v) patch.push_back(graph.point(w));
-      if (patch.size() < needed) continue;
-      Monge fitter;
-      Monge::Monge_form form = fitter(patch.begin(), patch.end(), degree, 2);
-      form.comply_wrt_given_normal(field.normal(v));
-      const double a = form.principal_curvatures(0), b = form.principal_curvatures(1);
-      if (!std::isfinite(a) || !std::isfinite(b)) continue;
+      std::optional<internal::Monge_form> form = internal::fit_jet(patch, degree, 2);
+      if (!form) continue;
+      form->comply_wrt_given_normal(field.normal(v));
+      const double a = form->principal_curvatures(0), b = form->principal_curvatures(1);
       result.k1[v] = a;
       result.k2[v] = b;
-      result.d1[v] = internal::tangent_unit(form.maximal_principal_direction(), field.normal(v));
-      result.d2[v] = internal::tangent_unit(form.minimal_principal_direction(), field.normal(v));
+      result.d1[v] = internal::tangent_unit(form->maximal_principal_direction(), field.normal(v));
+      result.d2[v] = internal::tangent_unit(form->minimal_principal_direction(), field.normal(v));
       const double big = std::max(std::abs(a), std::abs(b)), small = std::min(std::abs(a), std::abs(b));
       result.confidence[v] = big + small > 0 ? float((big - small) / (big + small)) : 0.f;
     }
