@@ -37,6 +37,7 @@ std::vector<std::size_t> brute_force_nearest(const std::vector<test::Point>& poi
   return out;
 }
 
+#ifdef CGAL_LINKED_WITH_TBB  // compared across thread counts
 bool same_arrays(const Neighborhood_graph& a, const Neighborhood_graph& b) {
   if (a.number_of_vertices() != b.number_of_vertices() || a.number_of_edges() != b.number_of_edges() ||
       a.radius() != b.radius())
@@ -48,6 +49,7 @@ bool same_arrays(const Neighborhood_graph& a, const Neighborhood_graph& b) {
   }
   return true;
 }
+#endif
 
 }  // namespace
 
