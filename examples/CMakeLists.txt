@@ -8,5 +8,5 @@ endforeach()
 # The manual's samples run on a sphere they make themselves (the ASan suite leaves this out: it builds only
 # the tests and the program, see CMakePresets.json).
 if(BUILD_TESTING)
-  add_test(NAME manual_samples COMMAND manual_samples ${CMAKE_CURRENT_BINARY_DIR}/manual_samples)
+  add_test(NAME manual_samples COMMAND manual_samples ${CMAKE_CURRENT_BINARY_DIR}/manual_samples_output)
 endif()

@@ -1,11 +1,12 @@
 // dirfield: oriented normals for a point set.
 //
 // `estimate_normals` computes a unit normal per point with CGAL's jet fitting (`CGAL::Monge_via_jet_fitting`
-// over the k nearest points, as `CGAL::jet_estimate_normals` does, but skipping neighborhoods that do not
-// span a plane: internal/jet_fit.h) and orients them with CGAL's minimum spanning tree propagation (`CGAL::mst_orient_normals`). The points the
-// spanning tree cannot reach (another connected component of its k-nearest graph) are not dropped: each such
-// component is oriented in turn by the same method, seeded at its highest point, whose normal is made to
-// point up (+z). On a closed surface that makes every normal point outward.
+// over each point and its k nearest neighbors, as `CGAL::jet_estimate_normals` does, but giving +z where
+// they do not span a plane: internal/jet_fit.h) and orients them with CGAL's minimum spanning tree
+// propagation (`CGAL::mst_orient_normals`). The points the spanning tree cannot reach (another connected
+// component of its k-nearest graph) are not dropped: each such component is oriented in turn by the same
+// method, seeded at its highest point, whose normal is made to point up (+z). On a closed surface that
+// makes every normal point outward.
 //
 // `prepare_normals` applies the `input_normals` policy: use the normals the input has (an error names the
 // first zero or non-finite one), estimate them all, or re-estimate only the bad ones.
@@ -85,14 +86,15 @@ using Index_vector_map = boost::iterator_property_map<Vector*, boost::typed_iden
                                                       Vector, Vector&>;
 
 /// The normal of the jet of `degree` fitted to each point and its k nearest neighbors (zero where they do
-/// not span a plane).
+/// not span a plane), visiting the points in the spatial order `ids` for locality.
 template <class ConcurrencyTag>
-void jet_normals(const Point_array& points, unsigned k, unsigned degree, Vector_array& normals) {
+void jet_normals(const Point_array& points, const Index_array& ids, unsigned k, unsigned degree, Vector_array& normals) {
   const Point_tree tree(points, ConcurrencyTag());
-  for_each_block<ConcurrencyTag>(points.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+  for_each_block<ConcurrencyTag>(ids.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::pair<std::uint32_t, double>> near;
     std::vector<Point> patch;
-    for (std::size_t i = begin; i != end; ++i) {
+    for (std::size_t position = begin; position != end; ++position) {
+      const std::uint32_t i = ids[position];
       near.clear();
       tree.nearest(points[i], k + 1, near);
       patch.assign(1, points[i]);  // first: the fit's origin
@@ -122,7 +124,7 @@ Normal_estimation_result estimate_normals(const Point_array& points, const Norma
   const Index_vector_map normal_map(normals.data());
   const auto np = CGAL::parameters::point_map(point_map).normal_map(normal_map).geom_traits(Work_kernel());
   if (options.estimator == Normal_estimator::pca) CGAL::pca_estimate_normals<ConcurrencyTag>(ids, k, np);
-  else jet_normals<ConcurrencyTag>(points, k, unsigned(degree), normals);
+  else jet_normals<ConcurrencyTag>(points, ids, k, unsigned(degree), normals);
   result.estimated = n;
   for (Vector& normal : normals) {
     const double length2 = normal.squared_length();

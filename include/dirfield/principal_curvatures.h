@@ -21,7 +21,6 @@
 #include <dirfield/internal/tangent.h>
 #include <dirfield/parameters.h>
 
-
 #include <cmath>
 #include <optional>
 #include <vector>

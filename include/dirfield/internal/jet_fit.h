@@ -24,9 +24,9 @@ namespace internal {
 using Monge_fitting = CGAL::Monge_via_jet_fitting<Work_kernel>;
 using Monge_form = Monge_fitting::Monge_form;
 
-/// Whether the points span a plane: the second largest eigenvalue of their covariance is not negligible
-/// against the largest (the covariance's 2x2 minors sum to the product of the two largest eigenvalues,
-/// its trace bounds the largest; both are rotation invariant and need no eigen solver).
+/// Whether the points span a plane: the second largest eigenvalue l2 of their covariance is not negligible
+/// against the largest, l1. No eigen solver is needed: the sum of the covariance's principal 2x2 minors
+/// (l1 l2 + l1 l3 + l2 l3) lies between l1 l2 and 3 l1 l2, and its trace between l1 and 3 l1.
 inline bool spans_a_plane(const std::vector<Point>& patch) {
   const double n = double(patch.size());
   if (patch.size() < 3) return false;
@@ -41,7 +41,7 @@ inline bool spans_a_plane(const std::vector<Point>& patch) {
   }
   const double trace = c[0] + c[3] + c[5];
   const double minors = (c[0] * c[3] - c[1] * c[1]) + (c[0] * c[5] - c[2] * c[2]) + (c[3] * c[5] - c[4] * c[4]);
-  // minors >= l1 l2 and trace^2 <= 9 l1^2: minors / trace^2 > 1e-10 keeps l2 / l1 above about 1e-10.
+  // So minors / trace^2 > 1e-10 means l2 / l1 > 3e-11, and l2 / l1 > 9e-10 passes.
   return std::isfinite(trace) && trace > 0 && minors > 1e-10 * trace * trace;
 }
 
