@@ -46,7 +46,7 @@ enum class Input_normals {
 
 /// How normals are fitted (named parameter `normal_estimator`).
 enum class Normal_estimator {
-  jet,  ///< CGAL's jet fitting (`jet_estimate_normals`), degree `degree_fitting`: the default
+  jet,  ///< CGAL's jet fitting (`Monge_via_jet_fitting`, as `jet_estimate_normals`), degree `degree_fitting`: the default
   pca   ///< CGAL's principal component analysis (`pca_estimate_normals`): a plane fit
 };
 
