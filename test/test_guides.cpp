@@ -77,32 +77,45 @@ TEST_CASE("guides: harmonic guidance on the unit sphere follows the meridians", 
 
   // The continuous potential, harmonic between two caps of angular radius a, is
   // u = log(tan(theta / 2) / tan(a / 2)) / log(tan((pi - a) / 2) / tan(a / 2)), theta the colatitude: affine in
-  // log(tan(theta / 2)). The samples' caps are ragged at the scale of a spacing, which shifts the effective a,
-  // so the test fits u = alpha + beta log(tan(theta / 2)) and checks the fit, then reports the distance to
-  // the continuous u with the nominal a.
+  // log(tan(theta / 2)). The test fits u = alpha + beta log(tan(theta / 2)) and checks the fit, and compares
+  // u with the continuous one for the nominal a: the logarithm inside the caps puts their effective radius
+  // at a whatever samples fall inside (with u constant there, the ragged caps shifted it, and u was up to
+  // 0.017 off the continuous potential near the caps).
   const double a = 2 * std::asin(0.05);
   const double nominal_beta = 1 / std::log(std::tan((M_PI - a) / 2) / std::tan(a / 2));
-  double lowest = 1, highest = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
+  double boundary_low = 0, boundary_high = 1, free_low = 1, free_high = 0, sx = 0, sy = 0, sxx = 0, sxy = 0, m = 0;
   std::vector<std::pair<double, double>> free_points;  // (log tan(theta / 2), u)
   for (Vertex v = 0; v != g.graph.number_of_vertices(); ++v) {
     const double theta = std::acos(std::clamp(g.graph.point(v).z(), -1., 1.)), u = g.harmonic.potential[v];
-    lowest = std::min(lowest, u);
-    highest = std::max(highest, u);
+    const auto& p = g.graph.point(v);
+    if (std::min(CGAL::squared_distance(p, test::Point(0, 0, 1)), CGAL::squared_distance(p, test::Point(0, 0, -1))) <= 0.01) {
+      boundary_low = std::min(boundary_low, u);
+      boundary_high = std::max(boundary_high, u);
+    } else {
+      free_low = std::min(free_low, u);
+      free_high = std::max(free_high, u);
+    }
     if (theta < a + 0.05 || theta > M_PI - a - 0.05) continue;
     const double x = std::log(std::tan(theta / 2));
     free_points.push_back({x, u});
     sx += x, sy += u, sxx += x * x, sxy += x * u, m += 1;
+    CHECK((u > 0 && u < 1));  // a graph radius (0.08) and more beyond the rims
   }
-  CHECK(lowest == 0);  // the maximum principle: no value outside the boundary's
-  CHECK(highest == 1);
+  // The maximum principle: no free value beyond the boundary's (below 0 inside the source, above 1 inside the
+  // sink: the logarithm).
+  CHECK(boundary_low < 0);
+  CHECK(boundary_high > 1);
+  CHECK(free_low > boundary_low);
+  CHECK(free_high < boundary_high);
   const double beta = (m * sxy - sx * sy) / (m * sxx - sx * sx), alpha = (sy - beta * sx) / m;
   double fit_error = 0, nominal_error = 0;
   for (const auto& [x, u] : free_points) {
     fit_error = std::max(fit_error, std::abs(u - (alpha + beta * x)));
     nominal_error = std::max(nominal_error, std::abs(u - (0.5 + nominal_beta * x)));
   }
-  CHECK(fit_error < 0.01);
-  CHECK(beta == Approx(nominal_beta).epsilon(0.05));
+  CHECK(fit_error < 0.005);
+  CHECK(nominal_error < 0.005);
+  CHECK(beta == Approx(nominal_beta).epsilon(0.01));
 
   dirfield::Direction_field gradient = g.field;
   for (Vertex v = 0; v != g.graph.number_of_vertices(); ++v)
@@ -113,6 +126,8 @@ TEST_CASE("guides: harmonic guidance on the unit sphere follows the meridians", 
        << ", continuous " << nominal_beta << "), within " << nominal_error << " of the continuous one; gradient mean "
        << test::mean(raw) << " deg, p99 " << test::quantile(raw, 0.99) << "; after 10 guided passes mean "
        << test::mean(relaxed) << " deg, p99 " << test::quantile(relaxed, 0.99));
+  CHECK(test::mean(raw) <= 0.2);
+  CHECK(test::quantile(raw, 0.99) <= 1);
   CHECK(test::mean(relaxed) <= 1.5);
   CHECK(test::quantile(relaxed, 0.99) <= 5);
   CHECK(g.before.size() == 2);

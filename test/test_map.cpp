@@ -66,10 +66,18 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
                  << ", p99 " << test::quantile(e, 0.99) << ", max " << test::quantile(e, 1) << "; "
                  << on_a.fan->number_of_lines() << " + " << on_b.fan->number_of_lines() << " fan streamlines");
   CHECK(m.unmapped == 0);
-  // The issue's target is 1% for every point: missed. Both fields deviate from the meridians by 0.2 degrees
-  // on average, and the streamlines' angles drift by 0.3-0.5 degrees on the way; these bounds guard the
-  // numbers reached (see the README), they are not the target.
-  CHECK(test::quantile(e, 0.99) < (ds.size() == 2 ? 0.03 : 0.05));
+  // The issue's target is 1% for every point. One source and one sink: mean 0.22%, p99 0.47%, max 1.05% (a
+  // few points where the harmonic potentials of the two samplings differ by 0.002, the latitude error);
+  // two of each: mean 0.6%, p99 1.4%, max 9.6% (beside the saddles, where streamlines part between two
+  // sinks). These bounds guard the numbers reached (see the README); the target is missed by the maxima.
+  if (ds.size() == 2) {
+    CHECK(test::mean(e) < 0.003);
+    CHECK(test::quantile(e, 0.99) < 0.006);
+    CHECK(test::quantile(e, 1) < 0.012);
+  } else {
+    CHECK(test::mean(e) < 0.008);
+    CHECK(test::quantile(e, 0.99) < 0.02);
+  }
 
   // Back from the images: the round trip lands on the start.
   std::vector<test::Point> images;

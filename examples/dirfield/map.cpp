@@ -9,6 +9,7 @@
 #include <dirfield/Scalar_sampler.h>
 #include <dirfield/Streamline_fan.h>
 #include <dirfield/Surface_map.h>
+#include <dirfield/prepare_map_surface.h>
 
 #include <iostream>
 #include <memory>
@@ -16,7 +17,8 @@
 namespace cli {
 namespace {
 
-/// One surface's field (harmonically guided unless --guide says otherwise) and the fan over it.
+/// One surface's field (harmonically guided unless --guide says otherwise, with prepare_map_surface's guide
+/// weight unless --guide-weight is given) and the fan over it.
 struct Side {
   Point_cloud cloud;
   Field_setup setup;
@@ -29,6 +31,7 @@ struct Side {
   Side(const std::string& file, const Arguments& args, const std::string& prefix) : cloud(read_point_cloud(file)) {
     setup = parse_field_options(args, cloud.points.size(), prefix);
     if (args.text("guide", "").empty()) setup.guide = Field_setup::Guide::harmonic;
+    if (!args.has("guide-weight")) setup.guide_weight = dirfield::map_guide_weight;  // as prepare_map_surface
     if (setup.discontinuities.empty()) throw Usage_error("map needs --" + prefix + "source and --" + prefix + "sink");
   }
 

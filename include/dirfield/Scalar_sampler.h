@@ -16,11 +16,10 @@
 
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
+#include <dirfield/internal/Quadratic_fit.h>
 #include <dirfield/internal/Sample_search.h>
 #include <dirfield/internal/tangent.h>
 #include <dirfield/parameters.h>
-
-#include <Eigen/Dense>
 
 #include <cmath>
 #include <limits>
@@ -56,28 +55,16 @@ class Scalar_sampler {
     for (const auto i : found)
       if (CGAL::squared_distance(samples_.point(i), x) < CGAL::squared_distance(samples_.point(nearest), x)) nearest = i;
     const internal::Frame frame(samples_.normal(nearest));
-    // Weighted least squares for u ~ c0 + c1 x + c2 y + c3 x^2 + c4 x y + c5 y^2 (offsets in units of
-    // the support), the quadratic terms only with enough samples.
-    const int terms = found.size() >= 12 ? 6 : 3;
-    Eigen::Matrix<double, 6, 6> m = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> r = Eigen::Matrix<double, 6, 1>::Zero();
+    internal::Quadratic_fit fit;  // offsets in units of the support
     double sum = 0, total = 0;
     for (const auto i : found) {
       const double w = std::exp(-CGAL::squared_distance(samples_.point(i), x) / (support * support));
       const double value = double((*values_)[i]);
-      const internal::Planar q = frame.coordinates(samples_.point(i) - x) * (1 / support);
-      Eigen::Matrix<double, 6, 1> basis;
-      basis << 1, q.x, q.y, q.x * q.x, q.x * q.y, q.y * q.y;
-      m += w * basis * basis.transpose();
-      r += w * value * basis;
+      fit.add(frame.coordinates(samples_.point(i) - x) * (1 / support), value, w);
       sum += w * value;
       total += w;
     }
-    const Eigen::LDLT<Eigen::MatrixXd> solve(m.topLeftCorner(terms, terms));
-    if (solve.info() == Eigen::Success && solve.isPositive() && solve.rcond() > 1e-8) {
-      const Eigen::VectorXd c = solve.solve(r.head(terms));
-      if (std::isfinite(c(0))) return c(0);
-    }
+    if (const auto c = fit.coefficients()) return (*c)(0);
     return sum / total;
   }
 

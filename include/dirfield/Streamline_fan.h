@@ -22,7 +22,9 @@
 // Where two neighbors end at different sinks (or one at none), or their points at equal progress lie
 // farther apart than `fan_spacing` (default a quarter of the sampler's radius), a streamline is added at
 // the middle start angle, until neighbors are less than 1e-5 radians apart; `maximum_fan_lines` (default
-// 100,000) bounds the total, and `complete()` says whether refinement finished within it.
+// 100,000) bounds the total, and `complete()` says whether refinement finished within it. A source's
+// `sectors` are its runs of streamlines that reach one sink; one narrower than 1e-3 rad (streamlines that
+// passed a saddle within the tracing's noise) is shared by its neighbors.
 //
 // `locate(p)` answers without tracing from p: inside a source's sphere, the angle coordinate of the
 // streamlines leaving beside p's own angle, and its distance; inside a sink's sphere, p's angle about the
@@ -266,8 +268,32 @@ class Streamline_fan {
       if (next->sink != reaching[k]->sink) out.back().end = middle(reaching[k], next);
     }
     for (std::size_t s = 0; s != out.size(); ++s) out[s].begin = out[(s + out.size() - 1) % out.size()].end;
+    // A sector narrower than minimum_sector_angle is streamlines that passed a saddle within the tracing's
+    // noise (they alternate between its two sinks), not a way to a sink of its own: its neighbors share it.
+    while (out.size() > 1) {
+      const auto width = [&](std::size_t s) { return internal::ccw_angle(out[s].begin, out[s].end); };
+      std::size_t narrow = 0;
+      for (std::size_t s = 1; s != out.size(); ++s)
+        if (width(s) < width(narrow)) narrow = s;
+      if (width(narrow) >= minimum_sector_angle) break;
+      const std::size_t before = (narrow + out.size() - 1) % out.size(), after = (narrow + 1) % out.size();
+      if (out[before].sink == out[after].sink) {  // before, narrow, after become one sector
+        if (before == after) return {Fan_sector{out[before].sink, 0, 0}};
+        out[before].end = out[after].end;
+        out.erase(out.begin() + std::ptrdiff_t(std::max(narrow, after)));
+        out.erase(out.begin() + std::ptrdiff_t(std::min(narrow, after)));
+        if (out.size() == 1) return {Fan_sector{out.front().sink, 0, 0}};
+      } else {  // the neighbors meet in its middle
+        const double middle_angle = internal::normalized_angle(out[narrow].begin + width(narrow) / 2);
+        out[before].end = out[after].begin = middle_angle;
+        out.erase(out.begin() + std::ptrdiff_t(narrow));
+      }
+    }
     return out;
   }
+
+  /// Sectors narrower than this (radians) are merged into their neighbors (see `sectors`).
+  static constexpr double minimum_sector_angle = 1e-3;
 
   /// p's polar coordinates.
   Fan_coordinates locate(const Point& p) const {

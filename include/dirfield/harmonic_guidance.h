@@ -1,14 +1,29 @@
 // dirfield: harmonic guidance (beyond the paper). A direction field whose only singularities are the
 // user's sources and sinks.
 //
-// `harmonic_guidance(graph, field, np)` solves for the potential u that is 0 at the points inside the sources,
-// 1 inside the sinks and harmonic elsewhere, L u = 0, and returns u with its normalized tangential gradient as a
-// `Guide`. The Laplacian is built for point clouds: each point's umbrella (the Delaunay triangulation of its
-// graph neighbors projected onto its tangent plane) gives cotangent weights, symmetrized between the two ends
-// of every edge and clamped at 0, so every weight is nonnegative and the discrete maximum principle holds: u has
-// no interior extremum. The gradient is the area-weighted mean of the piecewise-linear gradients over the same
-// umbrella, consistent with the Laplacian. On a closed genus-0 cloud with one source and one sink the gradient
-// therefore has no singularity but those two, whatever protrusions the shape has.
+// `harmonic_guidance(graph, field, np)` solves for the potential u that is harmonic, L u = 0, outside the
+// sources and sinks, 0 on the sources' rims and 1 on the sinks', and returns u with its normalized tangential
+// gradient as a `Guide`. The Laplacian is built for point clouds: each point's umbrella (the Delaunay
+// triangulation of its graph neighbors projected onto its tangent plane) gives cotangent weights; an edge
+// takes the smaller of its two ends' weights, clamped at 0, so every weight is nonnegative and the discrete
+// maximum principle holds: u has no interior extremum. (Where a sampling gap brings an umbrella to the edge
+// of its neighborhood, one end can see a sliver triangle the other does not: on 30k sphere samples one edge
+// had 6.7 from one end and 0.67 from the other, and the mean of the two left a bump of 0.004 in u.)
+//
+// Inside a discontinuity u is not constant but continues as the logarithm of the distance to the center,
+// u = u_rim + (flux / 2 pi) log(distance / radius), the flux through the rim measured from the previous solve
+// (two more solves with the same factorization). A constant over the points that happen to fall inside
+// would put the source's effective center and radius where the sampling left them (off the center by a sixth
+// of a spacing on 20k sphere samples, which turned the streamlines by half a degree on their way to the
+// equator); the logarithm is what a point source at the true center gives.
+//
+// The gradient is a weighted least-squares quadratic fit of u over the point and its neighbors, in its
+// tangent plane; where that fit is ill-conditioned, or points more than 90 degrees away from the umbrella's
+// area-weighted mean of piecewise-linear gradients, the latter. Both fields therefore deform into each other
+// without vanishing, and have the same singularities: on a closed genus-0 cloud with one source and one sink
+// none but those two, whatever protrusions the shape has. (The quadratic fit is second-order accurate: on
+// 20k sphere samples 0.24 degrees from the meridians near the poles, against 1.2 for the piecewise-linear
+// gradient.)
 //
 // Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 4,000,000 free
 // points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10).
@@ -24,6 +39,7 @@
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/Quadratic_fit.h>
 #include <dirfield/internal/local_triangulation.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
@@ -45,7 +61,8 @@ enum class Harmonic_solver { automatic, direct, iterative };
 /// What `harmonic_guidance` returns: the harmonic potential (0 in the sources, 1 in the sinks), its gradient
 /// as a guide, and how the solve went.
 struct Harmonic_guidance {
-  internal::Large_vector<double> potential;  ///< per vertex: 0 at sources, 1 at sinks
+  /// per vertex: 0 on the sources' rims, 1 on the sinks', the logarithm of the distance inside them
+  internal::Large_vector<double> potential;
   Guide guide;                               ///< the potential's normalized tangential gradient (symmetry 1)
   std::size_t boundary_points = 0;           ///< points inside a source or a sink
   std::size_t components_without_boundary = 0;  ///< components with no source and no sink (u = 0.5, no direction)
@@ -57,7 +74,8 @@ struct Harmonic_guidance {
 
 namespace internal {
 
-/// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas.
+/// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas: the smaller of
+/// the two ends' weights (their mean around a point left with no edge), clamped at 0.
 template <class ConcurrencyTag>
 Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Direction_field& field, double min_cos,
                                       std::size_t& open_umbrellas) {
@@ -84,21 +102,37 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
   });
   open_umbrellas = std::size_t(std::count(open.begin(), open.end(), std::uint8_t(1)));
   Large_vector<double> symmetric(local.size(), 0.);
+  std::vector<std::uint8_t> isolated(n, 0);
   for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
     const auto v = Vertex(i);
     std::size_t e = graph.first_edge(v);
+    bool connected = false;
     for (const auto w : graph.neighbors(v)) {
-      const double both = 0.5 * (local[e] + local[edge(w, v)]);
-      symmetric[e++] = std::max(0., both);
+      symmetric[e] = std::max(0., std::min(local[e], local[edge(w, v)]));
+      connected |= symmetric[e] > 0;
+      ++e;
     }
+    isolated[v] = !connected;
   });
+  // A point that no neighbor's umbrella contains (say, one that almost coincides with another) would be cut
+  // off by the smaller weights: its edges take the mean of the two ends' instead.
+  for (Vertex v = 0; v != n; ++v) {
+    if (!isolated[v]) continue;
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      const std::size_t back = edge(w, v);
+      symmetric[e] = symmetric[back] = std::max(0., 0.5 * (local[e] + local[back]));
+      ++e;
+    }
+  }
   return symmetric;
 }
 
 }  // namespace internal
 
-/// The harmonic potential u (0 at the points inside the sources, 1 inside the sinks, L u = 0 elsewhere, L the
-/// umbrellas' cotangent Laplacian) and its normalized tangential gradient as a vector `Guide`. Named
+/// The harmonic potential u (L u = 0 outside the discontinuities, L the umbrellas' cotangent Laplacian; 0 on the
+/// sources' rims and 1 on the sinks', continued inside as the logarithm of the distance to the center) and its
+/// normalized tangential gradient as a vector `Guide`. Named
 /// parameters: `discontinuities`, `harmonic_solver` (default `Harmonic_solver::automatic`) and
 /// `normal_agreement_angle` (default 60 degrees). Throws `Invalid_input` if the graph and the field differ
 /// in size, if no point lies inside a source or none inside a sink, or if the Laplacian cannot be factored.
@@ -115,17 +149,21 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
   const double min_cos = internal::normal_agreement_cos(np);
   Harmonic_guidance result;
 
-  // Boundary values: 0 inside a source, 1 inside a sink (the nearest center wins where they overlap).
+  // Boundary values, first the rims' everywhere inside: 0 in a source, 1 in a sink (the nearest center wins
+  // where they overlap).
   const double none = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> fixed(n, none);
+  std::vector<std::size_t> inside(n);  // the discontinuity a boundary point lies in
   std::size_t sources = 0, sinks = 0;
   for (Vertex v = 0; v != n; ++v) {
     double nearest = std::numeric_limits<double>::infinity();
-    for (const Discontinuity& d : discontinuities) {
+    for (std::size_t k = 0; k != discontinuities.size(); ++k) {
+      const Discontinuity& d = discontinuities[k];
       const double d2 = CGAL::squared_distance(graph.point(v), d.center);
       if (d2 <= d.radius * d.radius && d2 < nearest) {
         nearest = d2;
         fixed[v] = d.kind == Discontinuity::Kind::source ? 0. : 1.;
+        inside[v] = k;
       }
     }
     if (!std::isnan(fixed[v])) {
@@ -171,42 +209,79 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
     if (std::isnan(fixed[v]) && component_has_boundary[component[v]]) row[v] = std::int64_t(unknowns++);
   std::vector<Eigen::Triplet<double>> entries;
   entries.reserve(graph.number_of_edges() / 2 + unknowns);
-  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(unknowns));
   for (Vertex v = 0; v != n; ++v) {
     if (row[v] < 0) continue;
     double diagonal = 0;
     std::size_t e = graph.first_edge(v);
     for (const Vertex w : graph.neighbors(v)) {
       const double wvw = weight[e++];
-      if (wvw == 0) continue;
       diagonal += wvw;
-      if (row[w] >= 0) {
-        if (row[w] < row[v]) entries.emplace_back(row[v], row[w], -wvw);  // the lower triangle
-      } else if (!std::isnan(fixed[w])) {
-        rhs[row[v]] += wvw * fixed[w];
-      }
+      if (wvw != 0 && row[w] >= 0 && row[w] < row[v]) entries.emplace_back(row[v], row[w], -wvw);  // the lower triangle
     }
     entries.emplace_back(row[v], row[v], diagonal);
   }
   Eigen::SparseMatrix<double> matrix{Eigen::Index(unknowns), Eigen::Index(unknowns)};
   matrix.setFromTriplets(entries.begin(), entries.end());
   entries = {};
+  const auto boundary_terms = [&] {  // -L_fb u_b
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(unknowns));
+    for (Vertex v = 0; v != n; ++v) {
+      if (row[v] < 0) continue;
+      std::size_t e = graph.first_edge(v);
+      for (const Vertex w : graph.neighbors(v)) {
+        const double wvw = weight[e++];
+        if (row[w] < 0 && !std::isnan(fixed[w])) rhs[row[v]] += wvw * fixed[w];
+      }
+    }
+    return rhs;
+  };
 
   const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
   result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 4000000);
-  Eigen::VectorXd u{Eigen::Index(unknowns)};
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(Eigen::Index(unknowns));
   if (unknowns > 0) {
+    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> direct;
+    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> iterative;
     if (result.direct) {
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> solver(matrix);
-      if (solver.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
-      u = solver.solve(rhs);
+      direct.compute(matrix);
+      if (direct.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
     } else {
-      Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> solver;
-      solver.setTolerance(1e-10);
-      solver.setMaxIterations(20000);
-      solver.compute(matrix);
-      u = solver.solve(rhs);
-      result.iterations = std::size_t(solver.iterations());
+      iterative.setTolerance(1e-10);
+      iterative.setMaxIterations(20000);
+      iterative.compute(matrix);
+    }
+    Eigen::VectorXd rhs;
+    const auto solve = [&] {
+      rhs = boundary_terms();
+      if (result.direct) {
+        u = direct.solve(rhs);
+      } else {
+        u = iterative.solveWithGuess(rhs, u);
+        result.iterations += std::size_t(iterative.iterations());
+      }
+    };
+    solve();
+    // Inside each discontinuity, the logarithm with the flux through its rim (the net weighted difference from
+    // its points to their free neighbors), then the free points again; the flux settles in two rounds (within
+    // 0.2% of the continuous one on 20k sphere samples).
+    for (int round = 0; round != 2; ++round) {
+      std::vector<double> flux(discontinuities.size(), 0.);
+      for (Vertex v = 0; v != n; ++v) {
+        if (std::isnan(fixed[v])) continue;
+        std::size_t e = graph.first_edge(v);
+        for (const Vertex w : graph.neighbors(v)) {
+          const double wvw = weight[e++];
+          if (row[w] >= 0) flux[inside[v]] += wvw * (u[row[w]] - fixed[v]);
+        }
+      }
+      for (Vertex v = 0; v != n; ++v) {
+        if (std::isnan(fixed[v])) continue;
+        const Discontinuity& d = discontinuities[inside[v]];
+        const double r = std::max(std::sqrt(CGAL::squared_distance(graph.point(v), d.center)), d.radius / 100);
+        const double rim = d.kind == Discontinuity::Kind::source ? 0. : 1.;
+        fixed[v] = rim + flux[inside[v]] / (2 * M_PI) * std::log(r / d.radius);
+      }
+      solve();
     }
     const Eigen::VectorXd full = matrix.selfadjointView<Eigen::Lower>() * u;
     result.residual = rhs.norm() > 0 ? (full - rhs).norm() / rhs.norm() : 0;
@@ -215,10 +290,11 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
   for (Vertex v = 0; v != n; ++v)
     result.potential[v] = row[v] >= 0 ? u[row[v]] : !std::isnan(fixed[v]) ? fixed[v] : 0.5;
 
-  // The gradient at every unknowns point, over its umbrella; none inside the discontinuities.
+  // The gradient at every free point; none inside the discontinuities.
   result.guide.direction.assign(n, internal::Vector(0, 0, 0));
   result.guide.symmetry = 1;
   const auto& potential = result.potential;
+  const double h = graph.radius();
   internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     internal::Umbrella_builder builder(min_cos);
     for (std::size_t i = begin; i != end; ++i) {
@@ -236,8 +312,22 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
         total += det;
       }
       if (!(total > 0) || !(sum.squared_length() > 0)) continue;
+      // The quadratic fit's gradient where it is well determined and within 90 degrees of the umbrella's.
       const internal::Frame frame(field.normal(v));
-      result.guide.direction[v] = internal::tangent_unit(frame.vector(sum), field.normal(v));
+      internal::Quadratic_fit fit;  // offsets in units of h
+      fit.add({0, 0}, 0, 1);
+      for (const Vertex w : graph.neighbors(v)) {
+        if (field.normal(v) * field.normal(w) < min_cos) continue;
+        const internal::Vector d = graph.point(w) - graph.point(v);
+        fit.add(frame.coordinates(d) * (1 / h), potential[w] - potential[v], std::exp(-d.squared_length() / (h * h)));
+      }
+      Planar gradient = sum;
+      if (fit.samples() >= internal::Quadratic_fit::quadratic_samples)
+        if (const auto c = fit.coefficients()) {
+          const Planar quadratic{(*c)(1), (*c)(2)};
+          if (quadratic.x * sum.x + quadratic.y * sum.y > 0) gradient = quadratic;
+        }
+      result.guide.direction[v] = internal::tangent_unit(frame.vector(gradient), field.normal(v));
     }
   });
   return result;

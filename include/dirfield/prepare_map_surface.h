@@ -6,7 +6,10 @@
 //   dirfield::Surface_map map(*bunny.fan, *sphere.fan);
 //
 // Runs `compute_direction_field` (with `Guidance::harmonic` unless `guidance` says otherwise: a map needs
-// a field with no singularity but the user's), looks for singularities, and builds the field sampler, the
+// a field with no singularity but the user's; and with `guide_weight` 10 unless given, so that the field
+// stays as close to the potential's gradient as that is to the truth: on 20k unit-sphere samples 0.24
+// degrees from the meridians within 30 degrees of the poles, against 0.56 with weight 1, and with weight 1
+// the bunny's round trip fell to 99.55%), looks for singularities, and builds the field sampler, the
 // MLS projection and the streamline fan over the result (every named parameter is passed on). With
 // harmonic guidance the fan's progress along its streamlines is the harmonic potential (a Scalar_sampler;
 // `line_progress` overrides it): one scalar for every streamline, so that neighbors compare at its level
@@ -47,19 +50,28 @@ struct Map_surface {
   std::vector<Singularity> spurious;       ///< those away from every discontinuity
 };
 
+/// The guide weight `prepare_map_surface` relaxes with unless `guide_weight` is given.
+constexpr double map_guide_weight = 10;
+
 /// Makes `points` ready to be mapped: `compute_direction_field` (with `Guidance::harmonic` unless `guidance`
-/// is given), `find_singularities`, then the field sampler, the MLS projection and the streamline fan over
+/// is given, and `guide_weight` map_guide_weight unless given), `find_singularities`, then the field sampler, the MLS projection and the streamline fan over
 /// the result, whose progress along the streamlines is the harmonic potential unless `line_progress` is
 /// given (or there is no harmonic guidance). Every named parameter is passed on.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = parameters::default_values()) {
   Map_surface s;
+  const auto weighted = [&] {  // np with the map's guide weight unless it has one
+    if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::guide_weight_t>::value)
+      return parameters::extend(np).guide_weight(map_guide_weight);
+    else
+      return parameters::extend(np);
+  }();
   if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::guidance_t>::value)
     s.field = std::make_unique<Direction_field_result>(
-        compute_direction_field<ConcurrencyTag>(points, parameters::extend(np).guidance(Guidance::harmonic)));
+        compute_direction_field<ConcurrencyTag>(points, weighted.guidance(Guidance::harmonic)));
   else
-    s.field = std::make_unique<Direction_field_result>(compute_direction_field<ConcurrencyTag>(points, np));
+    s.field = std::make_unique<Direction_field_result>(compute_direction_field<ConcurrencyTag>(points, weighted));
   const std::vector<Discontinuity> discontinuities =
       parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
   s.singularities = find_singularities<ConcurrencyTag>(s.field->graph, s.field->field, np);
