@@ -390,6 +390,27 @@ TEST_CASE("cli: texture from a PNG exemplar, and its errors", "[cli][texture]") 
   CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
 }
 
+namespace {
+
+/// Waits (at most a minute) until process `pid` runs the command-line program and catches SIGINT (its
+/// handler installed: Linux's SigCgt mask), so that a signal sent next tests the program, not the shell or
+/// the loader still starting (under ASan and a loaded machine that took more than 200 ms).
+bool catches_interrupts(pid_t pid) {
+  const std::string proc = "/proc/" + std::to_string(pid);
+  for (int attempt = 0; attempt != 6000; ++attempt) {
+    std::error_code error;
+    if (std::filesystem::read_symlink(proc + "/exe", error) == std::filesystem::canonical(DIRFIELD_CLI)) {
+      std::ifstream status(proc + "/status");
+      for (std::string line; std::getline(status, line);)
+        if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) & (1ull << (SIGINT - 1)))) return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+}  // namespace
+
 TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 130 and no output file", "[cli][interrupt]") {
   const std::string dir = test::scratch_folder("cli_interrupt");
   write_sphere_xyz(dir + "/sphere.xyz", 200000, 12);
@@ -406,7 +427,8 @@ TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 13
   CHECK(run_shell(field, dir).err.empty());
   std::filesystem::remove(dir + "/out.ply");
 
-  // SIGINT while it runs (at any stage: reading, the graph, the wavefront or relaxation).
+  // SIGINT while it runs (at any stage: reading, the graph, the wavefront or relaxation), counted from when
+  // the program is ready to catch it.
   for (const int delay_ms : {200, 1500}) {
     INFO("SIGINT after " << delay_ms << " ms");
     const pid_t child = fork();
@@ -417,6 +439,7 @@ TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 13
       execl("/bin/sh", "sh", "-c", ("exec " + field).c_str(), static_cast<char*>(nullptr));
       _exit(127);
     }
+    REQUIRE(catches_interrupts(child));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(child, SIGINT);
     int status = 0;
