@@ -397,9 +397,10 @@ namespace {
 /// the loader still starting (under ASan and a loaded machine that took more than 200 ms).
 bool catches_interrupts(pid_t pid) {
   const std::string proc = "/proc/" + std::to_string(pid);
+  const std::filesystem::path program = std::filesystem::canonical(DIRFIELD_CLI);
   for (int attempt = 0; attempt != 6000; ++attempt) {
     std::error_code error;
-    if (std::filesystem::read_symlink(proc + "/exe", error) == std::filesystem::canonical(DIRFIELD_CLI)) {
+    if (std::filesystem::read_symlink(proc + "/exe", error) == program) {
       std::ifstream status(proc + "/status");
       for (std::string line; std::getline(status, line);)
         if (line.rfind("SigCgt:", 0) == 0 && (std::stoull(line.substr(7), nullptr, 16) & (1ull << (SIGINT - 1)))) return true;
