@@ -4,6 +4,7 @@
 #include "field_support.h"
 
 #include <dirfield/Surface_map.h>
+#include <dirfield/area_balanced_potential.h>
 #include <dirfield/prepare_map_surface.h>
 
 #include <bunny_and_sphere.h>
@@ -14,6 +15,7 @@
 using test::nm;
 using test::pm;
 using test::Point_with_normal;
+using Vertex = dirfield::Neighborhood_graph::Vertex;
 namespace params = dirfield::parameters;
 
 namespace {
@@ -66,17 +68,18 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
                  << ", p99 " << test::quantile(e, 0.99) << ", max " << test::quantile(e, 1) << "; "
                  << on_a.fan->number_of_lines() << " + " << on_b.fan->number_of_lines() << " fan streamlines");
   CHECK(m.unmapped == 0);
-  // The issue's target is 1% for every point. One source and one sink: mean 0.22%, p99 0.47%, max 1.05% (a
-  // few points where the harmonic potentials of the two samplings differ by 0.002, the latitude error);
-  // two of each: mean 0.6%, p99 1.4%, max 9.6% (beside the saddles, where streamlines part between two
-  // sinks). These bounds guard the numbers reached (see the README); the target is missed by the maxima.
+  // The issue's target is 1% for every point. One source and one sink: mean 0.15%, p99 0.40%, max 0.85%
+  // (met; with the potential itself as progress, not its area-balanced labels, the max was 1.05%); two of
+  // each: mean 0.52%, p99 1.2%, max 1.4% (missed: beside the saddles, where streamlines part between two
+  // sinks and a small difference between the two fields moves a point far).
   if (ds.size() == 2) {
-    CHECK(test::mean(e) < 0.003);
-    CHECK(test::quantile(e, 0.99) < 0.006);
-    CHECK(test::quantile(e, 1) < 0.012);
+    CHECK(test::mean(e) < 0.002);
+    CHECK(test::quantile(e, 0.99) < 0.005);
+    CHECK(test::quantile(e, 1) < 0.01);
   } else {
-    CHECK(test::mean(e) < 0.008);
-    CHECK(test::quantile(e, 0.99) < 0.02);
+    CHECK(test::mean(e) < 0.007);
+    CHECK(test::quantile(e, 0.99) < 0.015);
+    CHECK(test::quantile(e, 1) < 0.02);
   }
 
   // Back from the images: the round trip lands on the start.
@@ -208,6 +211,48 @@ TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
   const double close = dirfield_programs::round_trip_share(vertices, m, back, 0.01 * data.diagonal());
   WARN("round trip within 1% of the diagonal: " << 100 * close << "% of the points");
   CHECK(close >= 0.999);
+}
+
+TEST_CASE("map: the area-balanced potential keeps the level sets and labels them by the area below", "[map][balance]") {
+  const auto points = test::sphere_samples(20000, 5, 1);
+  const auto graph = dirfield::build_neighborhood_graph(points, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(points, graph, params::point_map(pm).normal_map(nm));
+  // On the unit sphere the area below the height z is (1 + z) / 2 of the whole (Archimedes), so for
+  // u = (s + s^2) / 2 with s = (1 + z) / 2 the area share at level u is s: the result should be s.
+  std::vector<double> s(graph.number_of_vertices()), u(s.size());
+  for (Vertex v = 0; v != s.size(); ++v) {
+    s[v] = (1 + graph.point(v).z()) / 2;
+    u[v] = (s[v] + s[v] * s[v]) / 2;
+  }
+  const auto b = dirfield::area_balanced_potential(graph, field, u);
+  std::vector<double> error, inner;
+  for (Vertex v = 0; v != s.size(); ++v) {
+    error.push_back(std::abs(b[v] - s[v]));
+    if (s[v] > 0.1 && s[v] < 0.9) inner.push_back(error.back());
+  }
+  WARN("area-balanced potential against the area share: mean " << test::mean(error) << ", max " << test::quantile(error, 1)
+                                                               << "; for s in (0.1, 0.9) max " << test::quantile(inner, 1));
+  // Within the range the smoothing (0.02 in u) changes little; at the ends (the poles) the difference
+  // between the area share and u turns from slope 1 inside to -1 outside, and the smoothing rounds that
+  // corner by about a third of its width.
+  CHECK(test::quantile(inner, 1) < 0.002);
+  CHECK(test::quantile(error, 1) < 0.02);
+  CHECK(test::mean(error) < 0.001);
+  // Nondecreasing in u: the level sets stay.
+  std::vector<Vertex> order(s.size());
+  std::iota(order.begin(), order.end(), Vertex(0));
+  std::sort(order.begin(), order.end(), [&](Vertex x, Vertex y) { return u[x] < u[y]; });
+  for (std::size_t i = 1; i != order.size(); ++i) REQUIRE(b[order[i]] >= b[order[i - 1]]);
+  // The same at one thread; bad input refused.
+  CHECK(dirfield::area_balanced_potential<CGAL::Sequential_tag>(graph, field, u) == b);
+  CHECK_THROWS_AS(dirfield::area_balanced_potential(graph, field, std::vector<double>(3, 0.)), dirfield::Invalid_input);
+  u[7] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(dirfield::area_balanced_potential(graph, field, u), dirfield::Invalid_input);
+  u[7] = 0;
+  CHECK_THROWS_AS(dirfield::area_balanced_potential(graph, field, u, 0.), dirfield::Invalid_input);
+  // A constant potential labels every point alike.
+  const auto flat = dirfield::area_balanced_potential(graph, field, std::vector<double>(s.size(), 0.3));
+  CHECK(std::all_of(flat.begin(), flat.end(), [](double x) { return x == 0.5; }));
 }
 
 TEST_CASE("map: surfaces with different numbers of sources or sinks are refused", "[map][errors]") {

@@ -25,7 +25,8 @@ struct Side {
   Field_run run;
   std::unique_ptr<dirfield::Field_sampler> sample;
   std::unique_ptr<dirfield::MLS_projection> project;
-  std::unique_ptr<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>> potential;
+  dirfield::internal::Large_vector<double> progress;  // the area-balanced potential, as prepare_map_surface
+  std::unique_ptr<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>> progress_sampler;
   std::unique_ptr<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>> fan;
 
   Side(const std::string& file, const Arguments& args, const std::string& prefix) : cloud(read_point_cloud(file)) {
@@ -44,11 +45,12 @@ struct Side {
       sample = std::make_unique<dirfield::Field_sampler>(run.graph, run.field);
       project = std::make_unique<dirfield::MLS_projection>(run.graph, run.field.normals());
       const auto np = dirfield::parameters::discontinuities(setup.discontinuities);
-      if (run.harmonic) {  // progress along the streamlines by the potential, as prepare_map_surface does
-        potential = std::make_unique<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>>(
-            run.graph, run.field.normals(), run.harmonic->potential);
+      if (run.harmonic) {  // progress along the streamlines by the area-balanced potential, as prepare_map_surface
+        progress = dirfield::area_balanced_potential(run.graph, run.field, run.harmonic->potential);
+        progress_sampler = std::make_unique<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>>(
+            run.graph, run.field.normals(), progress);
         fan = std::make_unique<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>>(
-            *sample, *project, np.line_progress(std::cref(*potential)));
+            *sample, *project, np.line_progress(std::cref(*progress_sampler)));
       } else {
         fan = std::make_unique<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>>(*sample, *project, np);
       }

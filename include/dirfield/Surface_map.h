@@ -11,7 +11,8 @@
 // B, likewise the sinks (their reference directions fix where angles start on both). A point p of A gets
 // its polar coordinates from A's fan (Streamline_fan.h): the source and sink its streamline joins, its
 // angle theta at the source and its progress along the streamline between the two spheres (the fraction
-// of its length, or the fan's progress scalar: prepare_map_surface.h uses the harmonic potential). On B,
+// of its length, or the fan's progress scalar: prepare_map_surface.h uses the harmonic potential relabeled
+// by the area below its levels, area_balanced_potential.h). On B,
 // the fan streamline leaving the matched source at the matched angle is followed to the same progress and
 // the point is projected onto B. Both fans must measure progress the same way. Inside a source's sphere p
 // maps by (distance / radius, angle)

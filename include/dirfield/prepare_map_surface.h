@@ -11,13 +11,16 @@
 // degrees from the meridians within 30 degrees of the poles, against 0.56 with weight 1, and with weight 1
 // the bunny's round trip fell to 99.55%), looks for singularities, and builds the field sampler, the
 // MLS projection and the streamline fan over the result (every named parameter is passed on). With
-// harmonic guidance the fan's progress along its streamlines is the harmonic potential (a Scalar_sampler;
-// `line_progress` overrides it): one scalar for every streamline, so that neighbors compare at its level
-// sets. With the length fraction instead (the paper's t), streamlines that run into a protrusion, such
-// as the bunny's ears, are much longer than their neighbors and the map folds there: on the bunny it
-// flipped 1.1% of the triangles against 0.02% (test/test_map.cpp). The
-// singularities outside the discontinuities (beyond the graph's radius from their spheres) are kept in
-// `spurious`: a map is bijective only if there are none, so callers should report them.
+// harmonic guidance the fan's progress along its streamlines is the harmonic potential relabeled toward
+// the share of the area below each level (`area_balanced_potential`, sampled by a Scalar_sampler;
+// `line_progress` overrides it): one scalar for every streamline, so that neighbors compare at the
+// potential's level sets, labeled so that two samplings agree on them (sphere onto sphere: the largest
+// error 0.85% of the radius against 1.05% with the potential itself, and 1.4% against 9.6% with two sources
+// and two sinks). With the length fraction instead (the paper's t), streamlines that run into a protrusion,
+// such as the bunny's ears, are much longer than their neighbors and the map folds there: on the bunny it
+// flipped 1.1% of the triangles against 0.02%. The singularities outside the discontinuities (beyond the
+// graph's radius from their spheres) are kept in `spurious`: a map is bijective only if there are none, so
+// callers should report them.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_PREPARE_MAP_SURFACE_H
@@ -26,6 +29,7 @@
 #include <dirfield/Field_sampler.h>
 #include <dirfield/MLS_projection.h>
 #include <dirfield/Scalar_sampler.h>
+#include <dirfield/area_balanced_potential.h>
 #include <dirfield/Streamline_fan.h>
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/field_analysis.h>
@@ -44,7 +48,9 @@ struct Map_surface {
   std::unique_ptr<Direction_field_result> field;  ///< the graph, the field and what computing them reported
   std::unique_ptr<Field_sampler> sample;    ///< the field sampler over the field
   std::unique_ptr<MLS_projection> project;  ///< the MLS projection onto the points' surface
-  std::unique_ptr<Scalar_sampler<internal::Large_vector<double>>> potential;  ///< with harmonic guidance
+  /// with harmonic guidance: the area-balanced potential (area_balanced_potential.h), per point
+  std::unique_ptr<internal::Large_vector<double>> progress;
+  std::unique_ptr<Scalar_sampler<internal::Large_vector<double>>> progress_sampler;  ///< `progress` anywhere
   std::unique_ptr<Fan> fan;  ///< the streamline fan from the sources, what a `Surface_map` is built from
   std::vector<Singularity> singularities;  ///< all that were found, the user's discontinuities included
   std::vector<Singularity> spurious;       ///< those away from every discontinuity
@@ -54,9 +60,10 @@ struct Map_surface {
 constexpr double map_guide_weight = 10;
 
 /// Makes `points` ready to be mapped: `compute_direction_field` (with `Guidance::harmonic` unless `guidance`
-/// is given, and `guide_weight` map_guide_weight unless given), `find_singularities`, then the field sampler, the MLS projection and the streamline fan over
-/// the result, whose progress along the streamlines is the harmonic potential unless `line_progress` is
-/// given (or there is no harmonic guidance). Every named parameter is passed on.
+/// is given, and `guide_weight` map_guide_weight unless given), `find_singularities`, then the field sampler,
+/// the MLS projection and the streamline fan over the result, whose progress along the streamlines is the
+/// area-balanced harmonic potential unless `line_progress` is given (or there is no harmonic
+/// guidance). Every named parameter is passed on.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = parameters::default_values()) {
@@ -81,9 +88,12 @@ Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = 
   s.project = std::make_unique<MLS_projection>(s.field->graph, s.field->field.normals(), np);
   if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::line_progress_t>::value) {
     if (s.field->harmonic) {
-      s.potential = std::make_unique<Scalar_sampler<internal::Large_vector<double>>>(
-          s.field->graph, s.field->field.normals(), s.field->harmonic->potential, np);
-      s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project, parameters::extend(np).line_progress(std::cref(*s.potential)));
+      s.progress = std::make_unique<internal::Large_vector<double>>(
+          area_balanced_potential<ConcurrencyTag>(s.field->graph, s.field->field, s.field->harmonic->potential, 0.02, np));
+      s.progress_sampler = std::make_unique<Scalar_sampler<internal::Large_vector<double>>>(
+          s.field->graph, s.field->field.normals(), *s.progress, np);
+      s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project,
+                                                 parameters::extend(np).line_progress(std::cref(*s.progress_sampler)));
       return s;
     }
   }
