@@ -70,8 +70,8 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
   CHECK(m.unmapped == 0);
   // The issue's target is 1% for every point. One source and one sink: mean 0.15%, p99 0.40%, max 0.85%
   // (met; with the potential itself as progress, not its area-balanced labels, the max was 1.05%); two of
-  // each: mean 0.52%, p99 1.2%, max 1.4% (missed: beside the saddles, where streamlines part between two
-  // sinks and a small difference between the two fields moves a point far).
+  // each: mean 0.52%, p99 1.2%, max 1.4% (missed: across the field in one sector, the streamline leaving
+  // the matched angle 0.8 degrees beside; with the potential as progress 9.6%, beside the saddles).
   if (ds.size() == 2) {
     CHECK(test::mean(e) < 0.002);
     CHECK(test::quantile(e, 0.99) < 0.005);

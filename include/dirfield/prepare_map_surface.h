@@ -29,8 +29,8 @@
 #include <dirfield/Field_sampler.h>
 #include <dirfield/MLS_projection.h>
 #include <dirfield/Scalar_sampler.h>
-#include <dirfield/area_balanced_potential.h>
 #include <dirfield/Streamline_fan.h>
+#include <dirfield/area_balanced_potential.h>
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/field_analysis.h>
 
