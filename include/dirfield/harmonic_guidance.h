@@ -58,8 +58,8 @@ namespace dirfield {
 /// 4,000,000 free points and iterative above.
 enum class Harmonic_solver { automatic, direct, iterative };
 
-/// What `harmonic_guidance` returns: the harmonic potential (0 in the sources, 1 in the sinks), its gradient
-/// as a guide, and how the solve went.
+/// What `harmonic_guidance` returns: the harmonic potential (0 on the sources' rims, 1 on the sinks'), its
+/// gradient as a guide, and how the solve went.
 struct Harmonic_guidance {
   /// per vertex: 0 on the sources' rims, 1 on the sinks', the logarithm of the distance inside them
   internal::Large_vector<double> potential;
