@@ -64,9 +64,10 @@ inline void reset_peak() {
   std::ofstream("/proc/self/clear_refs") << "5";
 }
 
-/// Runs `f` `repeats` times; returns the median time in seconds and the largest rise of peak memory.
+/// Runs `f` `repeats` times; returns the median time in seconds and the largest rise of peak memory (and
+/// that peak itself, the process's resident size).
 struct Measure {
-  double seconds = 0, min_seconds = 0, peak_rise_bytes = 0;
+  double seconds = 0, min_seconds = 0, peak_rise_bytes = 0, peak_bytes = 0;
 };
 inline Measure measure(int repeats, const std::function<void()>& f) {
   std::vector<double> times;
@@ -77,7 +78,9 @@ inline Measure measure(int repeats, const std::function<void()>& f) {
     const auto start = std::chrono::steady_clock::now();
     f();
     times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
-    m.peak_rise_bytes = std::max(m.peak_rise_bytes, peak_bytes() - before);
+    const double peak = peak_bytes();
+    m.peak_rise_bytes = std::max(m.peak_rise_bytes, peak - before);
+    m.peak_bytes = std::max(m.peak_bytes, peak);
   }
   std::sort(times.begin(), times.end());
   m.seconds = times[times.size() / 2];

@@ -1,13 +1,14 @@
 // Benchmark: every stage at growing sizes, against the optimum and against CGAL's plain kNN query.
 //
-//   scaling [--quick] [--bunny-only] [--table FILE]
+//   scaling [--quick] [--bunny-only] [--spacing-factor F] [--no-polar] [--table FILE]
 //        one JSON object per line, one per input; --table also writes "input points stage seconds" rows for
-//        the plot (scripts/bench.sh)
+//        the plot (scripts/bench.sh); --spacing-factor sets the graph's radius in average spacings (default
+//        4, the library's: about 35 neighbors; 2.5 gives about 16); --no-polar skips polar coordinates
 //
 // Inputs: uniform random unit-sphere samples (exact normals; a source and a sink at the poles, radius 0.1) at
 // 10k, 100k, 1M and 4M points, and 1M random points on the bunny's triangles (CGAL's
 // Random_points_in_triangle_mesh_3, seed 1; estimated normals; a source on the head, a sink under the feet).
-// --quick: 10k and 100k spheres only. Default radius (4 average spacings) throughout.
+// --quick: 10k and 100k spheres only.
 //
 // Stages, each timed alone on 2 threads: graph build; normal estimation (jet fitting and spanning-tree
 // orientation; on the sphere timed last, the exact normals being used); the wavefront; 10 Jacobi relaxation
@@ -17,7 +18,8 @@
 // Per stage: time, peak memory rise, points per second, the field's energy where it makes one, and the
 // ratio to the kNN cost unit: CGAL's Orthogonal_k_neighbor_search for every point, one thread, k the
 // graph's mean degree. "pipeline" is graph + wavefront + relaxation, as a user runs it, with its peak memory
-// over the points' own; "multiresolution_pipeline" is graph + multiresolution relaxation.
+// over the points' own (the highest of the three stages'); "multiresolution_pipeline" is graph +
+// multiresolution relaxation.
 #include "bench_common.h"
 
 #include <dirfield/Direction_field.h>
@@ -38,6 +40,7 @@
 #include <CGAL/point_generators_3.h>
 #include <CGAL/property_map.h>
 
+#include <cstdlib>
 #include <cstring>
 #include <optional>
 
@@ -56,10 +59,10 @@ struct Input {
 
 struct Stage {
   std::string name;
-  double seconds = 0, peak_rise = 0, energy = -1;
+  double seconds = 0, peak_rise = 0, peak = 0, energy = -1;
 };
 
-void run(const Input& input, bool with_polar, std::ostream* table) {
+void run(const Input& input, double spacing_factor, bool with_polar, std::ostream* table) {
   const std::size_t count = input.points.size();
   const double n = double(count);
   std::vector<std::size_t> ids(count);
@@ -67,7 +70,7 @@ void run(const Input& input, bool with_polar, std::ostream* table) {
   std::vector<Stage> stages;
   auto timed = [&](const std::string& name, const std::function<void()>& f) -> Stage& {
     const auto m = bench::measure(1, f);
-    stages.push_back({name, m.seconds, m.peak_rise_bytes});
+    stages.push_back({name, m.seconds, m.peak_rise_bytes, m.peak_bytes});
     return stages.back();
   };
 
@@ -81,22 +84,30 @@ void run(const Input& input, bool with_polar, std::ostream* table) {
     });
     normals = std::move(estimated);
   }
-  const auto np = params::point_map(CGAL::make_property_map(input.points)).normal_map(CGAL::make_property_map(normals));
+  const auto np = params::point_map(CGAL::make_property_map(input.points))
+                      .normal_map(CGAL::make_property_map(normals))
+                      .spacing_factor(spacing_factor);
 
-  // The pipeline as one measurement of peak memory, its stages timed one by one.
+  // The pipeline as a user runs it, its stages timed one by one; its peak memory is the highest of theirs.
   bench::reset_peak();
   const double before = bench::current_bytes();
   std::optional<dirfield::Neighborhood_graph> graph;
   timed("graph", [&] { graph = dirfield::build_neighborhood_graph(ids, np); });
-  dirfield::Direction_field initial = dirfield::make_direction_field(ids, *graph, np);
-  dirfield::initialize_directions(ids, *graph, initial, params::discontinuities(input.discontinuities));
-  dirfield::Direction_field paper = initial;
+  auto initial_field = [&] {
+    dirfield::Direction_field field = dirfield::make_direction_field(ids, *graph, np);
+    dirfield::initialize_directions(ids, *graph, field, params::discontinuities(input.discontinuities));
+    return field;
+  };
+  dirfield::Direction_field paper = initial_field();
   timed("wavefront", [&] { dirfield::propagate_directions(*graph, paper); });
   dirfield::Relaxation_result relaxed;
   timed("relaxation", [&] { relaxed = dirfield::relax_directions(*graph, paper); });
   stages.back().energy = relaxed.energy.back();  // (not in the same statement: C++17 evaluates the right side first)
-  const double pipeline_peak = bench::peak_bytes() - before;
+  double pipeline_peak = 0;
+  for (const Stage& s : stages)
+    if (s.name != "normal_estimation") pipeline_peak = std::max(pipeline_peak, s.peak - before);
 
+  const dirfield::Direction_field initial = initial_field();
   dirfield::Direction_field multilevel = initial;
   dirfield::Relaxation_result multilevel_result;
   timed("multiresolution", [&] {
@@ -128,7 +139,7 @@ void run(const Input& input, bool with_polar, std::ostream* table) {
   const double multilevel_pipeline = seconds_of("graph") + seconds_of("multiresolution");
   bench::Json json;
   json.field("benchmark", "scaling").field("input", input.name).field("points", n)
-      .field("mean_neighbors", graph->mean_degree()).field("cgal_knn_seconds", knn);
+      .field("spacing_factor", spacing_factor).field("mean_neighbors", graph->mean_degree()).field("cgal_knn_seconds", knn);
   for (const Stage& s : stages) {
     json.field(s.name + "_seconds", s.seconds)
         .field(s.name + "_points_per_second", n / s.seconds)
@@ -181,28 +192,38 @@ std::optional<Input> bunny(std::size_t n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false, bunny_only = false;
+  bool quick = false, bunny_only = false, polar = true;
+  double spacing_factor = dirfield::default_spacing_factor;
   std::optional<std::ofstream> table;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--quick") == 0) {
       quick = true;
     } else if (std::strcmp(argv[i], "--bunny-only") == 0) {
       bunny_only = true;
+    } else if (std::strcmp(argv[i], "--no-polar") == 0) {
+      polar = false;
+    } else if (std::strcmp(argv[i], "--spacing-factor") == 0 && i + 1 < argc) {
+      char* end = nullptr;
+      spacing_factor = std::strtod(argv[++i], &end);
+      if (*end != '\0' || !(spacing_factor > 0 && spacing_factor < 100)) {
+        std::cerr << "scaling: --spacing-factor must be a number in (0, 100), not " << argv[i] << '\n';
+        return 2;
+      }
     } else if (std::strcmp(argv[i], "--table") == 0 && i + 1 < argc) {
       table.emplace(argv[++i]);
     } else {
-      std::cerr << "usage: scaling [--quick] [--bunny-only] [--table FILE]\n";
+      std::cerr << "usage: scaling [--quick] [--bunny-only] [--spacing-factor F] [--no-polar] [--table FILE]\n";
       return 2;
     }
   }
   std::ostream* rows = table ? &*table : nullptr;
   for (const std::size_t n : {std::size_t(10000), std::size_t(100000), std::size_t(1000000), std::size_t(4000000)}) {
     if ((quick && n > 100000) || bunny_only) break;
-    run(sphere(n), n <= 1000000, rows);
+    run(sphere(n), spacing_factor, polar && n <= 1000000, rows);
   }
   if (!quick) {
     if (const auto input = bunny(1000000))
-      run(*input, false, rows);
+      run(*input, spacing_factor, false, rows);
     else
       std::cerr << "scaling: bunny00.off is missing (scripts/get-data.sh); the bunny input is skipped\n";
   }

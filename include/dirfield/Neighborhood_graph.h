@@ -168,42 +168,51 @@ namespace internal {
 
 /// The radius-h neighbors of every point of `tree`, excluding itself, sorted; CSR arrays.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
+/// The points are searched in blocks, a group of blocks at a time in parallel; each group's lists are then
+/// appended to `targets` and freed, so that only one group's lists exist beside the graph (not a second copy
+/// of all its edges). `targets` is reserved from the expected degree with a margin, and with room for the
+/// edges `add_symmetric_edges` adds to and from the points below the minimum degree; unwritten capacity is
+/// not resident (Large_allocator.h).
 template <class ConcurrencyTag>
 void radius_neighbors(const Point_array& points, const Point_tree& tree, double h, double expected_degree,
                       unsigned minimum_degree, Index_array& offsets, Index_array& targets) {
   const double h2 = h * h;
   const double search_radius = h * (1 + 1e-7);  // a little more, then the exact test
+  const std::size_t n = points.size();
   // Blocks depend on n only (determinism); big ones get huge pages (Large_allocator.h).
-  const std::size_t block = std::clamp<std::size_t>(points.size() / 64, 1024, 1 << 15);
-  std::vector<Index_array> lists((points.size() + block - 1) / block);
-  offsets.assign(points.size() + 1, 0);
-  for_each_block<ConcurrencyTag>(points.size(), block, [&](std::size_t b, std::size_t begin, std::size_t end) {
-    std::vector<std::uint32_t> found;
-    lists[b].reserve(std::size_t(double(end - begin) * expected_degree * 1.25));
-    for (std::size_t v = begin; v != end; ++v) {
-      found.clear();
-      tree.points_in_ball(points[v], search_radius, found);
-      auto keep = std::remove_if(found.begin(), found.end(), [&](std::uint32_t w) {
-        return w == v || CGAL::squared_distance(points[v], points[w]) > h2;
-      });
-      std::sort(found.begin(), keep);
-      lists[b].insert(lists[b].end(), found.begin(), keep);
-      offsets[v + 1] = std::uint32_t(keep - found.begin());
+  const std::size_t block = std::clamp<std::size_t>(n / 64, 1024, 1 << 15), group = 8;
+  std::vector<Index_array> lists(group);
+  offsets.assign(n + 1, 0);
+  targets.clear();
+  targets.reserve(std::size_t(double(n) * (expected_degree * 1.25 + 2 * minimum_degree)));
+  for (std::size_t first = 0; first < n; first += group * block) {
+    const std::size_t count = std::min(n - first, group * block);
+    for_each_block<ConcurrencyTag>(count, block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+      std::vector<std::uint32_t> found;
+      lists[b].reserve(std::size_t(double(end - begin) * expected_degree * 1.25));
+      for (std::size_t v = first + begin; v != first + end; ++v) {
+        found.clear();
+        tree.points_in_ball(points[v], search_radius, found);
+        auto keep = std::remove_if(found.begin(), found.end(), [&](std::uint32_t w) {
+          return w == v || CGAL::squared_distance(points[v], points[w]) > h2;
+        });
+        std::sort(found.begin(), keep);
+        lists[b].insert(lists[b].end(), found.begin(), keep);
+        offsets[v + 1] = std::uint32_t(keep - found.begin());
+      }
+    });
+    for (Index_array& list : lists) {
+      if (targets.size() + list.size() >= std::numeric_limits<std::uint32_t>::max())
+        throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges: use a smaller radius");
+      targets.insert(targets.end(), list.begin(), list.end());
+      list = Index_array();
     }
-  });
-  std::uint64_t total = 0;
-  for (const auto& list : lists) total += list.size();
-  if (total >= std::numeric_limits<std::uint32_t>::max())
-    throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges: use a smaller radius");
-  // Room for the edges `add_symmetric_edges` will add to and from the points below the minimum degree.
+  }
   std::uint64_t room = 0;
-  for (std::size_t v = 0; v != points.size(); ++v)
+  for (std::size_t v = 0; v != n; ++v)
     if (offsets[v + 1] < minimum_degree) room += 2 * minimum_degree;
+  targets.reserve(targets.size() + room);  // a copy only if the expected degree was far too low
   std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
-  targets.reserve(offsets.back() + room);
-  targets.resize(offsets.back());
-  for (std::size_t b = 0; b != lists.size(); ++b)
-    std::copy(lists[b].begin(), lists[b].end(), targets.begin() + offsets[std::min(points.size(), b * block)]);
 }
 
 /// The k nearest points of each vertex in `vertices` (within `max_radius`, excluding itself; ties broken by

@@ -3,13 +3,18 @@
 // Arrays of 2 MiB or more are aligned to 2 MiB and marked for transparent huge pages (Linux madvise). On
 // a kernel in the common "madvise" THP mode this makes first touching the memory up to 40 times cheaper
 // than with 4 KiB pages (64 MiB: 0.2 s against 0.005 s on the 2-core build machine), which was a third of the
-// time of building a 1M-point graph. Elsewhere, and for small arrays, it is plain operator new.
+// time of building a 1M-point graph. On Linux they are mapped directly (mmap), not taken from malloc's heap:
+// a freed array goes back to the system at once and reserved but unwritten capacity is not resident, which
+// is what keeps the peak memory of a build that fills one array while freeing others at the sum of what is
+// written (malloc serves such sizes from its heap once its mmap threshold has risen, and keeps them).
+// Elsewhere, and for small arrays, it is plain operator new.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_LARGE_ALLOCATOR_H
 #define DIRFIELD_INTERNAL_LARGE_ALLOCATOR_H
 
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -34,18 +39,39 @@ struct Large_allocator {
     const std::size_t bytes = n * sizeof(T);
     if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
     if (bytes < huge_page) return static_cast<T*>(::operator new(bytes));
-    const std::size_t rounded = (bytes + huge_page - 1) / huge_page * huge_page;
+    const std::size_t rounded = rounded_size(bytes);
+#ifdef __linux__
+    // Map one huge page more than needed and unmap the ends, leaving `rounded` bytes aligned to huge_page.
+    void* mapped = ::mmap(nullptr, rounded + huge_page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (mapped == MAP_FAILED) throw std::bad_alloc();
+    char* begin = static_cast<char*>(mapped);
+    char* aligned = begin + (huge_page - reinterpret_cast<std::uintptr_t>(begin) % huge_page) % huge_page;
+    if (aligned != begin) ::munmap(begin, std::size_t(aligned - begin));
+    if (const std::size_t tail = std::size_t(begin + rounded + huge_page - (aligned + rounded))) ::munmap(aligned + rounded, tail);
+#ifdef MADV_HUGEPAGE
+    ::madvise(aligned, rounded, MADV_HUGEPAGE);  // a hint: failure only means 4 KiB pages
+#endif
+    return reinterpret_cast<T*>(aligned);
+#else
     void* p = std::aligned_alloc(huge_page, rounded);
     if (!p) throw std::bad_alloc();
-#if defined(__linux__) && defined(MADV_HUGEPAGE)
-    ::madvise(p, rounded, MADV_HUGEPAGE);  // a hint: failure only means 4 KiB pages
-#endif
     return static_cast<T*>(p);
+#endif
   }
   void deallocate(T* p, std::size_t n) noexcept {
-    if (n * sizeof(T) < huge_page) ::operator delete(p);
-    else std::free(p);
+    const std::size_t bytes = n * sizeof(T);
+    if (bytes < huge_page) {
+      ::operator delete(p);
+    } else {
+#ifdef __linux__
+      ::munmap(p, rounded_size(bytes));
+#else
+      std::free(p);
+#endif
+    }
   }
+  static std::size_t rounded_size(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
+
   template <class U>
   bool operator==(const Large_allocator<U>&) const noexcept { return true; }
   template <class U>
