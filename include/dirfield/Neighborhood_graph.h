@@ -166,15 +166,21 @@ constexpr double default_maximum_graph_bytes = 4. * (1u << 30);
 
 namespace internal {
 
+/// What `estimate_degree` finds on a sample of vertices spread evenly along the spatial order.
+struct Degree_estimate {
+  double mean = 0;          ///< the mean degree
+  double upper = 0;         ///< the mean plus 3 standard errors: the graph's mean degree is below it but by chance
+  double sparse_upper = 0;  ///< the same bound on the share of the vertices below the minimum degree
+};
+
 /// The radius-h neighbors of every point of `tree`, excluding itself, sorted; CSR arrays.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
 /// The points are searched in blocks, a group of blocks at a time in parallel; each group's lists are then
 /// appended to `targets` and freed, so that only one group's lists exist beside the graph (not a second copy
-/// of all its edges). `targets` is reserved from the expected degree with a margin, and with room for the
-/// edges `add_symmetric_edges` adds to and from the points below the minimum degree; unwritten capacity is
-/// not resident (Large_allocator.h).
+/// of all its edges). `targets` is reserved for the estimate's upper bounds on the edges and on the ones
+/// `add_symmetric_edges` adds to and from the vertices below the minimum degree; past them it grows.
 template <class ConcurrencyTag>
-void radius_neighbors(const Point_array& points, const Point_tree& tree, double h, double expected_degree,
+void radius_neighbors(const Point_array& points, const Point_tree& tree, double h, const Degree_estimate& degree,
                       unsigned minimum_degree, Index_array& offsets, Index_array& targets) {
   const double h2 = h * h;
   const double search_radius = h * (1 + 1e-7);  // a little more, then the exact test
@@ -184,12 +190,12 @@ void radius_neighbors(const Point_array& points, const Point_tree& tree, double 
   std::vector<Index_array> lists(group);
   offsets.assign(n + 1, 0);
   targets.clear();
-  targets.reserve(std::size_t(double(n) * (expected_degree * 1.25 + 2 * minimum_degree)));
+  targets.reserve(std::size_t(double(n) * (degree.upper + 2 * minimum_degree * degree.sparse_upper)));
   for (std::size_t first = 0; first < n; first += group * block) {
     const std::size_t count = std::min(n - first, group * block);
     for_each_block<ConcurrencyTag>(count, block, [&](std::size_t b, std::size_t begin, std::size_t end) {
       std::vector<std::uint32_t> found;
-      lists[b].reserve(std::size_t(double(end - begin) * expected_degree * 1.25));
+      lists[b].reserve(std::size_t(double(end - begin) * degree.mean * 1.25));
       for (std::size_t v = first + begin; v != first + end; ++v) {
         found.clear();
         tree.points_in_ball(points[v], search_radius, found);
@@ -211,7 +217,7 @@ void radius_neighbors(const Point_array& points, const Point_tree& tree, double 
   std::uint64_t room = 0;
   for (std::size_t v = 0; v != n; ++v)
     if (offsets[v + 1] < minimum_degree) room += 2 * minimum_degree;
-  targets.reserve(targets.size() + room);  // a copy only if the expected degree was far too low
+  targets.reserve(targets.size() + room);  // a copy only if the estimate was off
   std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
 }
 
@@ -326,20 +332,31 @@ double average_spacing(const Point_array& points, const Point_tree& tree) {
   return total / double(queries);
 }
 
-/// Estimates the mean degree of a radius-h graph from a sample of vertices, and throws `Resource_error` if
-/// the graph would exceed `max_bytes` or the 32-bit edge index.
-inline double estimate_degree(const Point_array& points, const Point_tree& tree, double h, double max_bytes) {
-  const std::size_t n = points.size(), samples = std::min<std::size_t>(n, 64);
-  double total = 0;
-  for (std::size_t s = 0; s != samples; ++s) total += double(tree.count_in_ball(points[s * n / samples], h));
-  const double edges = total / double(samples) * double(n);
+/// Estimates the degrees of a radius-h graph from up to 1,024 vertices, and throws `Resource_error` if the
+/// graph would exceed `max_bytes` or the 32-bit edge index.
+inline Degree_estimate estimate_degree(const Point_array& points, const Point_tree& tree, double h,
+                                       unsigned minimum_degree, double max_bytes) {
+  const std::size_t n = points.size(), samples = std::min<std::size_t>(n, 1024);
+  double sum = 0, sum2 = 0, sparse = 0;
+  for (std::size_t s = 0; s != samples; ++s) {
+    const double degree = double(tree.count_in_ball(points[s * n / samples], h)) - 1;  // not the vertex itself
+    sum += degree;
+    sum2 += degree * degree;
+    if (degree < minimum_degree) ++sparse;
+  }
+  const double m = double(samples);
+  Degree_estimate estimate;
+  estimate.mean = sum / m;
+  estimate.upper = estimate.mean + 3 * std::sqrt(std::max(0., sum2 / m - estimate.mean * estimate.mean) / m);
+  estimate.sparse_upper = std::min(1., (sparse + 3 * std::sqrt(sparse + 1)) / m);
+  const double edges = estimate.upper * double(n);
   const double bytes = edges * sizeof(std::uint32_t);
   if (bytes > max_bytes || edges >= double(std::numeric_limits<std::uint32_t>::max()))
     throw Resource_error("neighborhood radius " + std::to_string(h) + " gives about " +
-                         std::to_string(std::llround(edges / double(n))) + " neighbors per point; the graph of " +
+                         std::to_string(std::llround(estimate.mean)) + " neighbors per point; the graph of " +
                          std::to_string(n) + " points would need " + std::to_string(std::llround(bytes / 1e6)) +
                          " MB (limit " + std::to_string(std::llround(max_bytes / 1e6)) + " MB): use a smaller radius");
-  return edges / double(n);
+  return estimate;
 }
 
 }  // namespace internal
@@ -409,9 +426,9 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     std::iota(sparse.begin(), sparse.end(), std::uint32_t(0));
     targets.reserve(2 * std::size_t(k) * sorted.size());
   } else {
-    const double degree = internal::estimate_degree(
-        sorted, tree, h, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
     nearest = value_or(np, internal_np::minimum_neighbors, default_minimum_neighbors);
+    const internal::Degree_estimate degree = internal::estimate_degree(
+        sorted, tree, h, nearest, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
     internal::radius_neighbors<ConcurrencyTag>(sorted, tree, h, degree, nearest, offsets, targets);
     for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)
       if (offsets[v + 1] - offsets[v] < nearest) sparse.push_back(v);

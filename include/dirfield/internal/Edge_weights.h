@@ -1,8 +1,8 @@
 // Internal: the weight of every directed edge of the graph in the field's averages (Eq. 2),
 // exp(-|p_i - p|^2 / h^2), and zero for a neighbor whose normal disagrees with the point's by more than the
 // normal-agreement angle: near thin gaps (fingers, an ear close to the head) Euclidean neighbors lie on
-// another sheet of the surface and must not be averaged. Computed once and stored in 16 bits per edge (a
-// float's exponent and its 10 leading mantissa bits, rounded: relative error at most 2^-11): the weights are
+// another sheet of the surface and must not be averaged. Computed once and stored in 16 bits per edge (10
+// mantissa bits, rounded: relative error at most 2^-11, down to 2^-62; below that, fewer): the weights are
 // the largest array of the field's passes after the graph itself, 70 bytes per point at 35 neighbors.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -26,29 +26,26 @@ constexpr double default_normal_agreement_degrees = 60;
 
 namespace internal {
 
-/// A weight in [0, 1] in 16 bits: 0, or a float in [2^-63, 1] with its mantissa rounded to 10 bits. Smaller
-/// weights (exp(-43) and below, beyond 6.6 h) become 0.
+/// A weight in [0, 1] in 16 bits: the upper bits of the float w * 2^-64, whose exponent then fits in 6 bits,
+/// with the mantissa rounded to 10 bits. Decoding is a shift and a multiplication, and 0 stays 0.
 class Weight16 {
  public:
   Weight16() = default;
   explicit Weight16(float w) {
-    if (!(w >= smallest)) return;  // also NaN
+    if (!(w > 0)) return;  // also NaN
+    const float scaled = std::min(w, 1.f) * 0x1p-64f;
     std::uint32_t bits;
-    std::memcpy(&bits, &w, sizeof bits);
-    bits_ = std::uint16_t(((std::min(bits, one_bits) + (1u << 12)) >> 13) - offset);
+    std::memcpy(&bits, &scaled, sizeof bits);
+    bits_ = std::uint16_t((bits + (1u << 12)) >> 13);
   }
   operator float() const {
-    if (bits_ == 0) return 0.f;
-    const std::uint32_t bits = (std::uint32_t(bits_) + offset) << 13;
-    float w;
-    std::memcpy(&w, &bits, sizeof w);
-    return w;
+    const std::uint32_t bits = std::uint32_t(bits_) << 13;
+    float scaled;
+    std::memcpy(&scaled, &bits, sizeof scaled);
+    return scaled * 0x1p64f;
   }
 
  private:
-  static constexpr std::uint32_t one_bits = 0x3f800000u;        // 1.0f
-  static constexpr std::uint32_t offset = (64u << 23) >> 13;  // the float bits of 2^-63, shifted; encodes as 0
-  static constexpr float smallest = 1.0842022e-19f;           // 2^-63 (bits 0x20000000): just above 0
   std::uint16_t bits_ = 0;
 };
 
