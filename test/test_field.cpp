@@ -6,6 +6,7 @@
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/field_analysis.h>
 #include <dirfield/initial_directions.h>
+#include <dirfield/internal/Edge_weights.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
 
@@ -17,6 +18,8 @@
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
 #endif
+
+#include <limits>
 
 using test::mean;
 using test::meridian_deviation;
@@ -299,6 +302,24 @@ TEST_CASE("field: the bunny from a source on the head to a sink under the feet",
   WARN("bunny: " << dirfield::count_spurious(first, discontinuities, graph.radius())
                  << " spurious singularities after the wavefront, "
                  << dirfield::count_spurious(relaxed, discontinuities, graph.radius()) << " after 10 passes");
+}
+
+TEST_CASE("field: edge weights keep 11 significant bits in 16 (Weight16)", "[field][exact]") {
+  using dirfield::internal::Weight16;
+  CHECK(float(Weight16(0.f)) == 0.f);
+  CHECK(float(Weight16(-0.5f)) == 0.f);
+  CHECK(float(Weight16(std::numeric_limits<float>::quiet_NaN())) == 0.f);
+  CHECK(float(Weight16(1.f)) == 1.f);
+  CHECK(float(Weight16(3.f)) == 1.f);
+  CHECK(sizeof(Weight16) == 2);
+  float previous = 1;  // decoding keeps the order
+  for (double x = 0; x <= 42; x += 0.01) {  // exp(-42) = 2^-60.6: every weight of an edge up to 6.4 h
+    const float w = std::exp(float(-x)), decoded = Weight16(w);
+    INFO("x " << x << ": " << w << " decoded " << decoded);
+    CHECK(std::abs(decoded - w) <= w * 0x1p-11f);
+    CHECK(decoded <= previous);
+    previous = decoded;
+  }
 }
 
 TEST_CASE("field: bad input gets a clear error", "[field][errors]") {

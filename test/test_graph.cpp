@@ -11,6 +11,7 @@
 #include <tbb/global_control.h>
 #endif
 
+#include <numeric>
 #include <set>
 
 using dirfield::Neighborhood_graph;
@@ -18,11 +19,18 @@ namespace params = dirfield::parameters;
 
 namespace {
 
+/// Every pair within h, found by a sweep along x (every pair closer than h in x is tested).
 std::vector<std::set<std::size_t>> brute_force_radius(const std::vector<test::Point>& points, double h) {
+  std::vector<std::size_t> by_x(points.size());
+  std::iota(by_x.begin(), by_x.end(), std::size_t(0));
+  std::sort(by_x.begin(), by_x.end(), [&](std::size_t a, std::size_t b) { return points[a].x() < points[b].x(); });
   std::vector<std::set<std::size_t>> sets(points.size());
-  for (std::size_t i = 0; i != points.size(); ++i)
-    for (std::size_t j = 0; j != points.size(); ++j)
-      if (i != j && CGAL::squared_distance(points[i], points[j]) <= h * h) sets[i].insert(j);
+  for (std::size_t a = 0; a != by_x.size(); ++a)
+    for (std::size_t b = a + 1; b != by_x.size() && points[by_x[b]].x() - points[by_x[a]].x() <= h; ++b)
+      if (CGAL::squared_distance(points[by_x[a]], points[by_x[b]]) <= h * h) {
+        sets[by_x[a]].insert(by_x[b]);
+        sets[by_x[b]].insert(by_x[a]);
+      }
   return sets;
 }
 
@@ -60,6 +68,21 @@ TEST_CASE("radius graph: neighbor lists equal a brute-force radius search on 2k 
     CHECK(graph.radius() == h);
     CHECK(test::neighbor_sets(graph) == brute_force_radius(points, h));
   }
+}
+
+// 30k points are searched in 4 groups of 8 blocks (Neighborhood_graph.h), their lists appended in order.
+TEST_CASE("radius graph: on 30k points the lists equal a brute-force search and hold no spare capacity", "[graph]") {
+  const auto points = test::cube_samples(30000, 11);
+  const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_radius(0.06).minimum_neighbors(0));
+  CHECK(test::neighbor_sets(graph) == brute_force_radius(points, 0.06));
+  // Reserved from sampled degrees (the mean plus 3 standard errors): within 5% of the edges.
+  const double exact = double(graph.number_of_vertices()) * (sizeof(test::Point) + 2 * sizeof(std::uint32_t)) +
+                       double(graph.number_of_edges() + 1) * sizeof(std::uint32_t);
+  const double mean_degree = double(graph.number_of_edges()) / double(graph.number_of_vertices());
+  INFO("mean degree " << mean_degree << ", graph " << graph.memory_bytes() << " bytes, exact " << exact);
+  CHECK(mean_degree > 15);
+  CHECK(double(graph.memory_bytes()) >= exact);
+  CHECK(double(graph.memory_bytes()) <= exact + 0.05 * double(graph.number_of_edges()) * sizeof(std::uint32_t));
 }
 
 TEST_CASE("radius graph: sparse points are joined to their nearest neighbors, both ways", "[graph]") {

@@ -208,8 +208,11 @@ void radius_neighbors(const Point_array& points, const Point_tree& tree, double 
       }
     });
     for (Index_array& list : lists) {
-      if (targets.size() + list.size() >= std::numeric_limits<std::uint32_t>::max())
+      const std::size_t size = targets.size() + list.size();
+      if (size >= std::numeric_limits<std::uint32_t>::max())
         throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges: use a smaller radius");
+      if (size > targets.capacity())  // the estimate was low: extrapolate from the points searched
+        targets.reserve(std::size_t(double(size) * double(n) / double(first + count) * 1.02));
       targets.insert(targets.end(), list.begin(), list.end());
       list = Index_array();
     }
@@ -332,14 +335,18 @@ double average_spacing(const Point_array& points, const Point_tree& tree) {
   return total / double(queries);
 }
 
-/// Estimates the degrees of a radius-h graph from up to 1,024 vertices, and throws `Resource_error` if the
-/// graph would exceed `max_bytes` or the 32-bit edge index.
+/// Estimates the degrees of a radius-h graph from 1,024 vertices drawn by a fixed hash (evenly spaced ones
+/// along the spatial order were biased: 3% low on a cube), and throws `Resource_error` if the graph would
+/// exceed `max_bytes` or the 32-bit edge index.
 inline Degree_estimate estimate_degree(const Point_array& points, const Point_tree& tree, double h,
                                        unsigned minimum_degree, double max_bytes) {
-  const std::size_t n = points.size(), samples = std::min<std::size_t>(n, 1024);
+  const std::size_t n = points.size(), samples = 1024;
   double sum = 0, sum2 = 0, sparse = 0;
-  for (std::size_t s = 0; s != samples; ++s) {
-    const double degree = double(tree.count_in_ball(points[s * n / samples], h)) - 1;  // not the vertex itself
+  for (std::uint64_t s = 0; s != samples; ++s) {
+    std::uint64_t x = (s + 1) * 0x9e3779b97f4a7c15ull;  // splitmix64's finalizer
+    x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+    x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+    const double degree = double(tree.count_in_ball(points[(x ^ (x >> 31)) % n], h)) - 1;  // not the vertex itself
     sum += degree;
     sum2 += degree * degree;
     if (degree < minimum_degree) ++sparse;
