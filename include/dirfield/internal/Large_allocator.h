@@ -45,9 +45,10 @@ struct Large_allocator {
     void* mapped = ::mmap(nullptr, rounded + huge_page, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (mapped == MAP_FAILED) throw std::bad_alloc();
     char* begin = static_cast<char*>(mapped);
-    char* aligned = begin + (huge_page - reinterpret_cast<std::uintptr_t>(begin) % huge_page) % huge_page;
-    if (aligned != begin) ::munmap(begin, std::size_t(aligned - begin));
-    if (const std::size_t tail = std::size_t(begin + rounded + huge_page - (aligned + rounded))) ::munmap(aligned + rounded, tail);
+    const std::size_t head = (huge_page - reinterpret_cast<std::uintptr_t>(begin) % huge_page) % huge_page;
+    char* aligned = begin + head;
+    if (head != 0) ::munmap(begin, head);
+    ::munmap(aligned + rounded, huge_page - head);  // the tail: what the head did not take of the extra page
 #ifdef MADV_HUGEPAGE
     ::madvise(aligned, rounded, MADV_HUGEPAGE);  // a hint: failure only means 4 KiB pages
 #endif
