@@ -85,6 +85,29 @@ TEST_CASE("radius graph: on 30k points the lists equal a brute-force search and 
   CHECK(double(graph.memory_bytes()) <= exact + 0.05 * double(graph.number_of_edges()) * sizeof(std::uint32_t));
 }
 
+// The search bins points in cubes of side h (internal/Cell_grid.h), or takes the kd-tree where the extent
+// spans more than 2^20 of them; both must give the exact lists, on a cube's faces too.
+TEST_CASE("radius graph: exact on a lattice at spacing h, on a plane, and with a radius tiny against the extent", "[graph]") {
+  std::vector<test::Point> lattice;  // distances of exactly h, and points on the cubes' faces
+  for (int i = 0; i != 12; ++i)
+    for (int j = 0; j != 12; ++j)
+      for (int k = 0; k != 12; ++k) lattice.emplace_back(0.25 * i, 0.25 * j, 0.25 * k);
+  const auto on_lattice = dirfield::build_neighborhood_graph(lattice, params::neighbor_radius(0.25).minimum_neighbors(0));
+  CHECK(test::neighbor_sets(on_lattice) == brute_force_radius(lattice, 0.25));
+  CHECK(on_lattice.number_of_edges() == 6 * 12 * 12 * 11);  // each of 3 axes: 12 x 12 lines of 11 edges, both ways
+
+  std::vector<test::Point> plane, far_apart;
+  for (const auto& p : test::cube_samples(3000, 12)) {
+    plane.emplace_back(p.x(), p.y(), 0.5);
+    far_apart.push_back(p);
+    far_apart.emplace_back(p.x() + 3e6, p.y(), p.z());  // 6e7 radii away: the kd-tree's search
+  }
+  CHECK(test::neighbor_sets(dirfield::build_neighborhood_graph(plane, params::neighbor_radius(0.04).minimum_neighbors(0))) ==
+        brute_force_radius(plane, 0.04));
+  CHECK(test::neighbor_sets(dirfield::build_neighborhood_graph(far_apart, params::neighbor_radius(0.05).minimum_neighbors(0))) ==
+        brute_force_radius(far_apart, 0.05));
+}
+
 TEST_CASE("radius graph: sparse points are joined to their nearest neighbors, both ways", "[graph]") {
   // With h = 0.05 most of the 2k points have fewer than 6 neighbors within h.
   const auto points = test::cube_samples(2000, 8);
