@@ -197,7 +197,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
         ++result.random_choices;
       } else if (center != internal::no_cell) {
         internal::Planar f{0, 0};
-        internal::flatten(graph.point(center), field.normal(center), result.axis[center], graph.point(v), result.texel_spacing, f);
+        internal::Flattening(graph.point(center), field.normal(center), result.axis[center], result.texel_spacing)(graph.point(v), f);
         const auto width = std::uint32_t(torus.width());
         result.source[v] = torus.pixel(int(result.source[center] % width) + int(std::lround(f.x)),
                                        int(result.source[center] / width) - int(std::lround(f.y)));

@@ -8,6 +8,7 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/internal/Cell_grid.h>
 #include <dirfield/internal/Point_tree.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/internal/tangent.h>
@@ -17,6 +18,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -113,16 +115,26 @@ inline std::size_t texture_axes(const Neighborhood_graph& graph, const Direction
   return undirected;
 }
 
-/// q flattened onto the tangent plane at p (its normal and the grid's x axis): the direction to q projected
-/// onto the plane and scaled to the true distance, in spacings. False where q lies straight above or below p.
-inline bool flatten(const Point& p, const Vector& normal, const Vector& axis, const Point& q, double spacing, Planar& out) {
-  const Vector offset = q - p, tangent = project(offset, normal);
-  const double tangent_length = std::sqrt(tangent.squared_length());
-  if (!(tangent_length > 1e-12 * spacing)) return false;
-  const double scale = std::sqrt(offset.squared_length()) / (tangent_length * spacing);
-  out = {tangent * axis * scale, tangent * CGAL::cross_product(normal, axis) * scale};
-  return true;
-}
+/// Points flattened onto the tangent plane at p (its normal and the grid's x axis): the direction to q
+/// projected onto the plane and scaled to the true distance, in spacings.
+struct Flattening {
+  Point p;
+  Vector normal, axis, side;  // side = normal x axis, the grid's y axis
+  double spacing;
+
+  Flattening(const Point& p, const Vector& normal, const Vector& axis, double spacing)
+      : p(p), normal(normal), axis(axis), side(CGAL::cross_product(normal, axis)), spacing(spacing) {}
+
+  /// False where q lies straight above or below p.
+  bool operator()(const Point& q, Planar& out) const {
+    const Vector offset = q - p, tangent = project(offset, normal);
+    const double tangent_length = std::sqrt(tangent.squared_length());
+    if (!(tangent_length > 1e-12 * spacing)) return false;
+    const double scale = std::sqrt(offset.squared_length()) / (tangent_length * spacing);
+    out = {tangent * axis * scale, tangent * side * scale};
+    return true;
+  }
+};
 
 /// Per vertex, N * N cells (row j + r, column i + r; r = (N - 1) / 2): the neighbor (with a normal on the
 /// same side) whose flattened position is closest to the cell within 2 spacings, or `no_cell` (and at the
@@ -149,23 +161,31 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
     std::uint32_t vertex;
     double x, y;
   };
+  std::optional<Cell_grid> cell_grid;  // faster than the kd-tree for these searches of one radius
+  if (Cell_grid::usable(graph.points(), reach)) cell_grid.emplace(graph.points(), reach);
   for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::uint32_t> found;
+    Cell_grid::Runs runs;
     std::vector<int> bucket_of, start(std::size_t(buckets * buckets + 1));
     std::vector<Flat> flat, sorted;
     for (std::size_t v = begin; v != end; ++v) {
       const Point& p = graph.point(Neighborhood_graph::Vertex(v));
       const Vector& normal = field.normal(Neighborhood_graph::Vertex(v));
       found.clear();
-      tree.points_in_ball(p, reach, found);
+      if (cell_grid)
+        cell_grid->points_in_ball(p, reach, runs, found);
+      else
+        tree.points_in_ball(p, reach, found);
       flat.clear();
       bucket_of.clear();
       std::fill(start.begin(), start.end(), 0);
+      const Flattening flatten(p, normal, axis[v], spacing);
       for (const std::uint32_t q : found) {
         Planar f;
         // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
-        if (q == v || field.normal(q) * normal <= 0 || !flatten(p, normal, axis[v], graph.point(q), spacing, f)) continue;
-        const long bi = std::lround(f.x) + reach_cells, bj = std::lround(f.y) + reach_cells;
+        if (q == v || field.normal(q) * normal <= 0 || !flatten(graph.point(q), f)) continue;
+        // Rounded to the nearest bucket (std::lround is a library call, and any rounding within 0.5 will do).
+        const long bi = long(std::floor(f.x + 0.5)) + reach_cells, bj = long(std::floor(f.y + 0.5)) + reach_cells;
         if (bi < 0 || bj < 0 || bi >= buckets || bj >= buckets) continue;
         flat.push_back({q, f.x, f.y});
         bucket_of.push_back(int(bj * buckets + bi));
