@@ -76,10 +76,12 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
 namespace internal {
 
 /// The multiresolution part of `relax_directions`: relaxes the coarser levels and prolongs the result into
-/// `field`; returns the number of coarser levels.
+/// `field`; returns the number of coarser levels. `graph_weights` gets the given graph's edge weights if the
+/// prolongation computed them (they depend on the normals alone, and the passes that follow reuse them).
 template <class ConcurrencyTag, class NamedParameters>
 std::size_t relax_coarser_levels(const Neighborhood_graph& graph, Direction_field& field, const Guide* guide,
-                                 double guide_weight, std::size_t passes, const NamedParameters& np) {
+                                 double guide_weight, std::size_t passes, const NamedParameters& np,
+                                 Edge_weights& graph_weights) {
   using parameters::value_or;
   const double min_cos = normal_agreement_cos(np);
   const std::size_t coarsest_points =
@@ -113,9 +115,10 @@ std::size_t relax_coarser_levels(const Neighborhood_graph& graph, Direction_fiel
       relax_directions<ConcurrencyTag>(level.graph, level.field, level_np);
     const Neighborhood_graph& finer_graph = l == 0 ? graph : hierarchy.levels[l - 1].graph;
     Direction_field& finer_field = l == 0 ? field : hierarchy.levels[l - 1].field;
-    const Edge_weights weights = edge_weights<ConcurrencyTag>(finer_graph, finer_field, finer_graph.radius(), min_cos);
+    Edge_weights weights = edge_weights<ConcurrencyTag>(finer_graph, finer_field, finer_graph.radius(), min_cos);
     set_from_powers<ConcurrencyTag>(
         finer_field, prolong<ConcurrencyTag>(finer_graph, finer_field, weights, level, field_powers<ConcurrencyTag>(level.field)));
+    if (l == 0) graph_weights = std::move(weights);
   }
   return hierarchy.levels.size();
 }
@@ -157,14 +160,14 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   }
 
   Relaxation_result result;
+  internal::Edge_weights weights;
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::multiresolution_t>::value) {
     if (value_or(np, internal_np::multiresolution, false)) {
       if (!radii.empty()) throw Invalid_input("relaxation_radii cannot be combined with multiresolution");
       result.levels += internal::relax_coarser_levels<ConcurrencyTag>(graph, field, options.guide, options.guide_weight,
-                                                                      passes, np);
+                                                                      passes, np, weights);
     }
   }
-  internal::Edge_weights weights;
   auto weights_for_pass = [&](std::size_t pass) {
     const double h = radii.empty() ? graph.radius() : radii[std::min(pass, radii.size() - 1)];
     if (weights.weight.empty() || weights.radius != h)

@@ -137,10 +137,10 @@ Field_hierarchy build_field_hierarchy(const Neighborhood_graph& graph, const Dir
 }
 
 /// The rotation (a unit complex number, raised to the power N) that transports tangent vectors from w's frame
-/// into v's.
-inline Planar transport_rotation(const Vector& nv, const Vector& nw, int symmetry) {
-  const Frame fv(nv), fw(nw);
-  Planar r = fv.coordinates(transport(fw.e1, nw, nv));
+/// into v's (`fv`, the frame of v's normal).
+inline Planar transport_rotation(const Frame& fv, const Vector& nw, int symmetry) {
+  const Frame fw(nw);
+  Planar r = fv.coordinates(transport(fw.e1, nw, fv.n));
   const double l = std::sqrt(r.squared_length());
   if (!(l > 0)) return {};
   return power(r * (1 / l), symmetry);
@@ -172,13 +172,14 @@ std::vector<Planar> prolong(const Neighborhood_graph& fine_graph, const Directio
       out[v] = coarse_values[coarse.coarse_of[v]];
       return;
     }
+    const Frame frame(fine_field.normal(v));
     Planar sum;
     double sw = 0;
     std::size_t e = fine_graph.first_edge(v);
     for (const Vertex w : fine_graph.neighbors(v)) {
       const double weight = fine_weights.weight[e++];
       if (weight == 0 || coarse.coarse_of[w] == not_chosen) continue;
-      const Planar r = transport_rotation(fine_field.normal(v), fine_field.normal(w), N);
+      const Planar r = transport_rotation(frame, fine_field.normal(w), N);
       sum += complex_product(r, coarse_values[coarse.coarse_of[w]]) * weight;
       sw += weight;
     }

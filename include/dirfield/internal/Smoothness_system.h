@@ -82,11 +82,12 @@ class Smoothness_system {
     options.guide_weight = guide_weight;
     for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
       const auto v = Vertex(i);
+      const Frame frame(field.normal(v));
       std::size_t e = graph.first_edge(v);
       double sum = 0;
       for (const Vertex w : graph.neighbors(v)) {
         const double weight = weights.weight[e];
-        const Planar r = weight > 0 ? transport_rotation(field.normal(v), field.normal(w), N) : Planar{};
+        const Planar r = weight > 0 ? transport_rotation(frame, field.normal(w), N) : Planar{};
         s.coefficient_[e++] = std::complex<float>(float(r.x * weight), float(r.y * weight));
         sum += weight;
       }
