@@ -161,8 +161,15 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
     std::uint32_t vertex;
     double x, y;
   };
-  std::optional<Cell_grid> cell_grid;  // faster than the kd-tree for these searches of one radius
-  if (Cell_grid::usable(graph.points(), reach)) cell_grid.emplace(graph.points(), reach);
+  // The searches of one radius from a Cell_grid (faster than the kd-tree), with the normals copied into its
+  // order so that a ball's points and normals are read in sequence.
+  std::optional<Cell_grid> cell_grid;
+  Vector_array cube_normals;
+  if (Cell_grid::usable(graph.points(), reach)) {
+    cell_grid.emplace(graph.points(), reach);
+    cube_normals.resize(n);
+    for (std::uint32_t k = 0; k != n; ++k) cube_normals[k] = field.normal(cell_grid->index(k));
+  }
   for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::uint32_t> found;
     Cell_grid::Runs runs;
@@ -173,24 +180,31 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
       const Vector& normal = field.normal(Neighborhood_graph::Vertex(v));
       found.clear();
       if (cell_grid)
-        cell_grid->points_in_ball(p, reach, runs, found);
+        cell_grid->positions_in_ball(p, reach, runs, found);
       else
         tree.points_in_ball(p, reach, found);
-      flat.clear();
-      bucket_of.clear();
-      std::fill(start.begin(), start.end(), 0);
+      // Without branches (about a tenth of the ball lies outside the buckets, in no predictable order): each
+      // point is written, and kept by advancing the count.
+      flat.resize(found.size());
+      bucket_of.resize(found.size());
+      std::size_t kept = 0;
       const Flattening flatten(p, normal, axis[v], spacing);
-      for (const std::uint32_t q : found) {
-        Planar f;
-        // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
-        if (q == v || field.normal(q) * normal <= 0 || !flatten(graph.point(q), f)) continue;
+      for (const std::uint32_t k : found) {
+        const std::uint32_t q = cell_grid ? cell_grid->index(k) : k;
+        const Vector& q_normal = cell_grid ? cube_normals[k] : field.normal(q);
+        Planar f{0, 0};
+        const bool flat_ok = flatten(cell_grid ? cell_grid->point(k) : graph.point(q), f);
         // Rounded to the nearest bucket (std::lround is a library call, and any rounding within 0.5 will do).
         const long bi = long(std::floor(f.x + 0.5)) + reach_cells, bj = long(std::floor(f.y + 0.5)) + reach_cells;
-        if (bi < 0 || bj < 0 || bi >= buckets || bj >= buckets) continue;
-        flat.push_back({q, f.x, f.y});
-        bucket_of.push_back(int(bj * buckets + bi));
-        ++start[std::size_t(bucket_of.back() + 1)];
+        flat[kept] = {q, f.x, f.y};
+        bucket_of[kept] = int(bj * buckets + bi);
+        // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
+        kept += flat_ok & (q != v) & (q_normal * normal > 0) & (bi >= 0) & (bj >= 0) & (bi < buckets) & (bj < buckets);
       }
+      flat.resize(kept);
+      bucket_of.resize(kept);
+      std::fill(start.begin(), start.end(), 0);
+      for (const int b : bucket_of) ++start[std::size_t(b + 1)];
       for (std::size_t b = 1; b != start.size(); ++b) start[b] += start[b - 1];
       sorted.resize(flat.size());
       {
