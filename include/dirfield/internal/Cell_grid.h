@@ -93,32 +93,19 @@ class Cell_grid {
   /// Appends to `out` the indices of the points q with squared_distance(center, q) <= radius^2 (the test of
   /// CGAL's Fuzzy_sphere with epsilon 0), for a radius at most the grid's; `runs` caches the last cube's runs.
   void points_in_ball(const Point& center, double radius, Runs& runs, std::vector<std::uint32_t>& out) const {
-    in_ball(center, radius, runs, out, index_.data());
-  }
-  /// The same, as positions in cube order (see `point` and `index`): data kept in that order is then read
-  /// in sequence, not scattered over the whole point set.
-  void positions_in_ball(const Point& center, double radius, Runs& runs, std::vector<std::uint32_t>& out) const {
-    in_ball(center, radius, runs, out, static_cast<const std::uint32_t*>(nullptr));
-  }
-  const Point& point(std::uint32_t k) const { return points_[k]; }  ///< the point at position k of cube order
-  std::uint32_t index(std::uint32_t k) const { return index_[k]; }  ///< its index in the given points
-
- private:
-  // Appends index[k] (or k if index is null) for the positions k in the ball.
-  void in_ball(const Point& center, double radius, Runs& runs, std::vector<std::uint32_t>& out,
-               const std::uint32_t* index) const {
     runs_around(center, runs);
     const double r2 = radius * radius;
     std::size_t kept = out.size();
     out.resize(kept + runs.points());
     for (int r = 0; r != runs.count; ++r)
       for (std::uint32_t k = runs.begin[std::size_t(r)]; k != runs.end[std::size_t(r)]; ++k) {
-        out[kept] = index ? index[k] : k;  // without a branch: about a quarter of the points are kept
+        out[kept] = index_[k];  // without a branch: about a quarter of the points are kept
         kept += CGAL::squared_distance(center, points_[k]) <= r2;
       }
     out.resize(kept);
   }
 
+ private:
   // The runs for the ball of the radius around p; `runs` is a cache: kept if p is in its cube.
   void runs_around(const Point& p, Runs& runs) const {
     const std::uint64_t cube = cube_number(p);

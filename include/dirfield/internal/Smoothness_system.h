@@ -94,7 +94,7 @@ class Smoothness_system {
       s.diagonal_[v] = sum;
       if (field.is_constrained(v) && field.is_directed(v)) {
         s.state_[v] = fixed;
-        s.fixed_[v] = to_complex(power(Frame(field.normal(v)).coordinates(field.direction(v)), N));
+        s.fixed_[v] = to_complex(power(frame.coordinates(field.direction(v)), N));
       } else if (const Vector g = guide_at(field, options, v); g != CGAL::NULL_VECTOR) {
         const double a = guide_weight * guide->confidence_of(v) * sum;
         if (a > 0) {

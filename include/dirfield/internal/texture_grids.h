@@ -161,15 +161,9 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
     std::uint32_t vertex;
     double x, y;
   };
-  // The searches of one radius from a Cell_grid (faster than the kd-tree), with the normals copied into its
-  // order so that a ball's points and normals are read in sequence.
+  // The searches of one radius from a Cell_grid (faster than the kd-tree).
   std::optional<Cell_grid> cell_grid;
-  Vector_array cube_normals;
-  if (Cell_grid::usable(graph.points(), reach)) {
-    cell_grid.emplace(graph.points(), reach);
-    cube_normals.resize(n);
-    for (std::uint32_t k = 0; k != n; ++k) cube_normals[k] = field.normal(cell_grid->index(k));
-  }
+  if (Cell_grid::usable(graph.points(), reach)) cell_grid.emplace(graph.points(), reach);
   for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::uint32_t> found;
     Cell_grid::Runs runs;
@@ -180,7 +174,7 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
       const Vector& normal = field.normal(Neighborhood_graph::Vertex(v));
       found.clear();
       if (cell_grid)
-        cell_grid->positions_in_ball(p, reach, runs, found);
+        cell_grid->points_in_ball(p, reach, runs, found);
       else
         tree.points_in_ball(p, reach, found);
       // Without branches (about a tenth of the ball lies outside the buckets, in no predictable order): each
@@ -189,17 +183,15 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
       bucket_of.resize(found.size());
       std::size_t kept = 0;
       const Flattening flatten(p, normal, axis[v], spacing);
-      for (const std::uint32_t k : found) {
-        const std::uint32_t q = cell_grid ? cell_grid->index(k) : k;
-        const Vector& q_normal = cell_grid ? cube_normals[k] : field.normal(q);
+      for (const std::uint32_t q : found) {
         Planar f{0, 0};
-        const bool flat_ok = flatten(cell_grid ? cell_grid->point(k) : graph.point(q), f);
+        const bool flat_ok = flatten(graph.point(q), f);
         // Rounded to the nearest bucket (std::lround is a library call, and any rounding within 0.5 will do).
         const long bi = long(std::floor(f.x + 0.5)) + reach_cells, bj = long(std::floor(f.y + 0.5)) + reach_cells;
         flat[kept] = {q, f.x, f.y};
         bucket_of[kept] = int(bj * buckets + bi);
         // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
-        kept += flat_ok & (q != v) & (q_normal * normal > 0) & (bi >= 0) & (bj >= 0) & (bi < buckets) & (bj < buckets);
+        kept += flat_ok & (q != v) & (field.normal(q) * normal > 0) & (bi >= 0) & (bj >= 0) & (bi < buckets) & (bj < buckets);
       }
       flat.resize(kept);
       bucket_of.resize(kept);
