@@ -68,19 +68,17 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
                  << ", p99 " << test::quantile(e, 0.99) << ", max " << test::quantile(e, 1) << "; "
                  << on_a.fan->number_of_lines() << " + " << on_b.fan->number_of_lines() << " fan streamlines");
   CHECK(m.unmapped == 0);
-  // The issue's target is 1% for every point. One source and one sink: mean 0.15%, p99 0.40%, max 0.85%
-  // (met; with the potential itself as progress, not its area-balanced labels, the max was 1.05%); two of
-  // each: mean 0.52%, p99 1.2%, max 1.4% (missed: across the field in one sector, the streamline leaving
-  // the matched angle 0.8 degrees beside; with the potential as progress 9.6%, beside the saddles).
-  if (ds.size() == 2) {
-    CHECK(test::mean(e) < 0.002);
-    CHECK(test::quantile(e, 0.99) < 0.005);
-    CHECK(test::quantile(e, 1) < 0.01);
-  } else {
-    CHECK(test::mean(e) < 0.007);
-    CHECK(test::quantile(e, 0.99) < 0.015);
-    CHECK(test::quantile(e, 1) < 0.02);
-  }
+  // The issue's target is 1% for every point. One source and one sink: mean 0.13%, p99 0.41%, max 0.73%;
+  // two of each: mean 0.14%, p99 0.43%, max 0.76%. With two of each, the angles read at the radius plus
+  // 2 h (0.27 and 0.24 of the spheres' radii) made the mean 0.52%, and without the saddles' discs the
+  // points nearest the saddles were 1.4% off (1.9% with the smooth progress).
+  CHECK(test::mean(e) < 0.002);
+  CHECK(test::quantile(e, 0.99) < 0.005);
+  CHECK(test::quantile(e, 1) < 0.01);
+  // The saddles the map found (at the poles, where the separatrices meet), both kept.
+  const auto saddles = a_to_b.saddles();
+  CHECK(saddles.size() == (ds.size() == 2 ? 0u : 2u));
+  for (const auto& q : saddles) CHECK(std::abs(std::abs(q.z()) - 1) + std::hypot(q.x(), q.y()) < 0.02);
 
   // Back from the images: the round trip lands on the start.
   std::vector<test::Point> images;
@@ -201,7 +199,7 @@ TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
     return;
   }
   CHECK(double(cover.flipped) <= 0.001 * double(cover.triangles));
-  // The issue also asks for no flipped triangle outside the spheres: missed (the count is printed above).
+  CHECK(cover.flipped_outside == 0);
   CHECK(std::abs(cover.signed_area - 1) <= 0.01);
   CHECK(std::abs(cover.unsigned_area - 1) <= 0.02);
 

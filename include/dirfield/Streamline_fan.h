@@ -11,10 +11,15 @@
 // discontinuities are re-centered there, so that every sphere meets the surface in a circle of its radius)
 // at `fan_angles` (default 64) equal angles and run forward with trace_streamline's named parameters
 // (`Integrator::rk4` unless `integrator` says otherwise). A streamline's angle coordinate theta is read
-// where it crosses the circle of the source's radius plus twice the sampler's radius, about the center, in
-// the frame polar_parameterization.h uses: nearer the rim, the discretization error of the field around
-// the constrained disc is magnified by 1 / distance (on the unit sphere, 20k samples: 2.2 degrees mean
-// deviation from the longitude at the rim, 0.6 when read at the circle). Its progress runs from 0 where it
+// where it crosses the reading circle about the center, in the frame polar_parameterization.h uses: at
+// three times the source's radius, or at its radius plus twice the sampler's if that is farther. Not at
+// the rim: there the discretization error of the field around the constrained disc is magnified by
+// 1 / distance (on the unit sphere, 20k samples: 2.2 degrees mean deviation from the longitude at the
+// rim, 0.6 at the circle). In units of the radius: where the other discontinuities bend the streamlines,
+// two surfaces agree on the angles only where they read them at the same share of the way (unit sphere
+// onto the sphere of radius 2, two sources and two sinks, 20k and 30k samples: read at the radius plus
+// 2 h, 0.27 and 0.24 radii of the sphere, the angles differed by 0.027 rad and the images by 1.4% of the
+// radius; at three radii, 0.44% at the 99th percentile). Its progress runs from 0 where it
 // leaves the source's sphere to 1 where it enters a sink's: the fraction of its length, or, given a scalar
 // that grows along the streamlines (`line_progress`, a callable `double(const Point&)` such as a
 // Scalar_sampler of the harmonic potential), that scalar, mapped affinely per source and sink to 0 and 1
@@ -147,6 +152,8 @@ class Streamline_fan {
   using Vector = internal::Vector;  ///< the library's 3D vector type
   /// Neighbors closer in angle than this are not split further (the resolution of a separatrix).
   static constexpr double minimum_angle = 1e-5;
+  /// The reading circle's radius in source radii (at least the radius plus twice the sampler's).
+  static constexpr double reading_radii = 3;
 
   /// Traces the fans of the sources among the named parameter `discontinuities` (with `fan_angles`,
   /// `fan_spacing`, `maximum_fan_lines`, `line_progress` and trace_streamline's named parameters). The
@@ -243,6 +250,8 @@ class Streamline_fan {
   bool angles_read_at_rim() const { return angles_at_rim_; }
   /// The `fan_spacing`: neighbors farther apart than this at equal progress got a streamline between them.
   double spacing() const { return spacing_; }
+  /// The radius of the field sampler's support, the scale of the field's resolution.
+  double sampler_radius() const { return sample_->radius(); }
   /// The surface projection the fan was built with.
   const SurfaceProjection& projection() const { return *project_; }
 
@@ -294,6 +303,39 @@ class Streamline_fan {
 
   /// Sectors narrower than this (radians) are merged into their neighbors (see `sectors`).
   static constexpr double minimum_sector_angle = 1e-3;
+
+  /// The saddle that source i's separatrix at angle theta (a sector boundary, see `sectors`) runs into:
+  /// where the nearest fan streamlines on either side of theta that reach a sink (two different sinks)
+  /// have parted by twice the fan spacing at equal progress, their midpoint, projected onto the surface.
+  /// Past a saddle its two outgoing separatrices leave in opposite directions, and points at equal
+  /// progress lie symmetrically on them, so the midpoint is the saddle up to their curvature. Nothing if
+  /// both reach the same sink, or they never part.
+  std::optional<Surface_point> saddle_at(std::size_t source, double theta) const {
+    const Bracket near = bracket(source, theta);
+    if (!near.a) return std::nullopt;
+    const auto& lines = lines_[source];
+    const std::size_t n = lines.size(), ia = std::size_t(near.a - lines.data()), ib = std::size_t(near.b - lines.data());
+    const Fan_line *a = nullptr, *b = nullptr;
+    for (std::size_t d = 0; d != std::min<std::size_t>(16, n); ++d) {
+      if (!a && lines[(ia + n - d) % n].sink >= 0) a = &lines[(ia + n - d) % n];
+      if (!b && lines[(ib + d) % n].sink >= 0) b = &lines[(ib + d) % n];
+    }
+    if (!a || !b || a->sink == b->sink) return std::nullopt;
+    const double parted = 2 * spacing_;
+    const auto gap = [&](double along) { return std::sqrt(CGAL::squared_distance(a->at(along), b->at(along))) - parted; };
+    // The first of a's vertices where they have parted, then bisection on the progress before it.
+    const auto& progress = a->progress;
+    std::size_t v = 0;
+    while (v != progress.size() && gap(progress[v]) <= 0) ++v;
+    if (v == 0 || v == progress.size()) return std::nullopt;
+    double low = progress[v - 1], high = progress[v];
+    for (int step = 0; step != 30; ++step) {
+      const double middle = (low + high) / 2;
+      (gap(middle) > 0 ? high : low) = middle;
+    }
+    const Point pa = a->at(high), pb = b->at(high);
+    return (*project_)(pa + (pb - pa) / 2);
+  }
 
   /// p's polar coordinates.
   Fan_coordinates locate(const Point& p) const {
@@ -471,7 +513,8 @@ class Streamline_fan {
     if (s.points.empty()) return line;
     line.up = frame.distance(s.points.front());
     // The angle coordinate, where the streamline crosses the reading circle (linear between vertices).
-    const double reading = discontinuities_[source].radius + reading_margin_;
+    const double radius = discontinuities_[source].radius;
+    const double reading = std::max(reading_radii * radius, radius + reading_margin_);
     for (std::size_t v = 1; v < s.points.size(); ++v) {
       const double d0 = frame.distance(s.points[v - 1]), d1 = frame.distance(s.points[v]);
       if (d1 < reading) continue;

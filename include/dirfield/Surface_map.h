@@ -25,6 +25,13 @@
 // even where the sectors' sizes differ between the shapes. A source whose sequences differ is reported
 // (`unmatched_sources`) and its points are unmapped, as are points the fan does not reach.
 //
+// Where sectors meet, their boundaries are separatrices that run into saddles, and the k-th boundary of A's
+// source goes with the k-th of B's: the saddles are matched too (`saddles`). Around a saddle the polar
+// coordinates hardly tell points apart (they vary with the square of the distance), so points of A within
+// A's sampler radius of one map by its disc: the rim's image in p's direction, scaled toward B's saddle by
+// p's distance over the radius. A disc is kept only where its rim's image winds once around B's saddle (on
+// the bunny with two sources and two sinks neither is; there the fan's map stays).
+//
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_SURFACE_MAP_H
 #define DIRFIELD_SURFACE_MAP_H
@@ -92,6 +99,11 @@ class Surface_map {
       for (std::size_t k = 0; k != ra[kind].size(); ++k) match_[ra[kind][k]] = int(rb[kind][k]);
     sectors_.resize(da.size());
     for (const std::size_t i : ra[0]) match_sectors(i, std::size_t(match_[i]));
+    saddle_radius_ = a.sampler_radius();
+    for (const std::size_t i : ra[0]) match_saddles(i, std::size_t(match_[i]));
+    // A disc whose rim's image does not wind once around B's saddle would fold: those keep the fan's map.
+    saddles_.erase(std::remove_if(saddles_.begin(), saddles_.end(), [&](const Saddle& x) { return !rim_winds_once(x); }),
+                   saddles_.end());
   }
 
   /// The index on B of discontinuity i of A.
@@ -126,12 +138,110 @@ class Surface_map {
   Map_image operator()(const internal::Point& p) const {
     Map_image m;
     m.coordinates = a_->locate(p);
-    const Fan_coordinates on_b = map_coordinates(m.coordinates);
-    if (on_b.region != Fan_region::none) m.image = b_->point_at(on_b);
+    if (m.coordinates.region == Fan_region::way)
+      if (const Saddle* s = saddle_near(p)) {
+        m.image = image_near_saddle(p, *s);
+        return m;
+      }
+    m.image = image(m.coordinates);
     return m;
   }
 
+  /// The saddles where A's matched sectors meet (see `saddle_at` in Streamline_fan.h), on A.
+  std::vector<internal::Point> saddles() const {
+    std::vector<internal::Point> out;
+    for (const Saddle& s : saddles_) out.push_back(s.a);
+    return out;
+  }
+  /// Points of A within this distance of a saddle map by the saddle's disc (A's sampler radius).
+  double saddle_radius() const { return saddle_radius_; }
+
  private:
+  /// A saddle of A and its match on B (the saddle the matched separatrices run into).
+  struct Saddle {
+    internal::Point a, b;
+    internal::Vector normal;  ///< A's normal at a
+    int count = 1;            ///< the separatrices whose estimates were averaged
+  };
+
+  std::optional<Surface_point> image(const Fan_coordinates& c) const {
+    const Fan_coordinates on_b = map_coordinates(c);
+    if (on_b.region == Fan_region::none) return std::nullopt;
+    return b_->point_at(on_b);
+  }
+
+  /// Each boundary between source i's sectors on A is a separatrix, and so is the matched one of B: their
+  /// saddles are matched. Estimates within the saddle radius of each other (one saddle, reached from two
+  /// sources) are averaged.
+  void match_saddles(std::size_t i, std::size_t j) {
+    const Sector_match& m = sectors_[i];
+    if (!m.matched || m.a.size() < 2) return;
+    for (std::size_t k = 0; k != m.a.size(); ++k) {
+      const auto sa = a_->saddle_at(i, m.a[k].begin);
+      const auto sb = b_->saddle_at(j, m.b[k].begin);
+      if (!sa || !sb) continue;
+      auto same = std::find_if(saddles_.begin(), saddles_.end(), [&](const Saddle& s) {
+        return CGAL::squared_distance(s.a, sa->point) <= saddle_radius_ * saddle_radius_;
+      });
+      if (same == saddles_.end()) {
+        saddles_.push_back({sa->point, sb->point, sa->normal});
+        continue;
+      }
+      const double w = 1. / double(++same->count);  // the running mean
+      same->a = same->a + (sa->point - same->a) * w;
+      same->b = same->b + (sb->point - same->b) * w;
+    }
+  }
+
+  /// Whether the images of the rim of saddle x's disc, at 64 angles, go once around B's saddle,
+  /// counter-clockwise and in order (so that scaling them toward it fills the disc one-to-one).
+  bool rim_winds_once(const Saddle& x) const {
+    const auto on_b = b_->projection()(x.b);
+    if (!on_b) return false;
+    const internal::Frame fa(x.normal), fb(on_b->normal);
+    constexpr int samples = 64;
+    double turned = 0, previous = 0;
+    for (int k = 0; k <= samples; ++k) {
+      const double angle = 2 * M_PI * k / samples;
+      const auto rim = a_->projection()(x.a + fa.vector({std::cos(angle), std::sin(angle)}) * saddle_radius_);
+      if (!rim) return false;
+      const auto q = image(a_->locate(rim->point));
+      if (!q) return false;
+      const internal::Planar z = fb.coordinates(q->point - on_b->point);
+      const double around = std::atan2(z.y, z.x);
+      if (k > 0) {
+        const double step = internal::ccw_angle(previous, around);
+        if (step >= M_PI) return false;  // backward
+        turned += step;
+      }
+      previous = around;
+    }
+    return std::abs(turned - 2 * M_PI) < 1e-6;
+  }
+
+  const Saddle* saddle_near(const internal::Point& p) const {
+    for (const Saddle& s : saddles_)
+      if (CGAL::squared_distance(s.a, p) < saddle_radius_ * saddle_radius_) return &s;
+    return nullptr;
+  }
+
+  /// Near a saddle the polar coordinates do not determine a point well: they are the saddle's for all
+  /// the points around it, up to terms of the square of the distance (on two spheres, two sources and two
+  /// sinks, a point 0.013 from a saddle mapped 1.4% of the radius off). There p maps by the saddle's disc,
+  /// like a discontinuity's inside: the image of the rim point in p's direction, scaled toward B's saddle
+  /// by p's distance over the radius. Continuous across the rim, and one-to-one where the rim's image
+  /// winds once around B's saddle.
+  std::optional<Surface_point> image_near_saddle(const internal::Point& p, const Saddle& s) const {
+    internal::Vector offset = p - s.a;
+    offset = offset - s.normal * (offset * s.normal);
+    const double r = std::sqrt(offset.squared_length());
+    if (!(r > 0)) return b_->projection()(s.b);
+    const auto rim = a_->projection()(s.a + offset * (saddle_radius_ / r));
+    const auto rim_image = rim ? image(a_->locate(rim->point)) : std::nullopt;
+    if (!rim_image) return image(a_->locate(p));
+    return b_->projection()(s.b + (rim_image->point - s.b) * (std::min(r, saddle_radius_) / saddle_radius_));
+  }
+
   struct Sector_match {
     bool matched = false;
     std::vector<Fan_sector> a, b;  ///< a[k] maps onto b[k]
@@ -181,6 +291,8 @@ class Surface_map {
   const FanB* b_;
   std::vector<int> match_;
   std::vector<Sector_match> sectors_;
+  std::vector<Saddle> saddles_;
+  double saddle_radius_ = 0;
 };
 
 /// The images of a whole point set, in the order of its range.
