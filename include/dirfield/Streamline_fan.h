@@ -57,6 +57,7 @@
 #include <functional>
 #include <memory>
 #include <optional>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -313,13 +314,8 @@ class Streamline_fan {
   std::optional<Surface_point> saddle_at(std::size_t source, double theta) const {
     const Bracket near = bracket(source, theta);
     if (!near.a) return std::nullopt;
-    const auto& lines = lines_[source];
-    const std::size_t n = lines.size(), ia = std::size_t(near.a - lines.data()), ib = std::size_t(near.b - lines.data());
-    const Fan_line *a = nullptr, *b = nullptr;
-    for (std::size_t d = 0; d != std::min<std::size_t>(16, n); ++d) {
-      if (!a && lines[(ia + n - d) % n].sink >= 0) a = &lines[(ia + n - d) % n];
-      if (!b && lines[(ib + d) % n].sink >= 0) b = &lines[(ib + d) % n];
-    }
+    const Fan_line *a, *b;  // not structured bindings: the lambda below captures them
+    std::tie(a, b) = nearest_beside(source, near, [](int sink) { return sink >= 0; });
     if (!a || !b || a->sink == b->sink) return std::nullopt;
     const double parted = 2 * spacing_;
     const auto gap = [&](double along) { return std::sqrt(CGAL::squared_distance(a->at(along), b->at(along))) - parted; };
@@ -616,19 +612,26 @@ class Streamline_fan {
       }
   }
 
+  /// The nearest lines at or before `near.a` and at or after `near.b` (within 16) whose sink passes `wanted`.
+  template <class Wanted>
+  std::pair<const Fan_line*, const Fan_line*> nearest_beside(std::size_t source, const Bracket& near, Wanted wanted) const {
+    const auto& lines = lines_[source];
+    const std::size_t n = lines.size(), ia = std::size_t(near.a - lines.data()), ib = std::size_t(near.b - lines.data());
+    const Fan_line *a = nullptr, *b = nullptr;
+    for (std::size_t d = 0; d != std::min<std::size_t>(16, n); ++d) {
+      if (!a && wanted(lines[(ia + n - d) % n].sink)) a = &lines[(ia + n - d) % n];
+      if (!b && wanted(lines[(ib + d) % n].sink)) b = &lines[(ib + d) % n];
+    }
+    return {a, b};
+  }
+
   /// The nearest fan streamlines of a source on either side of theta that reach `sink` (at most 16 lines
   /// away: lines that reach another sink or none may lie between), and theta's share of the way between
   /// them; one line twice where only one side has one.
   Bracket bracket_to(std::size_t source, double theta, int sink) const {
     const Bracket near = bracket(source, theta);
     if (!near.a || (near.a->sink == sink && near.b->sink == sink)) return near;
-    const auto& lines = lines_[source];
-    const std::size_t n = lines.size(), ia = std::size_t(near.a - lines.data()), ib = std::size_t(near.b - lines.data());
-    const Fan_line *a = nullptr, *b = nullptr;
-    for (std::size_t d = 0; d != std::min<std::size_t>(16, n); ++d) {
-      if (!a && lines[(ia + n - d) % n].sink == sink) a = &lines[(ia + n - d) % n];
-      if (!b && lines[(ib + d) % n].sink == sink) b = &lines[(ib + d) % n];
-    }
+    const auto [a, b] = nearest_beside(source, near, [&](int s) { return s == sink; });
     if (!a || !b) return a ? Bracket{a, a, 0.} : b ? Bracket{b, b, 0.} : Bracket{};
     const double span = internal::ccw_angle(a->theta, b->theta);
     return {a, b, span > 0 ? std::clamp(internal::ccw_angle(a->theta, theta) / span, 0., 1.) : 0.};
