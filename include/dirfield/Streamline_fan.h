@@ -19,7 +19,7 @@
 // two surfaces agree on the angles only where they read them at the same share of the way (unit sphere
 // onto the sphere of radius 2, two sources and two sinks, 20k and 30k samples: read at the radius plus
 // 2 h, 0.27 and 0.24 radii of the sphere, the angles differed by 0.027 rad and the images by 1.4% of the
-// radius; at three radii, 0.44% at the 99th percentile). Its progress runs from 0 where it
+// radius; at three radii, 0.43% at the 99th percentile). Its progress runs from 0 where it
 // leaves the source's sphere to 1 where it enters a sink's: the fraction of its length, or, given a scalar
 // that grows along the streamlines (`line_progress`, a callable `double(const Point&)` such as a
 // Scalar_sampler of the harmonic potential), that scalar, mapped affinely per source and sink to 0 and 1

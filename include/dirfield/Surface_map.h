@@ -140,7 +140,7 @@ class Surface_map {
     m.coordinates = a_->locate(p);
     if (m.coordinates.region == Fan_region::way)
       if (const Saddle* s = saddle_near(p)) {
-        m.image = image_near_saddle(p, *s);
+        m.image = image_near_saddle(p, m.coordinates, *s);
         return m;
       }
     m.image = image(m.coordinates);
@@ -203,9 +203,7 @@ class Surface_map {
     double turned = 0, previous = 0;
     for (int k = 0; k <= samples; ++k) {
       const double angle = 2 * M_PI * k / samples;
-      const auto rim = a_->projection()(x.a + fa.vector({std::cos(angle), std::sin(angle)}) * saddle_radius_);
-      if (!rim) return false;
-      const auto q = image(a_->locate(rim->point));
+      const auto q = rim_image(x, fa.vector({std::cos(angle), std::sin(angle)}));
       if (!q) return false;
       const internal::Planar z = fb.coordinates(q->point - on_b->point);
       const double around = std::atan2(z.y, z.x);
@@ -231,15 +229,20 @@ class Surface_map {
   /// like a discontinuity's inside: the image of the rim point in p's direction, scaled toward B's saddle
   /// by p's distance over the radius. Continuous across the rim, and one-to-one where the rim's image
   /// winds once around B's saddle.
-  std::optional<Surface_point> image_near_saddle(const internal::Point& p, const Saddle& s) const {
+  std::optional<Surface_point> image_near_saddle(const internal::Point& p, const Fan_coordinates& c, const Saddle& s) const {
     internal::Vector offset = p - s.a;
     offset = offset - s.normal * (offset * s.normal);
     const double r = std::sqrt(offset.squared_length());
     if (!(r > 0)) return b_->projection()(s.b);
-    const auto rim = a_->projection()(s.a + offset * (saddle_radius_ / r));
-    const auto rim_image = rim ? image(a_->locate(rim->point)) : std::nullopt;
-    if (!rim_image) return image(a_->locate(p));
-    return b_->projection()(s.b + (rim_image->point - s.b) * (std::min(r, saddle_radius_) / saddle_radius_));
+    const auto q = rim_image(s, offset / r);
+    if (!q) return image(c);  // the fan's map of p itself
+    return b_->projection()(s.b + (q->point - s.b) * (std::min(r, saddle_radius_) / saddle_radius_));
+  }
+
+  /// The image of the point of saddle s's rim in the tangent direction `unit`.
+  std::optional<Surface_point> rim_image(const Saddle& s, const internal::Vector& unit) const {
+    const auto rim = a_->projection()(s.a + unit * saddle_radius_);
+    return rim ? image(a_->locate(rim->point)) : std::nullopt;
   }
 
   struct Sector_match {

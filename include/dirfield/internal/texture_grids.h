@@ -161,8 +161,7 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
     std::uint32_t vertex;
     double x, y;
   };
-  // The searches of one radius from a Cell_grid (faster than the kd-tree).
-  std::optional<Cell_grid> cell_grid;
+  std::optional<Cell_grid> cell_grid;  // faster than the kd-tree for these searches of one radius
   if (Cell_grid::usable(graph.points(), reach)) cell_grid.emplace(graph.points(), reach);
   for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::uint32_t> found;
