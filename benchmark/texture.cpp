@@ -4,7 +4,9 @@
 // parts) and in mean matching error (texture_matching_error: each point's whole grid against its best
 // exemplar window).
 //
-//   texture [--quick]     one JSON object per search (--quick: the accelerated search only)
+//   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
+//                                    --patterns: both searches over every GIMP pattern the data script
+//                                    fetches, each cropped to at most 64 x 64, one run each)
 #include "bench_common.h"
 
 #include <dirfield/IO/read_exemplar.h>
@@ -20,35 +22,52 @@
 
 using Setup = dirfield_programs::Bunny_and_sphere<CGAL::Exact_predicates_inexact_constructions_kernel>;
 
+namespace {
+
+/// Both searches (or the accelerated one alone) on the bunny with one exemplar: one JSON line each.
+void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
+             int accelerated_runs) {
+  for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
+    if (quick && search == dirfield::Texture_search::exhaustive) break;
+    dirfield::Texture_result texture;
+    const auto time = bench::measure(search == dirfield::Texture_search::accelerated ? accelerated_runs : 1, [&] {
+      texture = dirfield::synthesize_texture(field.graph, field.field, exemplar, dirfield::parameters::texture_search(search));
+    });
+    const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
+    std::cout << bench::Json()
+                     .field("benchmark", "texture")
+                     .field("machine", bench::machine())
+                     .field("search", search == dirfield::Texture_search::accelerated ? "accelerated" : "exhaustive")
+                     .field("points", double(field.graph.number_of_vertices()))
+                     .field("exemplar", name + ", " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height))
+                     .field("neighborhood", double(texture.neighborhood))
+                     .field("passes", double(texture.passes))
+                     .field("seconds", time.seconds)
+                     .field("setup_seconds", texture.setup_seconds)
+                     .field("search_seconds", texture.search_seconds)
+                     .field("windows_compared", double(texture.windows_compared))
+                     .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
+                     .field("peak_rise_bytes", time.peak_rise_bytes)
+                     .str()
+              << std::endl;
+  }
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
+  const bool patterns = argc > 1 && std::strcmp(argv[1], "--patterns") == 0;
   try {
     auto bunny = Setup::read_bunny();
     const auto field = dirfield::compute_direction_field(bunny, Setup::np().discontinuities(Setup::head_to_feet()).guidance(dirfield::Guidance::harmonic));
-    const auto exemplar = dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64);
-    for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
-      if (quick && search == dirfield::Texture_search::exhaustive) break;
-      dirfield::Texture_result texture;
-      const auto time = bench::measure(search == dirfield::Texture_search::accelerated ? 3 : 1, [&] {
-        texture = dirfield::synthesize_texture(field.graph, field.field, exemplar, dirfield::parameters::texture_search(search));
-      });
-      const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
-      std::cout << bench::Json()
-                       .field("benchmark", "texture")
-                       .field("machine", bench::machine())
-                       .field("search", search == dirfield::Texture_search::accelerated ? "accelerated" : "exhaustive")
-                       .field("points", double(field.graph.number_of_vertices()))
-                       .field("exemplar", "wood1.pat, 64 x 64")
-                       .field("neighborhood", double(texture.neighborhood))
-                       .field("passes", double(texture.passes))
-                       .field("seconds", time.seconds)
-                       .field("setup_seconds", texture.setup_seconds)
-                       .field("search_seconds", texture.search_seconds)
-                       .field("windows_compared", double(texture.windows_compared))
-                       .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
-                       .field("peak_rise_bytes", time.peak_rise_bytes)
-                       .str()
-                << std::endl;
+    if (!patterns) {
+      compare(field, "wood1.pat", dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64), quick, 3);
+      return 0;
+    }
+    for (const char* name : {"wood1", "pine", "bark", "brick", "burlap", "leaves", "leopard", "Stripes2px"}) {
+      const auto exemplar = dirfield::IO::read_exemplar(dirfield_data::file(std::string("patterns/") + name + ".pat"));
+      compare(field, std::string(name) + ".pat", dirfield::IO::crop(exemplar, 0, 0, std::min(exemplar.width, 64), std::min(exemplar.height, 64)), false, 1);
     }
   } catch (const std::exception& e) {
     std::cerr << "texture: " << e.what() << "\n";

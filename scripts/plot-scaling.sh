@@ -8,7 +8,7 @@ out=$2
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 stages=""
-for stage in graph normal_estimation wavefront relaxation multiresolution exact polar pipeline; do
+for stage in graph normal_estimation wavefront relaxation multiresolution multiresolution_5 exact polar pipeline; do
   awk -v s="$stage" '$1 == "sphere" && $3 == s { print $2, $4 }' "$table" > "$tmp/$stage.dat"
   [ -s "$tmp/$stage.dat" ] && stages="$stages $stage"
 done
