@@ -13,8 +13,9 @@
 // Stages, each timed alone on 2 threads: graph build; normal estimation (jet fitting and spanning-tree
 // orientation; on the sphere timed last, the exact normals being used); the wavefront; 10 Jacobi relaxation
 // passes after it (the paper's); multiresolution relaxation from the initial directions alone (10 passes per
-// level), and again with 5 passes per level (`multiresolution_5`); the exact smoothest field; polar coordinates (reusing streamlines; on the spheres up to 1M points,
-// about 200 s there; not on the bunny, where 1M points took more than 20 minutes).
+// level), and again with 5 passes per level (`multiresolution_5`); the exact smoothest field; polar
+// coordinates (reusing streamlines; on the spheres up to 1M points, about 200 s there; not on the bunny,
+// where 1M points took more than 20 minutes).
 // Per stage: time, peak memory rise, points per second, the field's energy where it makes one, and the
 // ratio to the kNN cost unit: CGAL's Orthogonal_k_neighbor_search for every point, one thread, k the
 // graph's mean degree. "pipeline" is graph + wavefront + relaxation, as a user runs it, with its peak memory
@@ -57,8 +58,9 @@ struct Input {
   std::vector<dirfield::Discontinuity> discontinuities;
 };
 
-/// Passes per level of the faster multiresolution setting (the default is 10).
+/// The faster multiresolution setting: passes per level (the default is 10), and its stage's name.
 constexpr int fast_passes = 5;
+const std::string fast_stage = "multiresolution_" + std::to_string(fast_passes);
 
 struct Stage {
   std::string name;
@@ -117,10 +119,10 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
     multilevel_result = dirfield::relax_directions(*graph, multilevel, params::multiresolution(true));
   });
   stages.back().energy = multilevel_result.energy.back();
-  // The same with fewer passes per level: the fastest setting measured within 1% of the optimum.
+  // The same with fewer passes per level: within 1% of the optimum on the spheres, not on the bunny.
   dirfield::Direction_field fast = initial;
   dirfield::Relaxation_result fast_result;
-  timed("multiresolution_" + std::to_string(fast_passes), [&] {
+  timed(fast_stage, [&] {
     fast_result = dirfield::relax_directions(*graph, fast, params::multiresolution(true).number_of_iterations(fast_passes));
   });
   stages.back().energy = fast_result.energy.back();
@@ -147,7 +149,7 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
   };
   const double pipeline = seconds_of("graph") + seconds_of("wavefront") + seconds_of("relaxation");
   const double multilevel_pipeline = seconds_of("graph") + seconds_of("multiresolution");
-  const double fast_pipeline = seconds_of("graph") + seconds_of("multiresolution_" + std::to_string(fast_passes));
+  const double fast_pipeline = seconds_of("graph") + seconds_of(fast_stage);
   bench::Json json;
   json.field("benchmark", "scaling").field("input", input.name).field("points", n)
       .field("spacing_factor", spacing_factor).field("mean_neighbors", graph->mean_degree()).field("cgal_knn_seconds", knn);
@@ -165,8 +167,8 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
       .field("pipeline_peak_bytes_per_point", pipeline_peak / n)
       .field("multiresolution_pipeline_seconds", multilevel_pipeline)
       .field("multiresolution_pipeline_over_knn", multilevel_pipeline / knn)
-      .field("multiresolution_" + std::to_string(fast_passes) + "_pipeline_seconds", fast_pipeline)
-      .field("multiresolution_" + std::to_string(fast_passes) + "_pipeline_over_knn", fast_pipeline / knn)
+      .field(fast_stage + "_pipeline_seconds", fast_pipeline)
+      .field(fast_stage + "_pipeline_over_knn", fast_pipeline / knn)
       .field("multiresolution_levels", double(multilevel_result.levels))
       .field("exact_iterations", double(exact_result.iterations))
       .field("exact_coarse_iterations", double(exact_result.coarse_iterations))

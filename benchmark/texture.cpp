@@ -58,6 +58,10 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool patterns = argc > 1 && std::strcmp(argv[1], "--patterns") == 0;
+  if (argc > 2 || (argc == 2 && !quick && !patterns)) {
+    std::cerr << "usage: texture [--quick | --patterns]\n";
+    return 2;
+  }
   try {
     auto bunny = Setup::read_bunny();
     const auto field = dirfield::compute_direction_field(bunny, Setup::np().discontinuities(Setup::head_to_feet()).guidance(dirfield::Guidance::harmonic));
