@@ -16,10 +16,11 @@
 // `line_progress` overrides it): one scalar for every streamline, so that neighbors compare at the
 // potential's level sets, labeled so that two samplings agree on them (sphere onto sphere: the largest
 // error 0.85% of the radius against 1.05% with the potential itself, and 1.4% against 9.6% with two sources
-// and two sinks, before the reading circle in source radii and the saddles' discs, see Streamline_fan.h and
-// Surface_map.h: 0.73% and 0.76% now). With the length fraction instead (the paper's t), streamlines that run into a protrusion,
-// such as the bunny's ears, are much longer than their neighbors and the map folds there: on the bunny it
-// flipped 1.1% of the triangles against 0.02%. The singularities outside the discontinuities (beyond the
+// and two sinks; 0.73% and 0.76% now, with the reading circle in source radii and the saddles' discs, see
+// Streamline_fan.h and Surface_map.h). With the length fraction instead (the paper's t), streamlines that
+// run into a protrusion, such as the bunny's ears, are much longer than their neighbors and the map folds
+// there: on the bunny it flipped 1.1% of the triangles against 0.02% (none now, with the smooth weights of
+// Scalar_sampler.h). The singularities outside the discontinuities (beyond the
 // graph's radius from their spheres) are kept in `spurious`: a map is bijective only if there are none, so
 // callers should report them.
 //
