@@ -99,16 +99,24 @@ TEST_CASE("field: on the unit sphere the wavefront follows the meridians", "[fie
     CHECK(run.wave.fallbacks == 0);
     check_only_the_poles(run);
 
-    // Relaxation (Jacobi and Gauss-Seidel): the energy never increases from one pass to the next.
-    for (auto order : {dirfield::Relaxation_order::jacobi, dirfield::Relaxation_order::gauss_seidel}) {
+    // Relaxation (Jacobi and Gauss-Seidel): the energy never increases from one pass to the next. Block
+    // Gauss-Seidel (whose entries before the last are estimates) ends below Jacobi.
+    using Order = dirfield::Relaxation_order;
+    double jacobi_energy = 0;
+    for (auto order : {Order::jacobi, Order::gauss_seidel, Order::block_gauss_seidel}) {
       auto field = run.field;
       const auto relaxed =
           dirfield::relax_directions(run.graph, field, params::number_of_iterations(10).relaxation_order(order));
       REQUIRE(relaxed.energy.size() == 11);
-      for (std::size_t k = 1; k != relaxed.energy.size(); ++k) CHECK(relaxed.energy[k] <= relaxed.energy[k - 1]);
+      if (order == Order::block_gauss_seidel)
+        CHECK(relaxed.energy.back() < jacobi_energy);
+      else
+        for (std::size_t k = 1; k != relaxed.energy.size(); ++k) CHECK(relaxed.energy[k] <= relaxed.energy[k - 1]);
+      if (order == Order::jacobi) jacobi_energy = relaxed.energy.back();
       const auto after = meridian_deviation(run.graph, field);
-      WARN("seed " << seed << (order == dirfield::Relaxation_order::jacobi ? " Jacobi" : " Gauss-Seidel")
-                   << ": after 10 passes mean " << mean(after) << " deg (wavefront " << mean(deviation) << ")");
+      WARN("seed " << seed << (order == Order::jacobi ? " Jacobi" : order == Order::gauss_seidel ? " Gauss-Seidel" : " block Gauss-Seidel")
+                   << ": after 10 passes mean " << mean(after) << " deg, energy " << relaxed.energy.back()
+                   << " (wavefront " << mean(deviation) << ")");
     }
 
     // The variants, for the record: the paper's Eq. 2 (sum, then project) in the paper's order, and each

@@ -154,13 +154,20 @@ TEST_CASE("optimum: on the sphere the exact field is close to the meridian field
   const auto multi_singularities = dirfield::find_singularities(sphere.graph, multilevel);
   CHECK(multi_singularities.size() == 2);
   CHECK(dirfield::count_spurious(multi_singularities, test::poles(0.1), sphere.graph.radius()) == 0);
-  // The faster setting benchmark/scaling times beside the default, 5 passes per level: within 1% as well
-  // (measured 1.0023 of the exact energy here).
-  auto fast = sphere.initial;
+  // The faster setting benchmark/scaling times beside the default, 5 passes per level: within 1% as well;
+  // and Jacobi passes instead of the default block Gauss-Seidel end farther from the optimum.
+  auto fast = sphere.initial, fast_jacobi = sphere.initial;
   const auto fast_result = dirfield::relax_directions(sphere.graph, fast, params::multiresolution(true).number_of_iterations(5));
-  INFO("multiresolution, 5 passes per level: " << fast_result.energy.back());
+  const auto jacobi_result = dirfield::relax_directions(
+      sphere.graph, fast_jacobi,
+      params::multiresolution(true).number_of_iterations(5).relaxation_order(dirfield::Relaxation_order::jacobi));
+  INFO("multiresolution, 5 passes per level: " << fast_result.energy.back() << ", with Jacobi passes "
+                                               << jacobi_result.energy.back());
   CHECK(fast_result.energy.back() <= 1.01 * result.energy);
+  CHECK(fast_result.energy.back() - result.energy < jacobi_result.energy.back() - result.energy);
   CHECK(dirfield::count_spurious(dirfield::find_singularities(sphere.graph, fast), test::poles(0.1), sphere.graph.radius()) == 0);
+  WARN("100k sphere, 5 passes per level, over the exact energy: block Gauss-Seidel " << fast_result.energy.back() / result.energy
+       << ", Jacobi " << jacobi_result.energy.back() / result.energy);
   // Without the levels, ten passes from the initial directions reach only a few neighborhoods past the caps.
   auto single = sphere.initial;
   dirfield::relax_directions(sphere.graph, single);

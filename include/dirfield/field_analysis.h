@@ -124,7 +124,7 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
     for (std::size_t i = 0; i <= loop.size(); ++i) {
       const Vertex w = loop[i % loop.size()];
       if (!field.is_directed(w)) return false;
-      const internal::Planar z = internal::neighbor_power(field, frame, center, w, options);
+      const internal::Planar z = internal::neighbor_power(field, frame, center, w, field.direction(w), options);
       if (z.squared_length() == 0) return false;
       if (i > 0) turning += internal::wrap_angle(std::atan2(z.y, z.x) - std::atan2(previous.y, previous.x));
       previous = z;

@@ -54,10 +54,10 @@ inline Vector guide_at(const Direction_field& field, const Estimate_options& opt
   return g * field.direction(v) < 0 ? -g : g;
 }
 
-/// The neighbor w's direction at v, in v's frame, as a power z^N (unit for N > 1 or with transport).
+/// The neighbor w's direction `dw` at v, in v's frame, as a power z^N (unit for N > 1 or with transport).
 inline Planar neighbor_power(const Direction_field& field, const Frame& frame, Neighborhood_graph::Vertex v,
-                             Neighborhood_graph::Vertex w, const Estimate_options& options) {
-  Planar z = frame.coordinates(bring(field.direction(w), field.normal(w), field.normal(v), options.transport));
+                             Neighborhood_graph::Vertex w, const Vector& dw, const Estimate_options& options) {
+  Planar z = frame.coordinates(bring(dw, field.normal(w), field.normal(v), options.transport));
   if (options.symmetry != 1) {
     const double l2 = z.squared_length();
     if (!(l2 > 0)) return {};
@@ -74,11 +74,18 @@ struct Estimate {
   double weight = 0, alignment = 0;
 };
 
-/// The estimate at v from the neighbors w with `counts(w)` (and v's own direction with `self_weight`).
-template <class Counts>
+/// The field's own directions, the neighbors' directions an estimate reads by default.
+struct Field_directions {
+  const Direction_field& field;
+  const Vector& operator()(Neighborhood_graph::Vertex w) const { return field.direction(w); }
+};
+
+/// The estimate at v from the neighbors w with `counts(w)` (and v's own direction with `self_weight`), their
+/// directions read through `direction_of(w)` (zero: undirected).
+template <class Counts, class Directions>
 Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_field& field, const Edge_weights& weights,
                             Neighborhood_graph::Vertex v, const Estimate_options& options, const Counts& counts,
-                            double self_weight = 0) {
+                            double self_weight, const Directions& direction_of) {
   const Vector& nv = field.normal(v);
   const bool directed = field.is_directed(v);
   if (options.symmetry == 1 && !options.linear_fit) {
@@ -88,8 +95,10 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
     std::size_t e = graph.first_edge(v);
     for (const auto w : graph.neighbors(v)) {
       const double weight = weights.weight[e++];
-      if (weight == 0 || !field.is_directed(w) || !counts(w)) continue;
-      sum = sum + bring(field.direction(w), field.normal(w), nv, options.transport) * weight;
+      if (weight == 0) continue;
+      const Vector& dw = direction_of(w);
+      if (dw == CGAL::NULL_VECTOR || !counts(w)) continue;
+      sum = sum + bring(dw, field.normal(w), nv, options.transport) * weight;
       sw += weight;
     }
     Estimate out;
@@ -109,8 +118,10 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
   std::size_t e = graph.first_edge(v);
   for (const auto w : graph.neighbors(v)) {
     const double weight = weights.weight[e++];
-    if (weight == 0 || !field.is_directed(w) || !counts(w)) continue;
-    const Planar z = neighbor_power(field, frame, v, w, options);
+    if (weight == 0) continue;
+    const Vector& dw = direction_of(w);
+    if (dw == CGAL::NULL_VECTOR || !counts(w)) continue;
+    const Planar z = neighbor_power(field, frame, v, w, dw, options);
     sw += weight;
     sz += z * weight;
     if (options.linear_fit) fit.add(weight, frame.coordinates(graph.point(w) - graph.point(v)) * inv_h, {z.x, z.y});
@@ -166,6 +177,14 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
   }
   if (result.squared_length() >= 1e-18) out.direction = frame.vector(unit_root(result, options.symmetry));
   return out;
+}
+
+/// The same, reading the field's own directions.
+template <class Counts>
+Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_field& field, const Edge_weights& weights,
+                            Neighborhood_graph::Vertex v, const Estimate_options& options, const Counts& counts,
+                            double self_weight = 0) {
+  return estimate_direction(graph, field, weights, v, options, counts, self_weight, Field_directions{field});
 }
 
 }  // namespace internal
