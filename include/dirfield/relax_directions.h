@@ -196,20 +196,22 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
       // Jacobi reads every neighbor from the previous pass's field; block Gauss-Seidel reads those of its own
       // block as they are now, and needs no damping. One sweep computes the new field and, from the same
       // sums, the energy of the old one (for blocks: of the field as the sweep sees it).
-      const bool in_place = relaxation_order == Relaxation_order::block_gauss_seidel;
       internal::Energy_sums sums(blocks);
       previous = field.directions();
       internal::Vector_array& current = field.directions();
-      internal::for_each_block<ConcurrencyTag>(n, internal::energy_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
-        const auto direction_of = [&](Vertex w) -> const internal::Vector& {
-          return in_place && w >= begin && w < end ? current[w] : previous[w];
-        };
+      const auto update = [&](std::size_t b, std::size_t begin, std::size_t end, const auto& direction_of, double self_weight) {
         for (std::size_t v = begin; v != end; ++v) {
           const internal::Estimate e =
-              internal::estimate_direction(graph, field, weights, Vertex(v), options, all, in_place ? 0. : 1., direction_of);
+              internal::estimate_direction(graph, field, weights, Vertex(v), options, all, self_weight, direction_of);
           if (field.is_directed(Vertex(v))) sums.add(b, e);
           if (!field.is_constrained(Vertex(v)) && e.direction != CGAL::NULL_VECTOR) current[v] = e.direction;
         }
+      };
+      internal::for_each_block<ConcurrencyTag>(n, internal::energy_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+        if (relaxation_order == Relaxation_order::block_gauss_seidel)
+          update(b, begin, end, [&](Vertex w) -> const internal::Vector& { return w - begin < end - begin ? current[w] : previous[w]; }, 0.);
+        else
+          update(b, begin, end, [&](Vertex w) -> const internal::Vector& { return previous[w]; }, 1.);
       });
       result.energy.push_back(sums.energy());
     } else {
