@@ -29,8 +29,8 @@
 // have no direction yet, and is relaxed to convergence (up to 100 passes, energy tolerance 1e-4); each
 // level's field is prolonged to the next finer one and relaxed there for `number_of_iterations` passes (every
 // level in the `relaxation_order`, by default block Gauss-Seidel), and the passes asked for then run on the
-// given graph. So the fine-level wavefront is not needed:
-// the initial directions are enough. Constraints hold at every level. Not combined with `relaxation_radii`.
+// given graph. So the fine-level wavefront is not needed: the initial directions are enough. Constraints hold
+// at every level. Not combined with `relaxation_radii`.
 // Why 10,000: a coarser level resolves small sources and sinks with a handful of points, too weak to hold
 // the field; on a 30k sphere with caps of radius 0.1, a 2,000-point coarsest level left two spurious
 // singularities and an energy 35% above the optimum (at 10,000: 0.7% below the exact solve).
@@ -208,10 +208,15 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
         }
       };
       internal::for_each_block<ConcurrencyTag>(n, internal::energy_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+        // (The direction source is chosen here, once per block, not per edge.)
+        const auto in_block = [&](Vertex w) -> const internal::Vector& {
+          return w - begin < end - begin ? current[w] : previous[w];  // unsigned: one comparison
+        };
+        const auto old = [&](Vertex w) -> const internal::Vector& { return previous[w]; };
         if (relaxation_order == Relaxation_order::block_gauss_seidel)
-          update(b, begin, end, [&](Vertex w) -> const internal::Vector& { return w - begin < end - begin ? current[w] : previous[w]; }, 0.);
+          update(b, begin, end, in_block, 0.);
         else
-          update(b, begin, end, [&](Vertex w) -> const internal::Vector& { return previous[w]; }, 1.);
+          update(b, begin, end, old, 1.);
       });
       result.energy.push_back(sums.energy());
     } else {
