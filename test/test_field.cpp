@@ -252,6 +252,8 @@ TEST_CASE("field: wavefront dist is Dijkstra's, and constrained points never cha
   dirfield::propagate_directions(run.graph, field);
   dirfield::relax_directions(run.graph, field, params::number_of_iterations(5));
   dirfield::relax_directions(run.graph, field, params::number_of_iterations(5).relaxation_order(dirfield::Relaxation_order::gauss_seidel));
+  dirfield::relax_directions(run.graph, field,
+                             params::number_of_iterations(5).relaxation_order(dirfield::Relaxation_order::block_gauss_seidel));
   std::size_t constrained = 0;
   for (Vertex v = 0; v != run.graph.number_of_vertices(); ++v)
     if (field.is_constrained(v)) {

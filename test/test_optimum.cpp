@@ -61,7 +61,7 @@ void check_constraints_kept(const dirfield::Direction_field& initial, const dirf
 
 }  // namespace
 
-TEST_CASE("optimum: on a strip between two constrained line directions, the smoothest line field is the analytic one",
+TEST_CASE("optimum: on a strip between two constrained line directions, the smoothest line fields are the analytic ones",
           "[optimum][exact]") {
   // Lines at 0 degrees for x < 0.05 and at 60 degrees for x > 0.95 (N = 2). The quadratic energy's minimizer is
   // harmonic in z = exp(2 i theta): constant across the strip and linear along it between the two bands (the
@@ -112,6 +112,32 @@ TEST_CASE("optimum: on a strip between two constrained line directions, the smoo
   CHECK(direct_result.residual < 1e-9);
   CHECK(max_angle_degrees(direct, field) < 0.01);
   CHECK(result.lower_bound <= result.energy);
+
+  // Multiresolution relaxation (block Gauss-Seidel passes over 3 levels) from the constraints alone: the
+  // smoothest unit line field, whose angle grows linearly along the strip (the quadratic's normalized
+  // minimizer above is not a unit field's minimum: relaxation ends below its energy).
+  auto relaxed = initial;
+  const auto relaxation = dirfield::relax_directions(
+      graph, relaxed, params::multiresolution(true).coarsest_level_points(1000).number_of_iterations(10));
+  CHECK(relaxation.levels == 3);
+  check_constraints_kept(initial, relaxed);
+  double relaxed_worst = 0, relaxed_sum = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const double x = graph.point(v).x();
+    if (x < 0.05 || x > 0.95) continue;
+    const auto& d = relaxed.direction(v);
+    double error = std::fmod(std::abs(std::atan2(d.y(), d.x()) - (x - 0.05) / 0.9 * end_angle), M_PI);
+    error = std::min(error, M_PI - error);
+    relaxed_worst = std::max(relaxed_worst, error * 180 / M_PI);
+    relaxed_sum += error * 180 / M_PI;
+  }
+  INFO("relaxed: degrees from the linear angle: mean " << relaxed_sum / double(count) << ", max " << relaxed_worst
+                                                       << "; energy " << relaxation.energy.back() << " (exact "
+                                                       << result.energy << ")");
+  // Measured 1.34 mean, 3.2 max (Jacobi passes: 1.22, 2.9, at a 0.5% higher energy).
+  CHECK(relaxed_sum / double(count) < 1.5);
+  CHECK(relaxed_worst < 4);
+  CHECK(relaxation.energy.back() < result.energy);
 }
 
 TEST_CASE("optimum: on the sphere the exact field is close to the meridian field, and multiresolution relaxation reaches it",
