@@ -181,7 +181,8 @@ TEST_CASE("optimum: on the sphere the exact field is close to the meridian field
   CHECK(multi_singularities.size() == 2);
   CHECK(dirfield::count_spurious(multi_singularities, test::poles(0.1), sphere.graph.radius()) == 0);
   // The faster setting benchmark/scaling times beside the default, 5 passes per level: within 1% as well;
-  // and Jacobi passes instead of the default block Gauss-Seidel end farther from the optimum.
+  // and Jacobi passes instead of the default block Gauss-Seidel end farther from the optimum (measured 0.9996
+  // and 1.0023 of its energy).
   auto fast = sphere.initial, fast_jacobi = sphere.initial;
   const auto fast_result = dirfield::relax_directions(sphere.graph, fast, params::multiresolution(true).number_of_iterations(5));
   const auto jacobi_result = dirfield::relax_directions(
@@ -190,7 +191,7 @@ TEST_CASE("optimum: on the sphere the exact field is close to the meridian field
   INFO("multiresolution, 5 passes per level: " << fast_result.energy.back() << ", with Jacobi passes "
                                                << jacobi_result.energy.back());
   CHECK(fast_result.energy.back() <= 1.01 * result.energy);
-  CHECK(fast_result.energy.back() - result.energy < jacobi_result.energy.back() - result.energy);
+  CHECK(std::abs(fast_result.energy.back() - result.energy) < std::abs(jacobi_result.energy.back() - result.energy));
   CHECK(dirfield::count_spurious(dirfield::find_singularities(sphere.graph, fast), test::poles(0.1), sphere.graph.radius()) == 0);
   WARN("100k sphere, 5 passes per level, over the exact energy: block Gauss-Seidel " << fast_result.energy.back() / result.energy
        << ", Jacobi " << jacobi_result.energy.back() / result.energy);
