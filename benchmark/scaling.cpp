@@ -119,7 +119,8 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
     multilevel_result = dirfield::relax_directions(*graph, multilevel, params::multiresolution(true));
   });
   stages.back().energy = multilevel_result.energy.back();
-  // The same with fewer passes per level: within 1% of the optimum on the spheres, not on the bunny.
+  // The same with fewer passes per level: within 1% of the optimum on the spheres and, with the block
+  // Gauss-Seidel passes, on the bunny (1.0078 on 2026-12-17; 1.047 with Jacobi passes).
   dirfield::Direction_field fast = initial;
   dirfield::Relaxation_result fast_result;
   timed(fast_stage, [&] {

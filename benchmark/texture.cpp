@@ -53,6 +53,12 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
   }
 }
 
+/// A GIMP pattern of the data script's, cropped to at most 64 x 64.
+dirfield::IO::Image pattern(const std::string& name) {
+  const auto exemplar = dirfield::IO::read_exemplar(dirfield_data::file("patterns/" + name + ".pat"));
+  return dirfield::IO::crop(exemplar, 0, 0, std::min(exemplar.width, 64), std::min(exemplar.height, 64));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -66,13 +72,11 @@ int main(int argc, char** argv) {
     auto bunny = Setup::read_bunny();
     const auto field = dirfield::compute_direction_field(bunny, Setup::np().discontinuities(Setup::head_to_feet()).guidance(dirfield::Guidance::harmonic));
     if (!patterns) {
-      compare(field, "wood1.pat", dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64), quick, 3);
+      compare(field, "wood1.pat", pattern("wood1"), quick, 3);
       return 0;
     }
-    for (const char* name : {"wood1", "pine", "bark", "brick", "burlap", "leaves", "leopard", "Stripes2px"}) {
-      const auto exemplar = dirfield::IO::read_exemplar(dirfield_data::file(std::string("patterns/") + name + ".pat"));
-      compare(field, std::string(name) + ".pat", dirfield::IO::crop(exemplar, 0, 0, std::min(exemplar.width, 64), std::min(exemplar.height, 64)), false, 1);
-    }
+    for (const std::string name : {"wood1", "pine", "bark", "brick", "burlap", "leaves", "leopard", "Stripes2px"})
+      compare(field, name + ".pat", pattern(name), false, 1);
   } catch (const std::exception& e) {
     std::cerr << "texture: " << e.what() << "\n";
     return 1;
