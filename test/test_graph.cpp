@@ -188,6 +188,14 @@ TEST_CASE("graph: the default radius is 4 times CGAL's average spacing", "[graph
   CHECK(dirfield::build_neighborhood_graph(points).radius() == Approx(4 * cgal).epsilon(1e-12));
   CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(2)).radius() ==
         Approx(2 * cgal).epsilon(1e-12));
+  // The spacing is found in cubes of about the radius, ring by ring: at 1 spacing the 7 nearest lie a few
+  // cubes out, and stray points' beyond any ring searched (they ask the kd-tree).
+  CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(1)).radius() == Approx(cgal).epsilon(1e-12));
+  std::vector<test::Point> strays = points;
+  for (const test::Point& far : {test::Point(40, 0, 0), test::Point(0, -25, 3), test::Point(0, -25, 3.5)}) strays.push_back(far);
+  const double strays_cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(strays, 6);
+  CHECK(strays_cgal > 1.001 * cgal);
+  CHECK(dirfield::build_neighborhood_graph(strays).radius() == Approx(4 * strays_cgal).epsilon(1e-12));
 
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
   std::vector<test::Point> bunny;

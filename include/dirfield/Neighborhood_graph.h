@@ -177,20 +177,19 @@ struct Degree_estimate {
 
 /// The radius-h neighbors of every point of `tree`, excluding itself, sorted; CSR arrays.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
-/// The candidates come from cubes of side h (internal/Cell_grid.h: about twice as fast as the kd-tree's ball
-/// queries on 1M points), or from the kd-tree where h is tiny against the extent; the lists are the same.
+/// The candidates come from `grid`'s cubes (internal/Cell_grid.h: about twice as fast as the kd-tree's ball
+/// queries on 1M points), or from `tree` where there is no grid (h tiny against the extent); the lists are
+/// the same.
 /// The points are searched in blocks, a group of blocks at a time in parallel; each group's lists are then
 /// appended to `targets` and freed, so that only one group's lists exist beside the graph (not a second copy
 /// of all its edges). `targets` is reserved for the estimate's upper bounds on the edges and on the ones
 /// `add_symmetric_edges` adds to and from the vertices below the minimum degree; past them it grows.
 template <class ConcurrencyTag>
-void radius_neighbors(const Point_array& points, const Point_tree& tree, double h, const Degree_estimate& degree,
-                      unsigned minimum_degree, Index_array& offsets, Index_array& targets) {
+void radius_neighbors(const Point_array& points, const Cell_grid* grid, const Point_tree* tree, double h,
+                      const Degree_estimate& degree, unsigned minimum_degree, Index_array& offsets, Index_array& targets) {
   const double h2 = h * h;
   const double search_radius = h * (1 + 1e-7);  // a little more, then the exact test
   const std::size_t n = points.size();
-  std::optional<Cell_grid> grid;  // the faster search, where the radius is not tiny against the extent
-  if (Cell_grid::usable(points, h)) grid.emplace(points, h);
   // Blocks depend on n only (determinism); big ones get huge pages (Large_allocator.h).
   const std::size_t block = std::clamp<std::size_t>(n / 64, 1024, 1 << 15), group = 8;
   std::vector<Index_array> lists(group);
@@ -209,7 +208,7 @@ void radius_neighbors(const Point_array& points, const Point_tree& tree, double 
           grid->points_in_ball(points[v], h, runs, found);
           found.erase(std::find(found.begin(), found.end(), std::uint32_t(v)));
         } else {
-          tree.points_in_ball(points[v], search_radius, found);
+          tree->points_in_ball(points[v], search_radius, found);
           found.erase(std::remove_if(found.begin(), found.end(), [&](std::uint32_t w) {
             return w == v || CGAL::squared_distance(points[v], points[w]) > h2;
           }), found.end());
@@ -326,40 +325,86 @@ inline void add_symmetric_edges(std::vector<std::pair<std::uint32_t, std::uint32
 }
 
 /// CGAL's average spacing (`compute_average_spacing` with k = 6: the mean, over points, of the distances to
-/// the point itself and its 6 nearest neighbors, divided by 7), computed on the graph's tree. Above 20,000
-/// points it is estimated from 20,000 query points spread evenly along the spatial order; that changes the
-/// estimate by well under 1% and costs 50 times less on a million points.
+/// the point itself and its 6 nearest neighbors, divided by 7). Above 20,000 points it is estimated from
+/// 20,000 query points spread evenly along the spatial order; that changes the estimate by well under 1% and
+/// costs 50 times less on a million points. `nearest(p, d2)` gives the squared distances of p's 7 nearest
+/// points, ascending, or false if it cannot; those queries then go to `fallback`, called in the same way.
+template <class ConcurrencyTag, class Nearest, class Fallback>
+double average_spacing(const Point_array& points, const Nearest& nearest, const Fallback& fallback) {
+  const std::size_t n = points.size(), queries = std::min<std::size_t>(n, 20000), block = 1000;
+  std::vector<double> mean(queries, std::numeric_limits<double>::quiet_NaN());
+  const auto answer = [&](const auto& search) {
+    for_each_block<ConcurrencyTag>(queries, block, [&](std::size_t, std::size_t begin, std::size_t end) {
+      std::vector<double> d2;
+      for (std::size_t q = begin; q != end; ++q) {
+        if (!std::isnan(mean[q]) || !search(points[q * n / queries], d2)) continue;
+        double sum = 0;
+        for (const double d : d2) sum += std::sqrt(d);  // nearest first
+        mean[q] = sum / double(d2.size());
+      }
+    });
+  };
+  answer(nearest);
+  if (std::any_of(mean.begin(), mean.end(), [](double m) { return std::isnan(m); })) answer(fallback());
+  double total = 0;  // summed in blocks, in order: the same at any thread count
+  for (std::size_t first = 0; first < queries; first += block) {
+    double block_sum = 0;
+    for (std::size_t q = first; q != std::min(queries, first + block); ++q) block_sum += mean[q];
+    total += block_sum;
+  }
+  return total / double(queries);
+}
+
+/// The `nearest` of `average_spacing` that asks a kd-tree.
+inline auto nearest_in_tree(const Point_tree& tree) {
+  return [&tree](const Point& p, std::vector<double>& d2) {
+    std::vector<std::pair<std::uint32_t, double>> found;
+    tree.nearest(p, 7, found);
+    d2.clear();
+    for (const auto& neighbor : found) d2.push_back(neighbor.second);
+    return true;
+  };
+}
+
+/// `average_spacing` over a kd-tree.
 template <class ConcurrencyTag>
 double average_spacing(const Point_array& points, const Point_tree& tree) {
-  const std::size_t n = points.size(), queries = std::min<std::size_t>(n, 20000), block = 1000;
-  std::vector<double> block_sums((queries + block - 1) / block, 0.);
-  for_each_block<ConcurrencyTag>(queries, block, [&](std::size_t b, std::size_t begin, std::size_t end) {
-    std::vector<std::pair<std::uint32_t, double>> found;
-    for (std::size_t q = begin; q != end; ++q) {
-      found.clear();
-      tree.nearest(points[q * n / queries], 7, found);
-      double sum = 0;
-      for (const auto& neighbor : found) sum += std::sqrt(neighbor.second);
-      block_sums[b] += sum / double(found.size());
-    }
-  });
-  double total = 0;  // summed in block order: the same at any thread count
-  for (double sum : block_sums) total += sum;
-  return total / double(queries);
+  const auto nearest = nearest_in_tree(tree);
+  return average_spacing<ConcurrencyTag>(points, nearest, [&] { return nearest; });
+}
+
+/// An upper bound on `average_spacing`: each query's 7 nearest among the 64 points before and after it in
+/// the spatial order (a subset of all points, so no nearer than the true ones; 10% above on 1M sphere and
+/// bunny samples). It sizes the cubes the exact spacing is then found in.
+template <class ConcurrencyTag>
+double spacing_upper_bound(const Point_array& points) {
+  const std::size_t n = points.size(), window = 64;
+  const auto nearby = [&](const Point& p, std::vector<double>& d2) {
+    const std::size_t v = std::size_t(&p - points.data());
+    d2.clear();
+    for (std::size_t w = v - std::min(v, window); w != std::min(n, v + window + 1); ++w)
+      d2.push_back(CGAL::squared_distance(p, points[w]));
+    const std::size_t k = std::min<std::size_t>(7, d2.size());
+    std::partial_sort(d2.begin(), d2.begin() + std::ptrdiff_t(k), d2.end());
+    d2.resize(k);
+    return true;
+  };
+  return average_spacing<ConcurrencyTag>(points, nearby, [&] { return nearby; });
 }
 
 /// Estimates the degrees of a radius-h graph from 1,024 vertices drawn by a fixed hash (evenly spaced ones
 /// along the spatial order were biased: 3% low on a cube), and throws `Resource_error` if the graph would
 /// exceed `max_bytes` or the 32-bit edge index.
-inline Degree_estimate estimate_degree(const Point_array& points, const Point_tree& tree, double h,
-                                       unsigned minimum_degree, double max_bytes) {
+template <class Count_in_ball>
+Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& count_in_ball, double h,
+                                unsigned minimum_degree, double max_bytes) {
   const std::size_t n = points.size(), samples = 1024;
   double sum = 0, sum2 = 0, sparse = 0;
   for (std::uint64_t s = 0; s != samples; ++s) {
     std::uint64_t x = (s + 1) * 0x9e3779b97f4a7c15ull;  // splitmix64's finalizer
     x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
     x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-    const double degree = double(tree.count_in_ball(points[(x ^ (x >> 31)) % n], h)) - 1;  // not the vertex itself
+    const double degree = double(count_in_ball(points[(x ^ (x >> 31)) % n], h)) - 1;  // not the vertex itself
     sum += degree;
     sum2 += degree * degree;
     if (degree < minimum_degree) ++sparse;
@@ -424,15 +469,41 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
   const bool knn = !is_default_parameter<NamedParameters, internal_np::neighbor_count_t>::value;
   if (knn && k == 0) throw Invalid_input("neighbor_count must be at least 1");
 
-  const internal::Point_tree tree(sorted, ConcurrencyTag());
+  // A radius graph searches cubes (of the radius given, or of an upper bound on the default one); the
+  // kd-tree is built only where they cannot serve: k-nearest graphs, a radius tiny against the extent,
+  // the nearest points of sparse vertices.
+  std::optional<internal::Point_tree> tree;
+  const auto kd_tree = [&]() -> const internal::Point_tree& {
+    if (!tree) tree.emplace(sorted, ConcurrencyTag());
+    return *tree;
+  };
+  std::optional<internal::Cell_grid> grid;
+  double factor = 0;
   if (!radius_given && !knn) {
-    const double factor = value_or(np, internal_np::spacing_factor, default_spacing_factor);
+    factor = value_or(np, internal_np::spacing_factor, default_spacing_factor);
     if (!(factor > 0 && std::isfinite(factor)))
       throw Invalid_input("spacing_factor must be positive and finite, not " + std::to_string(factor));
     if (sorted.size() < 2) throw Invalid_input("one point has no neighbors; give neighbor_radius to build its graph");
-    const double spacing = internal::average_spacing<ConcurrencyTag>(sorted, tree);
+  }
+  if (!knn) {
+    const double grid_radius = radius_given ? h : factor * internal::spacing_upper_bound<ConcurrencyTag>(sorted);
+    if (internal::Cell_grid::usable(sorted, grid_radius)) grid.emplace(sorted, grid_radius);
+  }
+  if (!radius_given && !knn) {
+    double spacing = 0;
+    if (grid) {
+      // The 7 nearest lie within 3 cubes of a query but around stray points: those ask the kd-tree.
+      const auto in_cubes = [&](const internal::Point& p, std::vector<double>& d2) {
+        return grid->nearest_squared_distances(p, 7, 3, d2);
+      };
+      spacing = internal::average_spacing<ConcurrencyTag>(sorted, in_cubes, [&] { return internal::nearest_in_tree(kd_tree()); });
+    } else {
+      spacing = internal::average_spacing<ConcurrencyTag>(sorted, kd_tree());
+    }
     if (!(spacing > 0)) throw Invalid_input("all points coincide: the average spacing is 0");
     h = factor * spacing;
+    // The bound holds (the same queries, each of its distances no smaller), so the cubes are large enough.
+    if (grid && h > grid->radius()) grid.emplace(sorted, h);
   }
 
   internal::Index_array offsets(sorted.size() + 1, 0), targets;
@@ -447,15 +518,25 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     targets.reserve(2 * std::size_t(k) * sorted.size());
   } else {
     nearest = value_or(np, internal_np::minimum_neighbors, default_minimum_neighbors);
+    std::vector<std::uint32_t> found;
+    internal::Cell_grid::Runs runs;
+    const auto count_in_ball = [&](const internal::Point& p, double radius) {
+      if (!grid) return kd_tree().count_in_ball(p, radius);
+      found.clear();
+      grid->points_in_ball(p, radius, runs, found);
+      return found.size();
+    };
     const internal::Degree_estimate degree = internal::estimate_degree(
-        sorted, tree, h, nearest, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
-    internal::radius_neighbors<ConcurrencyTag>(sorted, tree, h, degree, nearest, offsets, targets);
+        sorted, count_in_ball, h, nearest, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
+    internal::radius_neighbors<ConcurrencyTag>(sorted, grid ? &*grid : nullptr, grid ? nullptr : &kd_tree(), h, degree,
+                                               nearest, offsets, targets);
+    grid.reset();
     for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)
       if (offsets[v + 1] - offsets[v] < nearest) sparse.push_back(v);
   }
   if (!sparse.empty())
     internal::add_symmetric_edges(
-        internal::nearest_edges<ConcurrencyTag>(sorted, tree, sparse, nearest, max_nearest_distance), offsets, targets);
+        internal::nearest_edges<ConcurrencyTag>(sorted, kd_tree(), sparse, nearest, max_nearest_distance), offsets, targets);
   if (knn) {  // a k-nearest graph's radius is its longest edge
     double longest2 = 0;
     for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)

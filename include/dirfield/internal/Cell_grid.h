@@ -6,7 +6,8 @@
 // order of their cube's number (x, then y, then z), so that the 3 cubes of a column along z that a ball
 // touches are one run of that order: a ball query scans 9 runs. Cubes are found by a hash of their number
 // (open addressing), so memory does not grow with the bounding box: 28 bytes per point (a copy of the points
-// in that order, and their indices) and 32 bytes per occupied cube.
+// in that order, and their indices) and 32 bytes per occupied cube. The k nearest points are found ring of
+// cubes by ring: exact once the k-th is no farther than the rings searched reach.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_CELL_GRID_H
@@ -18,6 +19,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
 #include <vector>
 
@@ -48,8 +50,9 @@ class Cell_grid {
     return !points.empty();
   }
 
-  /// Requires usable(points, radius).
-  Cell_grid(const Point_array& points, double radius) : box_(bounding_box(points)), inverse_side_(1 / side(radius)) {
+  /// Requires usable(points, radius). `radius` is the largest a ball query may have.
+  Cell_grid(const Point_array& points, double radius)
+      : box_(bounding_box(points)), radius_(radius), inverse_side_(1 / side(radius)) {
     for (int a = 0; a != 3; ++a) cubes_[a] = std::uint64_t((box_.max[a] - box_.min[a]) * inverse_side_) + 1;
     const std::size_t n = points.size();
     // The occupied cubes, numbered as first met (a slot's `begin` for now).
@@ -105,6 +108,39 @@ class Cell_grid {
     out.resize(kept);
   }
 
+  /// The squared distances from `center` to its k nearest points (itself too, if it is one), ascending,
+  /// found in the cubes at most `max_rings` away from its own; false if those cannot be known to hold them
+  /// (fewer than k points there, or the k-th farther than `max_rings` radii): ask a kd-tree then.
+  bool nearest_squared_distances(const Point& center, std::size_t k, int max_rings, std::vector<double>& out) const {
+    out.clear();
+    const std::array<std::int64_t, 3> c = cube_coordinates(center);
+    for (std::int64_t ring = 0; ring <= max_rings; ++ring) {
+      std::array<std::int64_t, 3> lo, hi;
+      for (int a = 0; a != 3; ++a)
+        lo[a] = std::max<std::int64_t>(0, c[a] - ring), hi[a] = std::min<std::int64_t>(std::int64_t(cubes_[a]) - 1, c[a] + ring);
+      for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+        for (std::int64_t j = lo[1]; j <= hi[1]; ++j)
+          for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
+            if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(z - c[2])}) != ring) continue;  // an inner ring's
+            if (const Slot* s = find((std::uint64_t(i) * cubes_[1] + std::uint64_t(j)) * cubes_[2] + std::uint64_t(z)))
+              for (std::uint32_t q = s->begin; q != s->end; ++q) out.push_back(CGAL::squared_distance(center, points_[q]));
+          }
+      // Every point within ring * radius of the center lies in these rings.
+      const double reach = double(ring) * radius_;
+      if (out.size() >= k && k > 0) {
+        std::nth_element(out.begin(), out.begin() + std::ptrdiff_t(k - 1), out.end());
+        if (out[k - 1] <= reach * reach) {
+          out.resize(k);
+          std::sort(out.begin(), out.end());
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
+  double radius() const { return radius_; }
+
  private:
   // The runs for the ball of the radius around p; `runs` is a cache: kept if p is in its cube.
   void runs_around(const Point& p, Runs& runs) const {
@@ -142,11 +178,15 @@ class Cell_grid {
     std::uint32_t begin = 0, end = 0;
   };
 
-  std::uint64_t cube_number(const Point& p) const {
-    std::uint64_t c[3];
+  std::array<std::int64_t, 3> cube_coordinates(const Point& p) const {
+    std::array<std::int64_t, 3> c;
     for (int a = 0; a != 3; ++a)
-      c[a] = std::min(cubes_[a] - 1, std::uint64_t(std::max(0., (p[a] - box_.min[a]) * inverse_side_)));
-    return (c[0] * cubes_[1] + c[1]) * cubes_[2] + c[2];
+      c[a] = std::int64_t(std::min(cubes_[a] - 1, std::uint64_t(std::max(0., (p[a] - box_.min[a]) * inverse_side_))));
+    return c;
+  }
+  std::uint64_t cube_number(const Point& p) const {
+    const std::array<std::int64_t, 3> c = cube_coordinates(p);
+    return (std::uint64_t(c[0]) * cubes_[1] + std::uint64_t(c[1])) * cubes_[2] + std::uint64_t(c[2]);
   }
   void resize_table(std::size_t size) {  // a power of 2
     std::vector<Slot> old(size, Slot{});
@@ -170,7 +210,7 @@ class Cell_grid {
   }
 
   Box box_;
-  double inverse_side_;
+  double radius_, inverse_side_;
   std::array<std::uint64_t, 3> cubes_{};
   int shift_ = 60;
   std::vector<Slot> slots_;
