@@ -456,9 +456,8 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
   if (input.size() >= std::numeric_limits<std::uint32_t>::max())
     throw Resource_error("more than 2^32 - 2 points");
 
-  internal::Index_array order = internal::hilbert_order<ConcurrencyTag>(input);
-  internal::Point_array sorted(input.size());
-  for (std::size_t v = 0; v != order.size(); ++v) sorted[v] = input[order[v]];
+  internal::Point_array sorted;
+  internal::Index_array order = internal::hilbert_order<ConcurrencyTag>(input, &sorted);
   input = {};
 
   double h = value_or(np, CGAL::internal_np::neighbor_radius, 0.);
