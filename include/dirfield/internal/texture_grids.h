@@ -185,8 +185,10 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
       for (const std::uint32_t q : found) {
         Planar f{0, 0};
         const bool flat_ok = flatten(graph.point(q), f);
-        // Rounded to the nearest bucket (std::lround is a library call, and any rounding within 0.5 will do).
-        const long bi = long(std::floor(f.x + 0.5)) + reach_cells, bj = long(std::floor(f.y + 0.5)) + reach_cells;
+        // Rounded to the nearest bucket (std::lround and std::floor are library calls without SSE4.1; any
+        // rounding within 0.5 will do).
+        const auto floor_of = [](double t) { const long i = long(t); return i - long(t < double(i)); };
+        const long bi = floor_of(f.x + 0.5) + reach_cells, bj = floor_of(f.y + 0.5) + reach_cells;
         flat[kept] = {q, f.x, f.y};
         bucket_of[kept] = int(bj * buckets + bi);
         // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
