@@ -188,14 +188,25 @@ TEST_CASE("graph: the default radius is 4 times CGAL's average spacing", "[graph
   CHECK(dirfield::build_neighborhood_graph(points).radius() == Approx(4 * cgal).epsilon(1e-12));
   CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(2)).radius() ==
         Approx(2 * cgal).epsilon(1e-12));
-  // The spacing is found in cubes of about the radius, ring by ring: at 1 spacing the 7 nearest lie a few
-  // cubes out, and stray points' beyond any ring searched (they ask the kd-tree).
-  CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(1)).radius() == Approx(cgal).epsilon(1e-12));
   std::vector<test::Point> strays = points;
   for (const test::Point& far : {test::Point(40, 0, 0), test::Point(0, -25, 3), test::Point(0, -25, 3.5)}) strays.push_back(far);
   const double strays_cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(strays, 6);
   CHECK(strays_cgal > 1.001 * cgal);
   CHECK(dirfield::build_neighborhood_graph(strays).radius() == Approx(4 * strays_cgal).epsilon(1e-12));
+  {
+    // From 100,000 points on, the spacing's 7 nearest are found in the radius search's cubes, ring by ring
+    // (at 1 spacing they lie a few cubes out; at a quarter, and around stray points, beyond the 3 rings
+    // searched, so the kd-tree is asked): the same spacing as the kd-tree's, to the last bit, on the same
+    // 20,000 queries.
+    std::vector<test::Point> many;
+    for (const auto& s : test::sphere_samples(120000, 6)) many.push_back(s.first);
+    for (const test::Point& far : {test::Point(40, 0, 0), test::Point(0, -25, 3), test::Point(0, -25, 3.5)}) many.push_back(far);
+    for (const double factor : {4., 1., 0.25}) {
+      const auto graph = dirfield::build_neighborhood_graph(many, params::spacing_factor(factor));
+      const dirfield::internal::Point_tree tree(graph.points(), CGAL::Sequential_tag());
+      CHECK(graph.radius() == factor * dirfield::internal::average_spacing<CGAL::Sequential_tag>(graph.points(), tree));
+    }
+  }
 
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
   std::vector<test::Point> bunny;

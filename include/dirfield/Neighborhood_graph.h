@@ -327,8 +327,8 @@ inline void add_symmetric_edges(std::vector<std::pair<std::uint32_t, std::uint32
 /// CGAL's average spacing (`compute_average_spacing` with k = 6: the mean, over points, of the distances to
 /// the point itself and its 6 nearest neighbors, divided by 7). Above 20,000 points it is estimated from
 /// 20,000 query points spread evenly along the spatial order; that changes the estimate by well under 1% and
-/// costs 50 times less on a million points. `nearest(p, d2)` gives the squared distances of p's 7 nearest
-/// points, ascending, or false if it cannot; those queries then go to `fallback`, called in the same way.
+/// costs 50 times less on a million points. `nearest(q, p, d2)` gives the squared distances of query q's
+/// (point p's) 7 nearest points, ascending, or false if it cannot; those queries then go to `fallback()`.
 template <class ConcurrencyTag, class Nearest, class Fallback>
 double average_spacing(const Point_array& points, const Nearest& nearest, const Fallback& fallback) {
   const std::size_t n = points.size(), queries = std::min<std::size_t>(n, 20000), block = 1000;
@@ -337,7 +337,7 @@ double average_spacing(const Point_array& points, const Nearest& nearest, const 
     for_each_block<ConcurrencyTag>(queries, block, [&](std::size_t, std::size_t begin, std::size_t end) {
       std::vector<double> d2;
       for (std::size_t q = begin; q != end; ++q) {
-        if (!std::isnan(mean[q]) || !search(points[q * n / queries], d2)) continue;
+        if (!std::isnan(mean[q]) || !search(q, points[q * n / queries], d2)) continue;
         double sum = 0;
         for (const double d : d2) sum += std::sqrt(d);  // nearest first
         mean[q] = sum / double(d2.size());
@@ -357,7 +357,7 @@ double average_spacing(const Point_array& points, const Nearest& nearest, const 
 
 /// The `nearest` of `average_spacing` that asks a kd-tree.
 inline auto nearest_in_tree(const Point_tree& tree) {
-  return [&tree](const Point& p, std::vector<double>& d2) {
+  return [&tree](std::size_t, const Point& p, std::vector<double>& d2) {
     std::vector<std::pair<std::uint32_t, double>> found;
     tree.nearest(p, 7, found);
     d2.clear();
@@ -374,19 +374,23 @@ double average_spacing(const Point_array& points, const Point_tree& tree) {
 }
 
 /// An upper bound on `average_spacing`: each query's 7 nearest among the 64 points before and after it in
-/// the spatial order (a subset of all points, so no nearer than the true ones; 10% above on 1M sphere and
-/// bunny samples). It sizes the cubes the exact spacing is then found in.
+/// the spatial order (a subset of all points, so none nearer than the true ones; 10% above on 1M sphere and
+/// bunny samples). It sizes the cubes the exact spacing is then found in; `seventh2` gets, per query, the
+/// squared distance of the 7th so found, a bound on the true 7th's.
 template <class ConcurrencyTag>
-double spacing_upper_bound(const Point_array& points) {
+double spacing_upper_bound(const Point_array& points, std::vector<double>& seventh2) {
   const std::size_t n = points.size(), window = 64;
-  const auto nearby = [&](const Point& p, std::vector<double>& d2) {
+  seventh2.assign(std::min<std::size_t>(n, 20000), 0.);
+  const auto nearby = [&](std::size_t q, const Point& p, std::vector<double>& d2) {
     const std::size_t v = std::size_t(&p - points.data());
-    d2.clear();
-    for (std::size_t w = v - std::min(v, window); w != std::min(n, v + window + 1); ++w)
-      d2.push_back(CGAL::squared_distance(p, points[w]));
-    const std::size_t k = std::min<std::size_t>(7, d2.size());
-    std::partial_sort(d2.begin(), d2.begin() + std::ptrdiff_t(k), d2.end());
-    d2.resize(k);
+    d2.clear();  // the 7 nearest so far, ascending
+    for (std::size_t w = v - std::min(v, window); w != std::min(n, v + window + 1); ++w) {
+      const double d = CGAL::squared_distance(p, points[w]);
+      if (d2.size() == 7 && !(d < d2.back())) continue;
+      if (d2.size() == 7) d2.pop_back();
+      d2.insert(std::upper_bound(d2.begin(), d2.end(), d), d);
+    }
+    seventh2[q] = d2.back();
     return true;
   };
   return average_spacing<ConcurrencyTag>(points, nearby, [&] { return nearby; });
@@ -468,32 +472,33 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
   const bool knn = !is_default_parameter<NamedParameters, internal_np::neighbor_count_t>::value;
   if (knn && k == 0) throw Invalid_input("neighbor_count must be at least 1");
 
-  // A radius graph searches cubes (of the radius given, or of an upper bound on the default one); the
-  // kd-tree is built only where they cannot serve: k-nearest graphs, a radius tiny against the extent,
-  // the nearest points of sparse vertices.
+  // A radius graph searches cubes of side h (or a little more); the kd-tree is built only where they cannot
+  // serve: k-nearest graphs, a radius tiny against the extent, the nearest points of sparse vertices, and
+  // the default radius's spacing on small inputs.
   std::optional<internal::Point_tree> tree;
   const auto kd_tree = [&]() -> const internal::Point_tree& {
     if (!tree) tree.emplace(sorted, ConcurrencyTag());
     return *tree;
   };
   std::optional<internal::Cell_grid> grid;
-  double factor = 0;
   if (!radius_given && !knn) {
-    factor = value_or(np, internal_np::spacing_factor, default_spacing_factor);
+    const double factor = value_or(np, internal_np::spacing_factor, default_spacing_factor);
     if (!(factor > 0 && std::isfinite(factor)))
       throw Invalid_input("spacing_factor must be positive and finite, not " + std::to_string(factor));
     if (sorted.size() < 2) throw Invalid_input("one point has no neighbors; give neighbor_radius to build its graph");
-  }
-  if (!knn) {
-    const double grid_radius = radius_given ? h : factor * internal::spacing_upper_bound<ConcurrencyTag>(sorted);
-    if (internal::Cell_grid::usable(sorted, grid_radius)) grid.emplace(sorted, grid_radius);
-  }
-  if (!radius_given && !knn) {
+    // On large inputs the spacing is found in the radius search's cubes, sized by an upper bound on it (a
+    // kd-tree built for it alone took 0.1 to 0.3 s on 1M points); on small ones the kd-tree is cheaper
+    // (the bunny's 37,706 vertices: 13 ms against 23).
+    std::vector<double> seventh2;  // per query, a bound on its 7th nearest's squared distance
+    if (sorted.size() >= 100000) {
+      const double bound = factor * internal::spacing_upper_bound<ConcurrencyTag>(sorted, seventh2);
+      if (internal::Cell_grid::usable(sorted, bound)) grid.emplace(sorted, bound);
+    }
     double spacing = 0;
     if (grid) {
       // The 7 nearest lie within 3 cubes of a query but around stray points: those ask the kd-tree.
-      const auto in_cubes = [&](const internal::Point& p, std::vector<double>& d2) {
-        return grid->nearest_squared_distances(p, 7, 3, d2);
+      const auto in_cubes = [&](std::size_t q, const internal::Point& p, std::vector<double>& d2) {
+        return grid->nearest_squared_distances(p, 7, 3, d2, seventh2[q]);
       };
       spacing = internal::average_spacing<ConcurrencyTag>(sorted, in_cubes, [&] { return internal::nearest_in_tree(kd_tree()); });
     } else {
@@ -502,8 +507,9 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     if (!(spacing > 0)) throw Invalid_input("all points coincide: the average spacing is 0");
     h = factor * spacing;
     // The bound holds (the same queries, each of its distances no smaller), so the cubes are large enough.
-    if (grid && h > grid->radius()) grid.emplace(sorted, h);
+    if (grid && h > grid->radius()) grid.reset();
   }
+  if (!knn && !grid && internal::Cell_grid::usable(sorted, h)) grid.emplace(sorted, h);
 
   internal::Index_array offsets(sorted.size() + 1, 0), targets;
   internal::Index_array sparse;  // vertices that get their nearest neighbors added

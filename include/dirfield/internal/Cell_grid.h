@@ -110,8 +110,10 @@ class Cell_grid {
 
   /// The squared distances from `center` to its k nearest points (itself too, if it is one), ascending,
   /// found in the cubes at most `max_rings` away from its own; false if those cannot be known to hold them
-  /// (fewer than k points there, or the k-th farther than `max_rings` radii): ask a kd-tree then.
-  bool nearest_squared_distances(const Point& center, std::size_t k, int max_rings, std::vector<double>& out) const {
+  /// (fewer than k points there, or the k-th farther than `max_rings` radii): ask a kd-tree then. Only
+  /// points within `bound2` count (a known bound on the k-th's squared distance spares sorting the rest).
+  bool nearest_squared_distances(const Point& center, std::size_t k, int max_rings, std::vector<double>& out,
+                                 double bound2 = std::numeric_limits<double>::infinity()) const {
     out.clear();
     const std::array<std::int64_t, 3> c = cube_coordinates(center);
     for (std::int64_t ring = 0; ring <= max_rings; ++ring) {
@@ -123,7 +125,10 @@ class Cell_grid {
           for (std::int64_t z = lo[2]; z <= hi[2]; ++z) {
             if (std::max({std::abs(i - c[0]), std::abs(j - c[1]), std::abs(z - c[2])}) != ring) continue;  // an inner ring's
             if (const Slot* s = find((std::uint64_t(i) * cubes_[1] + std::uint64_t(j)) * cubes_[2] + std::uint64_t(z)))
-              for (std::uint32_t q = s->begin; q != s->end; ++q) out.push_back(CGAL::squared_distance(center, points_[q]));
+              for (std::uint32_t q = s->begin; q != s->end; ++q) {
+                const double d2 = CGAL::squared_distance(center, points_[q]);
+                if (d2 <= bound2) out.push_back(d2);
+              }
           }
       // Every point within ring * radius of the center lies in these rings.
       const double reach = double(ring) * radius_;
