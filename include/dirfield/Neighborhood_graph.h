@@ -175,7 +175,7 @@ struct Degree_estimate {
   double sparse_upper = 0;  ///< the same bound on the share of the vertices below the minimum degree
 };
 
-/// The radius-h neighbors of every point of `tree`, excluding itself, sorted; CSR arrays.
+/// The radius-h neighbors of every point, excluding itself, sorted; CSR arrays.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
 /// The candidates come from `grid`'s cubes (internal/Cell_grid.h: about twice as fast as the kd-tree's ball
 /// queries on 1M points), or from `tree` where there is no grid (h tiny against the extent); the lists are
@@ -382,7 +382,7 @@ double spacing_upper_bound(const Point_array& points, std::vector<double>& seven
   const std::size_t n = points.size(), window = 64;
   seventh2.assign(std::min<std::size_t>(n, 20000), 0.);
   const auto nearby = [&](std::size_t q, const Point& p, std::vector<double>& d2) {
-    const std::size_t v = std::size_t(&p - points.data());
+    const std::size_t v = std::size_t(&p - points.data());  // average_spacing passes the query's own point
     d2.clear();  // the 7 nearest so far, ascending
     for (std::size_t w = v - std::min(v, window); w != std::min(n, v + window + 1); ++w) {
       const double d = CGAL::squared_distance(p, points[w]);
