@@ -188,8 +188,9 @@ TEST_CASE("graph: the default radius is 4 times CGAL's average spacing", "[graph
   CHECK(dirfield::build_neighborhood_graph(points).radius() == Approx(4 * cgal).epsilon(1e-12));
   CHECK(dirfield::build_neighborhood_graph(points, params::spacing_factor(2)).radius() ==
         Approx(2 * cgal).epsilon(1e-12));
+  const std::vector<test::Point> far_points{test::Point(40, 0, 0), test::Point(0, -25, 3), test::Point(0, -25, 3.5)};
   std::vector<test::Point> strays = points;
-  for (const test::Point& far : {test::Point(40, 0, 0), test::Point(0, -25, 3), test::Point(0, -25, 3.5)}) strays.push_back(far);
+  strays.insert(strays.end(), far_points.begin(), far_points.end());
   const double strays_cgal = CGAL::compute_average_spacing<CGAL::Sequential_tag>(strays, 6);
   CHECK(strays_cgal > 1.001 * cgal);
   CHECK(dirfield::build_neighborhood_graph(strays).radius() == Approx(4 * strays_cgal).epsilon(1e-12));
@@ -200,7 +201,7 @@ TEST_CASE("graph: the default radius is 4 times CGAL's average spacing", "[graph
     // 20,000 queries.
     std::vector<test::Point> many;
     for (const auto& s : test::sphere_samples(120000, 6)) many.push_back(s.first);
-    for (const test::Point& far : {test::Point(40, 0, 0), test::Point(0, -25, 3), test::Point(0, -25, 3.5)}) many.push_back(far);
+    many.insert(many.end(), far_points.begin(), far_points.end());
     for (const double factor : {4., 1., 0.25}) {
       const auto graph = dirfield::build_neighborhood_graph(many, params::spacing_factor(factor));
       const dirfield::internal::Point_tree tree(graph.points(), CGAL::Sequential_tag());

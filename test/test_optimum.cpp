@@ -12,6 +12,8 @@
 
 #include <CGAL/property_map.h>
 
+#include <utility>
+
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/global_control.h>
 #endif
@@ -52,6 +54,26 @@ struct Poles_sphere {
   }
 };
 
+/// Mean and largest angle, in degrees, between the strip's line field and `expected(x)` (radians), over the
+/// points between the two constrained bands. A line: theta and theta + pi are the same.
+template <class Expected>
+std::pair<double, double> strip_line_errors(const dirfield::Neighborhood_graph& graph, const dirfield::Direction_field& field,
+                                            const Expected& expected) {
+  double worst = 0, sum = 0;
+  std::size_t count = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const double x = graph.point(v).x();
+    if (x < 0.05 || x > 0.95) continue;
+    const auto& d = field.direction(v);
+    double error = std::fmod(std::abs(std::atan2(d.y(), d.x()) - expected(x)), M_PI);
+    error = std::min(error, M_PI - error) * 180 / M_PI;
+    worst = std::max(worst, error);
+    sum += error;
+    ++count;
+  }
+  return {sum / double(count), worst};
+}
+
 void check_constraints_kept(const dirfield::Direction_field& initial, const dirfield::Direction_field& field) {
   std::size_t changed = 0;
   for (Vertex v = 0; v != field.size(); ++v)
@@ -86,24 +108,14 @@ TEST_CASE("optimum: on a strip between two constrained line directions, the smoo
   CHECK(result.vanishing == 0);
   CHECK(result.unconstrained_components == 0);
   check_constraints_kept(initial, field);
-  double worst = 0, sum = 0;
-  std::size_t count = 0;
-  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
-    const double x = graph.point(v).x();
-    if (x < 0.05 || x > 0.95) continue;
+  const auto [mean, worst] = strip_line_errors(graph, field, [&](double x) {
     const double s = (x - 0.05) / 0.9;
-    const double expected = std::atan2(s * std::sin(2 * end_angle), 1 - s + s * std::cos(2 * end_angle)) / 2;
-    const auto& d = field.direction(v);
-    double error = std::abs(std::atan2(d.y(), d.x()) - expected);
-    error = std::min(error, M_PI - error);  // a line: theta and theta + pi are the same
-    worst = std::max(worst, error * 180 / M_PI);
-    sum += error * 180 / M_PI;
-    ++count;
-  }
-  INFO("degrees from the analytic line field: mean " << sum / double(count) << ", max " << worst);
+    return std::atan2(s * std::sin(2 * end_angle), 1 - s + s * std::cos(2 * end_angle)) / 2;
+  });
+  INFO("degrees from the analytic line field: mean " << mean << ", max " << worst);
   // Measured 0.61 mean, 3.5 max: the random sampling's density varies, and the Gaussian weights smear the
   // bands' edges over h.
-  CHECK(sum / double(count) < 1);
+  CHECK(mean < 1);
   CHECK(worst < 5);
   // The multigrid solve agrees with Eigen's sparse LDLT of the whole system.
   auto direct = initial;
@@ -121,21 +133,13 @@ TEST_CASE("optimum: on a strip between two constrained line directions, the smoo
       graph, relaxed, params::multiresolution(true).coarsest_level_points(1000).number_of_iterations(10));
   CHECK(relaxation.levels == 3);
   check_constraints_kept(initial, relaxed);
-  double relaxed_worst = 0, relaxed_sum = 0;
-  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
-    const double x = graph.point(v).x();
-    if (x < 0.05 || x > 0.95) continue;
-    const auto& d = relaxed.direction(v);
-    double error = std::fmod(std::abs(std::atan2(d.y(), d.x()) - (x - 0.05) / 0.9 * end_angle), M_PI);
-    error = std::min(error, M_PI - error);
-    relaxed_worst = std::max(relaxed_worst, error * 180 / M_PI);
-    relaxed_sum += error * 180 / M_PI;
-  }
-  INFO("relaxed: degrees from the linear angle: mean " << relaxed_sum / double(count) << ", max " << relaxed_worst
+  const auto [relaxed_mean, relaxed_worst] =
+      strip_line_errors(graph, relaxed, [&](double x) { return (x - 0.05) / 0.9 * end_angle; });
+  INFO("relaxed: degrees from the linear angle: mean " << relaxed_mean << ", max " << relaxed_worst
                                                        << "; energy " << relaxation.energy.back() << " (exact "
                                                        << result.energy << ")");
   // Measured 1.34 mean, 3.2 max (Jacobi passes: 1.22, 2.9, at a 0.5% higher energy).
-  CHECK(relaxed_sum / double(count) < 1.5);
+  CHECK(relaxed_mean < 1.5);
   CHECK(relaxed_worst < 4);
   CHECK(relaxation.energy.back() < result.energy);
 }
