@@ -75,14 +75,84 @@ TEST_CASE("radius graph: on 30k points the lists equal a brute-force search and 
   const auto points = test::cube_samples(30000, 11);
   const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_radius(0.06).minimum_neighbors(0));
   CHECK(test::neighbor_sets(graph) == brute_force_radius(points, 0.06));
-  // Reserved from sampled degrees (the mean plus 3 standard errors): within 5% of the edges.
-  const double exact = double(graph.number_of_vertices()) * (sizeof(test::Point) + 2 * sizeof(std::uint32_t)) +
-                       double(graph.number_of_edges() + 1) * sizeof(std::uint32_t);
-  const double mean_degree = double(graph.number_of_edges()) / double(graph.number_of_vertices());
+  // Reserved from sampled degrees (the mean plus 3 standard errors): within 5% of the edges. Fewer than
+  // 32,768 vertices: every list is in 16 bits (internal/Neighbor_lists.h).
+  const double n = double(graph.number_of_vertices());
+  const double exact = n * (sizeof(test::Point) + sizeof(std::uint32_t)) + 2 * (n + 1) * sizeof(std::uint32_t) +
+                       double(graph.number_of_edges()) * sizeof(std::int16_t);
+  const double mean_degree = double(graph.number_of_edges()) / n;
   INFO("mean degree " << mean_degree << ", graph " << graph.memory_bytes() << " bytes, exact " << exact);
   CHECK(mean_degree > 15);
   CHECK(double(graph.memory_bytes()) >= exact);
-  CHECK(double(graph.memory_bytes()) <= exact + 0.05 * double(graph.number_of_edges()) * sizeof(std::uint32_t));
+  CHECK(double(graph.memory_bytes()) <= exact + 0.05 * double(graph.number_of_edges()) * sizeof(std::int16_t));
+}
+
+// Lists are kept as 16-bit differences from their vertex where every neighbor is within 32,767 of it, and as
+// 32-bit vertices otherwise; both must read back exactly, also when blocks of lists are appended.
+TEST_CASE("graph: neighbor lists read back exactly in 16 and 32 bits", "[graph]") {
+  using Lists = dirfield::internal::Neighbor_lists;
+  const std::uint32_t n = 70000;
+  std::vector<std::vector<std::uint32_t>> given(n);
+  given[0] = {1, 32767};             // the largest difference in 16 bits
+  given[1] = {0, 32769};             // one more: 32 bits
+  given[40000] = {7232, 40001, 69999};  // -32,768: 32 bits
+  given[40001] = {7234, 40000};      // -32,767: 16 bits
+  given[69999] = {40000};
+  for (std::uint32_t v = 100; v != 30000; ++v) given[v] = {v - 1, v + 1, v + 30000};
+  Lists whole;
+  for (const auto& list : given) whole.append(list.begin(), list.end());
+  Lists first(0), second(40000), joined;
+  for (std::uint32_t v = 0; v != 40000; ++v) first.append(given[v].begin(), given[v].end());
+  for (std::uint32_t v = 40000; v != n; ++v) second.append(given[v].begin(), given[v].end());
+  joined.append(first);
+  joined.append(second);
+  std::size_t edges = 0;
+  for (const Lists* lists : {&whole, &joined}) {
+    REQUIRE(lists->vertices() == n);
+    edges = 0;
+    for (std::uint32_t v = 0; v != n; ++v) {
+      const auto range = lists->neighbors(v);
+      CHECK(lists->first_edge(v) == edges);
+      CHECK(lists->degree(v) == given[v].size());
+      CHECK(std::vector<std::uint32_t>(range.begin(), range.end()) == given[v]);
+      for (std::size_t i = 0; i != range.size(); ++i) CHECK(range[i] == given[v][i]);
+      edges += given[v].size();
+    }
+    CHECK(lists->edges() == edges);
+  }
+  // Two of the lists are wide (vertices 1 and 40000, 5 neighbors), every other one narrow.
+  Lists exact;
+  exact.reserve(n, edges - 5);
+  for (const auto& list : given) exact.append(list.begin(), list.end());
+  exact.shrink_to_fit();
+  CHECK(exact.memory_bytes() == 2 * (n + 1) * sizeof(std::uint32_t) + (edges - 5) * 2 + 5 * 4);
+  CHECK_THROWS_AS(Lists(5).append(Lists(0)), dirfield::Invalid_input);
+
+  // A graph large enough for wide lists reads the same back through the CSR constructor.
+  const auto samples = test::sphere_samples(100000, 12);
+  std::vector<test::Point> points;
+  for (const auto& s : samples) points.push_back(s.first);
+  const auto graph = dirfield::build_neighborhood_graph(points, params::minimum_neighbors(0));
+  dirfield::internal::Index_array offsets(1, 0), targets, order;
+  dirfield::internal::Point_array copy(graph.points());
+  std::size_t wide = 0;
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    order.push_back(std::uint32_t(graph.input_index(v)));
+    for (const auto w : graph.neighbors(v)) {
+      targets.push_back(w);
+      wide += std::abs(std::int64_t(w) - std::int64_t(v)) > 32767;
+    }
+    offsets.push_back(std::uint32_t(targets.size()));
+  }
+  INFO("edges " << targets.size() << ", of which " << wide << " more than 32,767 vertices apart");
+  CHECK(wide > 0);
+  CHECK(test::neighbor_sets(graph) == brute_force_radius(points, graph.radius()));
+  const Neighborhood_graph again(std::move(copy), std::move(order), offsets, targets, graph.radius());
+  CHECK(test::neighbor_sets(again) == test::neighbor_sets(graph));
+  // About 2 bytes per neighbor (4 before the lists were encoded), and 36 per point.
+  const double bytes_per_edge = (double(again.memory_bytes()) - 36. * double(points.size())) / double(targets.size());
+  INFO(again.memory_bytes() << " bytes");
+  CHECK(bytes_per_edge < 2.2);
 }
 
 // The search bins points in cubes of side h (internal/Cell_grid.h), or takes the kd-tree where the extent

@@ -6,8 +6,9 @@
 //
 // The graph stores its own copy of the points, in double precision and in spatial (Hilbert) order: vertex v
 // is the user's point `input_index(v)`. Edge lengths are computed from these points, exactly, rather than
-// stored; that keeps the graph at 4 bytes per neighbor (plus 32 bytes per point). Neighbor lists are sorted
-// by vertex. Construction is parallel with TBB and gives the same arrays at any thread count.
+// stored; with neighbor lists in 16 bits where they fit (internal/Neighbor_lists.h) that keeps the graph at
+// about 2 bytes per neighbor plus 36 bytes per point. Neighbor lists are sorted by vertex. Construction is
+// parallel with TBB and gives the same arrays at any thread count.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_NEIGHBORHOOD_GRAPH_H
@@ -15,6 +16,7 @@
 
 #include <dirfield/errors.h>
 #include <dirfield/internal/Cell_grid.h>
+#include <dirfield/internal/Neighbor_lists.h>
 #include <dirfield/internal/Point_tree.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/internal/parallel.h>
@@ -49,56 +51,49 @@ class Neighborhood_graph {
   using Vertex = std::uint32_t;    ///< a vertex index, 0 to `number_of_vertices()` - 1, in graph order
   using Point = internal::Point;  ///< the library's 3D point type (double precision)
 
-  /// The neighbors of one vertex: a contiguous, sorted range of vertices.
-  class Neighbor_range {
-   public:
-    /// The vertices from b up to (not including) e.
-    Neighbor_range(const Vertex* b, const Vertex* e) : begin_(b), end_(e) {}
-    /// The first neighbor.
-    const Vertex* begin() const { return begin_; }
-    /// Past the last neighbor.
-    const Vertex* end() const { return end_; }
-    /// The number of neighbors.
-    std::size_t size() const { return std::size_t(end_ - begin_); }
-    /// Whether there is no neighbor.
-    bool empty() const { return begin_ == end_; }
-    /// The i-th neighbor, in sorted order.
-    Vertex operator[](std::size_t i) const { return begin_[i]; }
-
-   private:
-    const Vertex *begin_, *end_;
-  };
+  /// The neighbors of one vertex: a sorted random-access range of vertices (decoded from 16 or 32 bits as
+  /// it is read; internal/Neighbor_lists.h).
+  using Neighbor_range = internal::Neighbor_lists::Range;
 
   Neighborhood_graph() = default;
 
   /// Assembles a graph from its arrays: `points` in the graph's vertex order, `input_index[v]` the user's
   /// index of vertex v, and CSR arrays (`offsets` has one entry per vertex plus one; the neighbors of v are
-  /// `targets[offsets[v] .. offsets[v+1])`). Throws `Invalid_input` if the arrays are inconsistent.
+  /// `targets[offsets[v] .. offsets[v+1])`, sorted). Throws `Invalid_input` if the arrays are inconsistent.
   Neighborhood_graph(internal::Point_array points, internal::Index_array input_index,
-                     internal::Index_array offsets, internal::Index_array targets, double radius)
-      : points_(std::move(points)), input_index_(std::move(input_index)), offsets_(std::move(offsets)),
-        targets_(std::move(targets)), radius_(radius) {
+                     const internal::Index_array& offsets, const internal::Index_array& targets, double radius)
+      : points_(std::move(points)), input_index_(std::move(input_index)), radius_(radius) {
     const std::size_t n = points_.size();
-    if (input_index_.size() != n || offsets_.size() != n + 1 || offsets_.front() != 0 ||
-        offsets_.back() != targets_.size() || !std::is_sorted(offsets_.begin(), offsets_.end()))
+    if (input_index_.size() != n || offsets.size() != n + 1 || offsets.front() != 0 ||
+        offsets.back() != targets.size() || !std::is_sorted(offsets.begin(), offsets.end()))
       throw Invalid_input("neighborhood graph: inconsistent CSR arrays");
-    for (Vertex t : targets_)
-      if (t >= n) throw Invalid_input("neighborhood graph: neighbor index out of range");
+    for (std::size_t v = 0; v != n; ++v) {
+      const auto begin = targets.begin() + offsets[v], end = targets.begin() + offsets[v + 1];
+      if (!std::is_sorted(begin, end)) throw Invalid_input("neighborhood graph: a neighbor list is not sorted");
+      if (begin != end && end[-1] >= n) throw Invalid_input("neighborhood graph: neighbor index out of range");
+    }
+    lists_.reserve(n, targets.size());
+    for (std::size_t v = 0; v != n; ++v) lists_.append(targets.begin() + offsets[v], targets.begin() + offsets[v + 1]);
+  }
+  /// Assembles a graph from neighbor lists already encoded (`build_neighborhood_graph` does).
+  Neighborhood_graph(internal::Point_array points, internal::Index_array input_index, internal::Neighbor_lists lists,
+                     double radius)
+      : points_(std::move(points)), input_index_(std::move(input_index)), lists_(std::move(lists)), radius_(radius) {
+    if (input_index_.size() != points_.size() || lists_.vertices() != points_.size())
+      throw Invalid_input("neighborhood graph: inconsistent arrays");
   }
 
   /// The number of vertices, one per input point.
   std::size_t number_of_vertices() const { return points_.size(); }
   /// Directed edges: a symmetric pair of neighbors counts twice.
-  std::size_t number_of_edges() const { return targets_.size(); }
+  std::size_t number_of_edges() const { return lists_.edges(); }
   /// The neighbors of v, sorted by vertex.
-  Neighbor_range neighbors(Vertex v) const {
-    return {targets_.data() + offsets_[v], targets_.data() + offsets_[v + 1]};
-  }
+  Neighbor_range neighbors(Vertex v) const { return lists_.neighbors(v); }
   /// The number of neighbors of v.
-  std::size_t degree(Vertex v) const { return offsets_[v + 1] - offsets_[v]; }
+  std::size_t degree(Vertex v) const { return lists_.degree(v); }
   /// The index of v's first edge: v's neighbors are edges first_edge(v) .. first_edge(v + 1) - 1, in the
   /// order of `neighbors(v)`. Per-edge data (weights) is stored in that order.
-  std::size_t first_edge(Vertex v) const { return offsets_[v]; }
+  std::size_t first_edge(Vertex v) const { return lists_.first_edge(v); }
   /// The position of vertex v (working precision).
   const Point& point(Vertex v) const { return points_[v]; }
   /// The positions of all vertices, in graph order (working precision).
@@ -117,7 +112,7 @@ class Neighborhood_graph {
   /// The distance between the points of u and v (computed, not stored).
   double edge_length(Vertex u, Vertex v) const { return std::sqrt(CGAL::squared_distance(points_[u], points_[v])); }
   /// The mean number of neighbors per vertex (0 for an empty graph).
-  double mean_degree() const { return points_.empty() ? 0. : double(targets_.size()) / double(points_.size()); }
+  double mean_degree() const { return points_.empty() ? 0. : double(lists_.edges()) / double(points_.size()); }
 
   /// Connected components by breadth-first search; deterministic (numbered in vertex order).
   Graph_components connected_components() const {
@@ -143,15 +138,13 @@ class Neighborhood_graph {
 
   /// Bytes held by the graph's arrays.
   std::size_t memory_bytes() const {
-    return points_.capacity() * sizeof(Point) + input_index_.capacity() * sizeof(std::uint32_t) +
-           offsets_.capacity() * sizeof(std::uint32_t) + targets_.capacity() * sizeof(Vertex);
+    return points_.capacity() * sizeof(Point) + input_index_.capacity() * sizeof(std::uint32_t) + lists_.memory_bytes();
   }
 
  private:
   internal::Point_array points_;
   internal::Index_array input_index_;
-  internal::Index_array offsets_{0};
-  internal::Index_array targets_;
+  internal::Neighbor_lists lists_;
   double radius_ = 0;
 };
 
@@ -175,33 +168,32 @@ struct Degree_estimate {
   double sparse_upper = 0;  ///< the same bound on the share of the vertices below the minimum degree
 };
 
-/// The radius-h neighbors of every point, excluding itself, sorted; CSR arrays.
+/// The radius-h neighbors of every point, excluding itself, sorted.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
 /// The candidates come from `grid`'s cubes (internal/Cell_grid.h: about twice as fast as the kd-tree's ball
 /// queries on 1M points), or from `tree` where there is no grid (h tiny against the extent); the lists are
 /// the same.
-/// The points are searched in blocks, a group of blocks at a time in parallel; each group's lists are then
-/// appended to `targets` and freed, so that only one group's lists exist beside the graph (not a second copy
-/// of all its edges). `targets` is reserved for the estimate's upper bounds on the edges and on the ones
-/// `add_symmetric_edges` adds to and from the vertices below the minimum degree; past them it grows.
+/// The points are searched in blocks, a group of blocks at a time in parallel, each block encoding its own
+/// lists; those are then appended in order, so that only one group's lists exist beside the graph's. The
+/// lists are reserved for the estimate's upper bound on the edges; past it they grow.
 template <class ConcurrencyTag>
-void radius_neighbors(const Point_array& points, const Cell_grid* grid, const Point_tree* tree, double h,
-                      const Degree_estimate& degree, unsigned minimum_degree, Index_array& offsets, Index_array& targets) {
+Neighbor_lists radius_neighbors(const Point_array& points, const Cell_grid* grid, const Point_tree* tree, double h,
+                                const Degree_estimate& degree) {
   const double h2 = h * h;
   const double search_radius = h * (1 + 1e-7);  // a little more, then the exact test
   const std::size_t n = points.size();
   // Blocks depend on n only (determinism); big ones get huge pages (Large_allocator.h).
   const std::size_t block = std::clamp<std::size_t>(n / 64, 1024, 1 << 15), group = 8;
-  std::vector<Index_array> lists(group);
-  offsets.assign(n + 1, 0);
-  targets.clear();
-  targets.reserve(std::size_t(double(n) * (degree.upper + 2 * minimum_degree * degree.sparse_upper)));
+  std::vector<Neighbor_lists> blocks(group);
+  Neighbor_lists lists;
+  lists.reserve(n, std::size_t(double(n) * degree.upper));
   for (std::size_t first = 0; first < n; first += group * block) {
     const std::size_t count = std::min(n - first, group * block);
     for_each_block<ConcurrencyTag>(count, block, [&](std::size_t b, std::size_t begin, std::size_t end) {
       std::vector<std::uint32_t> found;
       Cell_grid::Runs runs;
-      lists[b].reserve(std::size_t(double(end - begin) * degree.mean * 1.25));
+      blocks[b].clear(std::uint32_t(first + begin));
+      blocks[b].reserve(end - begin, std::size_t(double(end - begin) * degree.mean * 1.25));
       for (std::size_t v = first + begin; v != first + end; ++v) {
         found.clear();
         if (grid) {
@@ -214,26 +206,17 @@ void radius_neighbors(const Point_array& points, const Cell_grid* grid, const Po
           }), found.end());
         }
         std::sort(found.begin(), found.end());
-        lists[b].insert(lists[b].end(), found.begin(), found.end());
-        offsets[v + 1] = std::uint32_t(found.size());
+        blocks[b].append(found.begin(), found.end());
       }
     });
-    for (Index_array& list : lists) {
-      const std::size_t size = targets.size() + list.size();
-      if (size >= std::numeric_limits<std::uint32_t>::max())
-        throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges: use a smaller radius");
-      if (size > targets.capacity())  // the estimate was low: extrapolate from the points searched
-        targets.reserve(std::size_t(double(size) * double(n) / double(first + count) * 1.02));
-      targets.insert(targets.end(), list.begin(), list.end());
-      list.clear();  // its memory is reused by the next group (freed, it would be mapped and zeroed again)
+    for (std::size_t b = 0; b * block < count; ++b) {
+      const std::size_t size = lists.edges() + blocks[b].edges();
+      if (size > lists.edge_capacity())  // the estimate was low: extrapolate from the points searched
+        lists.reserve(n, std::size_t(double(size) * double(n) / double(first + count) * 1.02));
+      lists.append(blocks[b]);  // (the block keeps its memory for the next group: freed, it would be mapped and zeroed again)
     }
   }
-  lists = {};
-  std::uint64_t room = 0;
-  for (std::size_t v = 0; v != n; ++v)
-    if (offsets[v + 1] < minimum_degree) room += 2 * minimum_degree;
-  targets.reserve(targets.size() + room);  // a copy only if the estimate was off
-  std::partial_sum(offsets.begin(), offsets.end(), offsets.begin());
+  return lists;
 }
 
 /// The k nearest points of each vertex in `vertices` (within `max_radius`, excluding itself; ties broken by
@@ -265,63 +248,30 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> nearest_edges(const Point_a
   return edges;
 }
 
-/// Adds `edges` and their reverses to the CSR graph (offsets, targets), keeping each list sorted and free
-/// of duplicates. In place: lists move towards the end, last vertex first, so no second copy of the graph
-/// is allocated if `targets` has the capacity.
-inline void add_symmetric_edges(std::vector<std::pair<std::uint32_t, std::uint32_t>> edges, Index_array& offsets,
-                                Index_array& targets) {
+/// The lists with `edges` and their reverses added, each list still sorted and free of duplicates.
+inline Neighbor_lists add_symmetric_edges(std::vector<std::pair<std::uint32_t, std::uint32_t>> edges,
+                                          const Neighbor_lists& lists) {
   const std::size_t added = edges.size();
   for (std::size_t i = 0; i != added; ++i) edges.emplace_back(edges[i].second, edges[i].first);
   std::sort(edges.begin(), edges.end());
   edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-  const std::size_t n = offsets.size() - 1;
-
-  // The merged list of one vertex: its old list and its new neighbors, sorted, without duplicates.
+  Neighbor_lists out;
+  out.reserve(lists.vertices(), lists.edges() + edges.size());
   std::vector<std::uint32_t> merged;
-  auto merge = [&](std::size_t v, std::vector<std::pair<std::uint32_t, std::uint32_t>>::const_iterator extra) {
+  auto extra = edges.cbegin();
+  for (std::uint32_t v = 0; v != std::uint32_t(lists.vertices()); ++v) {
     merged.clear();
-    auto old = targets.begin() + offsets[v], old_end = targets.begin() + offsets[v + 1];
-    for (; extra != edges.end() && extra->first == v; ++extra) {
-      for (; old != old_end && *old < extra->second; ++old) merged.push_back(*old);
-      if (old != old_end && *old == extra->second) ++old;
+    const auto list = lists.neighbors(v);
+    auto old = list.begin();
+    for (; extra != edges.cend() && extra->first == v; ++extra) {
+      for (; old != list.end() && *old < extra->second; ++old) merged.push_back(*old);
+      if (old != list.end() && *old == extra->second) ++old;
       merged.push_back(extra->second);
     }
-    merged.insert(merged.end(), old, old_end);
-  };
-
-  // New list sizes, then new offsets.
-  std::vector<std::pair<std::size_t, std::size_t>> first_extra;  // (vertex, index into edges)
-  for (std::size_t i = 0; i != edges.size(); ++i)
-    if (i == 0 || edges[i].first != edges[i - 1].first) first_extra.emplace_back(edges[i].first, i);
-  std::vector<std::uint64_t> new_end(n);
-  {
-    std::uint64_t end = 0;
-    auto next = first_extra.begin();
-    for (std::size_t v = 0; v != n; ++v) {
-      std::size_t size = offsets[v + 1] - offsets[v];
-      if (next != first_extra.end() && next->first == v) {
-        merge(v, edges.begin() + std::ptrdiff_t((next++)->second));
-        size = merged.size();
-      }
-      new_end[v] = end += size;
-    }
-    if (end >= std::numeric_limits<std::uint32_t>::max())
-      throw Resource_error("the neighborhood graph has more than 2^32 - 1 edges");
-    targets.resize(end);
+    merged.insert(merged.end(), old, list.end());
+    out.append(merged.begin(), merged.end());
   }
-  // Move the lists, last vertex first (a list never moves down, so nothing is overwritten before it moves).
-  auto next = first_extra.rbegin();
-  for (std::size_t v = n; v-- != 0;) {
-    const std::uint64_t new_begin = v == 0 ? 0 : new_end[v - 1];
-    if (next != first_extra.rend() && next->first == v) {
-      merge(v, edges.begin() + std::ptrdiff_t((next++)->second));
-      std::copy(merged.begin(), merged.end(), targets.begin() + std::ptrdiff_t(new_begin));
-    } else {
-      std::copy_backward(targets.begin() + offsets[v], targets.begin() + offsets[v + 1],
-                         targets.begin() + std::ptrdiff_t(new_end[v]));
-    }
-  }
-  for (std::size_t v = 0; v != n; ++v) offsets[v + 1] = std::uint32_t(new_end[v]);
+  return out;
 }
 
 /// CGAL's average spacing (`compute_average_spacing` with k = 6: the mean, over points, of the distances to
@@ -511,7 +461,7 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
   }
   if (!knn && !grid && internal::Cell_grid::usable(sorted, h)) grid.emplace(sorted, h);
 
-  internal::Index_array offsets(sorted.size() + 1, 0), targets;
+  internal::Neighbor_lists lists;
   internal::Index_array sparse;  // vertices that get their nearest neighbors added
   unsigned nearest = 0;
   double max_nearest_distance = std::numeric_limits<double>::infinity();
@@ -520,7 +470,8 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     if (radius_given) max_nearest_distance = h;
     sparse.resize(sorted.size());
     std::iota(sparse.begin(), sparse.end(), std::uint32_t(0));
-    targets.reserve(2 * std::size_t(k) * sorted.size());
+    const std::uint32_t* none = nullptr;
+    for (std::size_t v = 0; v != sorted.size(); ++v) lists.append(none, none);
   } else {
     nearest = value_or(np, internal_np::minimum_neighbors, default_minimum_neighbors);
     std::vector<std::uint32_t> found;
@@ -533,23 +484,21 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     };
     const internal::Degree_estimate degree = internal::estimate_degree(
         sorted, count_in_ball, h, nearest, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
-    internal::radius_neighbors<ConcurrencyTag>(sorted, grid ? &*grid : nullptr, grid ? nullptr : &kd_tree(), h, degree,
-                                               nearest, offsets, targets);
+    lists = internal::radius_neighbors<ConcurrencyTag>(sorted, grid ? &*grid : nullptr, grid ? nullptr : &kd_tree(), h, degree);
     grid.reset();
     for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)
-      if (offsets[v + 1] - offsets[v] < nearest) sparse.push_back(v);
+      if (lists.degree(v) < nearest) sparse.push_back(v);
   }
   if (!sparse.empty())
-    internal::add_symmetric_edges(
-        internal::nearest_edges<ConcurrencyTag>(sorted, kd_tree(), sparse, nearest, max_nearest_distance), offsets, targets);
+    lists = internal::add_symmetric_edges(
+        internal::nearest_edges<ConcurrencyTag>(sorted, kd_tree(), sparse, nearest, max_nearest_distance), lists);
   if (knn) {  // a k-nearest graph's radius is its longest edge
     double longest2 = 0;
     for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)
-      for (std::uint32_t e = offsets[v]; e != offsets[v + 1]; ++e)
-        longest2 = std::max(longest2, CGAL::squared_distance(sorted[v], sorted[targets[e]]));
+      for (const std::uint32_t w : lists.neighbors(v)) longest2 = std::max(longest2, CGAL::squared_distance(sorted[v], sorted[w]));
     h = std::sqrt(longest2);
   }
-  return Neighborhood_graph(std::move(sorted), std::move(order), std::move(offsets), std::move(targets), h);
+  return Neighborhood_graph(std::move(sorted), std::move(order), std::move(lists), h);
 }
 
 }  // namespace dirfield

@@ -59,15 +59,41 @@ enum class Wavefront_order {
 
 namespace internal {
 
+/// The heap's index of each vertex in 4 bytes. Boost's heap reads and writes std::size_t, with -1 for "not
+/// in the heap"; that value comes back from the 32-bit slot as -1 too.
+struct Heap_index_map {
+  using key_type = std::uint32_t;
+  using value_type = std::size_t;
+  using reference = std::size_t;
+  using category = boost::read_write_property_map_tag;
+  std::uint32_t* index;  // per vertex; not owned
+
+  friend std::size_t get(const Heap_index_map& m, std::uint32_t v) {
+    const std::uint32_t i = m.index[v];
+    return i == std::uint32_t(-1) ? std::size_t(-1) : i;
+  }
+  friend void put(const Heap_index_map& m, std::uint32_t v, std::size_t i) { m.index[v] = std::uint32_t(i); }
+};
+
+/// A min-heap of vertices by `key[v]`. Keys are doubles: it must compare them with std::less<double>, not
+/// std::less<Vertex> (CGAL-NOTES.md section 8).
+using Vertex_heap = boost::d_ary_heap_indirect<Neighborhood_graph::Vertex, 4, Heap_index_map,
+                                               boost::iterator_property_map<Large_vector<double>::iterator,
+                                                                            boost::identity_property_map>,
+                                               std::less<double>>;
+inline Vertex_heap make_vertex_heap(Large_vector<double>& key, Index_array& index_in_heap) {
+  index_in_heap.assign(key.size(), std::uint32_t(-1));
+  return Vertex_heap(boost::make_iterator_property_map(key.begin(), boost::identity_property_map()),
+                     Heap_index_map{index_in_heap.data()});
+}
+
 /// Eq. 1: the shortest-path distance through the graph from the nearest seed (Dijkstra).
 inline Large_vector<double> seed_distances(const Neighborhood_graph& graph, const std::vector<std::uint8_t>& is_seed) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   Large_vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<std::size_t> index_in_heap(n, std::size_t(-1));
-  auto key_map = boost::make_iterator_property_map(dist.begin(), boost::identity_property_map());
-  auto index_map = boost::make_iterator_property_map(index_in_heap.begin(), boost::identity_property_map());
-  boost::d_ary_heap_indirect<Vertex, 4, decltype(index_map), decltype(key_map), std::less<double>> heap(key_map, index_map);
+  Index_array index_in_heap;
+  Vertex_heap heap = make_vertex_heap(dist, index_in_heap);
   for (Vertex v = 0; v != n; ++v)
     if (is_seed[v]) {
       dist[v] = 0;
@@ -157,15 +183,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   const std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
   Propagation_result result;
   result.order.assign(n, unset);
-  std::vector<double> key(n, infinity);
-  std::vector<std::size_t> index_in_heap(n, std::size_t(-1));
   std::vector<std::uint8_t> settled(n, 0), deferred(n, 0);
-  // Keys are doubles: the heap must compare keys with std::less<double>, not std::less<Vertex>
-  // (CGAL-NOTES.md section 8).
-  auto key_map = boost::make_iterator_property_map(key.begin(), boost::identity_property_map());
-  auto index_map = boost::make_iterator_property_map(index_in_heap.begin(), boost::identity_property_map());
-  boost::d_ary_heap_indirect<Vertex, 4, decltype(index_map), decltype(key_map), std::less<double>> border(key_map,
-                                                                                                       index_map);
   std::uint32_t next_order = 0;
   const bool geodesic_order =
       parameters::value_or(np, internal_np::wavefront_order, Wavefront_order::geodesic) == Wavefront_order::geodesic;
@@ -179,23 +197,23 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   auto compute_weights = [&] {
     weights = internal::edge_weights<ConcurrencyTag>(graph, field, graph.radius(), min_cos);
   };
-  internal::Large_vector<double> smoothed;
+  internal::Large_vector<double> key;  // the border's: the smoothed distance (geodesic order) or the distance
   if (geodesic_order) {
     // Dijkstra is sequential: the weights are computed beside it.
     internal::run_beside<ConcurrencyTag>([&] { result.dist = internal::seed_distances(graph, is_seed); }, compute_weights);
-    smoothed = internal::smoothed_distances<ConcurrencyTag>(graph, field, weights, result.dist, is_seed);
+    key = internal::smoothed_distances<ConcurrencyTag>(graph, field, weights, result.dist, is_seed);
   } else {
     compute_weights();
     result.dist.assign(n, infinity);
+    key.assign(n, infinity);
   }
+  internal::Index_array index_in_heap;
+  internal::Vertex_heap border = internal::make_vertex_heap(key, index_in_heap);
   auto relax = [&](Vertex u) {
     for (const Vertex w : graph.neighbors(u)) {
       if (settled[w]) continue;
       if (geodesic_order) {
-        if (key[w] == infinity) {
-          key[w] = smoothed[w];
-          border.push(w);
-        }
+        if (!border.contains(w)) border.push(w);
       } else if (result.dist[u] + graph.edge_length(u, w) < result.dist[w]) {
         result.dist[w] = key[w] = result.dist[u] + graph.edge_length(u, w);
         border.push_or_update(w);

@@ -114,9 +114,10 @@ std::size_t relax_coarser_levels(const Neighborhood_graph& graph, Direction_fiel
               .wavefront_order(value_or(np, internal_np::wavefront_order, Wavefront_order::geodesic)));
       break;
     }
-  for (std::size_t l = hierarchy.levels.size(); l-- > 0;) {
+  const std::size_t levels = hierarchy.levels.size();
+  for (std::size_t l = levels; l-- > 0;) {
     Coarse_level& level = hierarchy.levels[l];
-    const bool is_coarsest = l + 1 == hierarchy.levels.size();
+    const bool is_coarsest = l + 1 == levels;
     const auto level_np = parameters::extend(shared)
                               .number_of_iterations(is_coarsest ? std::max<std::size_t>(100, passes) : passes)
                               .energy_tolerance(is_coarsest ? 1e-4 : 0.);
@@ -125,14 +126,19 @@ std::size_t relax_coarser_levels(const Neighborhood_graph& graph, Direction_fiel
                                        parameters::extend(level_np).guide(std::cref(level.guide)).guide_weight(guide_weight));
     else
       relax_directions<ConcurrencyTag>(level.graph, level.field, level_np);
+    // The level is freed as soon as it is prolonged, its graph and field before the finer weights exist.
+    const std::vector<Planar> powers = field_powers<ConcurrencyTag>(level.field);
+    level.graph = {};
+    level.field = {};
+    level.guide = {};
     const Neighborhood_graph& finer_graph = l == 0 ? graph : hierarchy.levels[l - 1].graph;
     Direction_field& finer_field = l == 0 ? field : hierarchy.levels[l - 1].field;
     Edge_weights weights = edge_weights<ConcurrencyTag>(finer_graph, finer_field, finer_graph.radius(), min_cos);
-    set_from_powers<ConcurrencyTag>(
-        finer_field, prolong<ConcurrencyTag>(finer_graph, finer_field, weights, level, field_powers<ConcurrencyTag>(level.field)));
+    prolong<ConcurrencyTag>(finer_graph, finer_field, weights, level, powers);
+    hierarchy.levels.pop_back();
     if (l == 0) graph_weights = std::move(weights);
   }
-  return hierarchy.levels.size();
+  return levels;
 }
 
 }  // namespace internal
@@ -165,12 +171,12 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   const double min_cos = internal::normal_agreement_cos(np);
   const std::function<bool(double)> callback = parameters::progress_callback(np);
 
-  std::vector<Vertex> update_order;
+  std::vector<Vertex> update_order;  // (only the sequential Gauss-Seidel passes follow it)
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
     const auto& given = CGAL::parameters::get_parameter_reference(np, internal_np::update_order);
     update_order.assign(given.begin(), given.end());
     if (update_order.size() != n) throw Invalid_input("update_order must list every vertex once");
-  } else {
+  } else if (relaxation_order == Relaxation_order::gauss_seidel) {
     update_order.resize(n);
     std::iota(update_order.begin(), update_order.end(), Vertex(0));
   }

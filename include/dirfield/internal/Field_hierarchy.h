@@ -157,19 +157,30 @@ std::vector<Planar> field_powers(const Direction_field& field) {
   return z;
 }
 
-/// The fine level's values from the coarse level's (see the file comment); zero where no chosen neighbor
-/// counts.
+/// Sets v's direction from an N-th power, unless v is constrained or the value vanishes (v keeps its own).
+inline void set_from_power(Direction_field& field, Neighborhood_graph::Vertex v, const Planar& z) {
+  if (field.is_constrained(v) || !(z.squared_length() > 1e-30)) return;
+  field.directions()[v] = Frame(field.normal(v)).vector(unit_root(z, field.symmetry()));
+}
+
+/// Sets the unconstrained vertices' directions from N-th powers (those with a vanishing value keep theirs).
 template <class ConcurrencyTag>
-std::vector<Planar> prolong(const Neighborhood_graph& fine_graph, const Direction_field& fine_field,
-                            const Edge_weights& fine_weights, const Coarse_level& coarse,
-                            const std::vector<Planar>& coarse_values) {
+void set_from_powers(Direction_field& field, const std::vector<Planar>& z) {
+  for_each_index<ConcurrencyTag>(field.size(), [&](std::size_t v) { set_from_power(field, Neighborhood_graph::Vertex(v), z[v]); });
+}
+
+/// Sets the fine level's directions from the coarse level's N-th powers (see the file comment); a vertex
+/// where no chosen neighbor counts keeps its direction. (Only the fine normals are read, so each vertex can be
+/// set at once.)
+template <class ConcurrencyTag>
+void prolong(const Neighborhood_graph& fine_graph, Direction_field& fine_field, const Edge_weights& fine_weights,
+             const Coarse_level& coarse, const std::vector<Planar>& coarse_values) {
   using Vertex = Neighborhood_graph::Vertex;
-  std::vector<Planar> out(fine_graph.number_of_vertices());
   const int N = fine_field.symmetry();
-  for_each_index<ConcurrencyTag>(out.size(), [&](std::size_t i) {
+  for_each_index<ConcurrencyTag>(fine_graph.number_of_vertices(), [&](std::size_t i) {
     const auto v = Vertex(i);
     if (coarse.coarse_of[v] != not_chosen) {
-      out[v] = coarse_values[coarse.coarse_of[v]];
+      set_from_power(fine_field, v, coarse_values[coarse.coarse_of[v]]);
       return;
     }
     const Frame frame(fine_field.normal(v));
@@ -183,18 +194,7 @@ std::vector<Planar> prolong(const Neighborhood_graph& fine_graph, const Directio
       sum += complex_product(r, coarse_values[coarse.coarse_of[w]]) * weight;
       sw += weight;
     }
-    if (sw > 0) out[v] = sum * (1 / sw);
-  });
-  return out;
-}
-
-/// Sets the unconstrained vertices' directions from N-th powers (those with a vanishing value keep theirs).
-template <class ConcurrencyTag>
-void set_from_powers(Direction_field& field, const std::vector<Planar>& z) {
-  for_each_index<ConcurrencyTag>(field.size(), [&](std::size_t v) {
-    const auto u = Neighborhood_graph::Vertex(v);
-    if (field.is_constrained(u) || !(z[v].squared_length() > 1e-30)) return;
-    field.directions()[v] = Frame(field.normal(u)).vector(unit_root(z[v], field.symmetry()));
+    if (sw > 0) set_from_power(fine_field, v, sum * (1 / sw));
   });
 }
 
