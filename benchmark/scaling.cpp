@@ -20,7 +20,8 @@
 // ratio to the kNN cost unit: CGAL's Orthogonal_k_neighbor_search for every point, one thread, k the
 // graph's mean degree. "pipeline" is graph + wavefront + relaxation, as a user runs it, with its peak memory
 // over the points' own (the highest of the three stages'); "multiresolution_pipeline" is graph +
-// multiresolution relaxation, "multiresolution_5_pipeline" graph + its 5-pass setting.
+// multiresolution relaxation, "multiresolution_5_pipeline" graph + its 5-pass setting (with its peak memory:
+// the graph, one field and the stage's own).
 #include "bench_common.h"
 
 #include <dirfield/Direction_field.h>
@@ -97,13 +98,14 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
   bench::reset_peak();
   const double before = bench::current_bytes();
   std::optional<dirfield::Neighborhood_graph> graph;
-  timed("graph", [&] { graph = dirfield::build_neighborhood_graph(ids, np); });
+  const double graph_peak = timed("graph", [&] { graph = dirfield::build_neighborhood_graph(ids, np); }).peak;
   auto initial_field = [&] {
     dirfield::Direction_field field = dirfield::make_direction_field(ids, *graph, np);
     dirfield::initialize_directions(ids, *graph, field, params::discontinuities(input.discontinuities));
     return field;
   };
   dirfield::Direction_field paper = initial_field();
+  const double with_field = bench::current_bytes();  // the graph and one field, as the multiresolution pipeline holds
   timed("wavefront", [&] { dirfield::propagate_directions(*graph, paper); });
   dirfield::Relaxation_result relaxed;
   timed("relaxation", [&] { relaxed = dirfield::relax_directions(*graph, paper); });
@@ -127,6 +129,9 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
     fast_result = dirfield::relax_directions(*graph, fast, params::multiresolution(true).number_of_iterations(fast_passes));
   });
   stages.back().energy = fast_result.energy.back();
+  // Its pipeline's peak: the graph build's, or the graph and one field plus the stage's own rise (the other
+  // fields held here for the comparisons are not its).
+  const double fast_pipeline_peak = std::max(graph_peak - before, with_field - before + stages.back().peak_rise);
   dirfield::Direction_field exact = initial;
   dirfield::Smoothest_field_result exact_result;
   timed("exact", [&] { exact_result = dirfield::smoothest_field(*graph, exact); });
@@ -170,6 +175,7 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
       .field("multiresolution_pipeline_over_knn", multilevel_pipeline / knn)
       .field(fast_stage + "_pipeline_seconds", fast_pipeline)
       .field(fast_stage + "_pipeline_over_knn", fast_pipeline / knn)
+      .field(fast_stage + "_pipeline_peak_bytes_per_point", fast_pipeline_peak / n)
       .field("multiresolution_levels", double(multilevel_result.levels))
       .field("exact_iterations", double(exact_result.iterations))
       .field("exact_coarse_iterations", double(exact_result.coarse_iterations))

@@ -314,21 +314,21 @@ TEST_CASE("field: the bunny from a source on the head to a sink under the feet",
                  << dirfield::count_spurious(relaxed, discontinuities, graph.radius()) << " after 10 passes");
 }
 
-TEST_CASE("field: edge weights keep 11 significant bits in 16 (Weight16)", "[field][exact]") {
-  using dirfield::internal::Weight16;
-  CHECK(float(Weight16(0.f)) == 0.f);
-  CHECK(float(Weight16(-0.5f)) == 0.f);
-  CHECK(float(Weight16(std::numeric_limits<float>::quiet_NaN())) == 0.f);
-  CHECK(float(Weight16(1.f)) == 1.f);
-  CHECK(float(Weight16(3.f)) == 1.f);
-  CHECK(sizeof(Weight16) == 2);
+TEST_CASE("field: edge weights in one byte, exp(-t) within 2^-8 up to the radius (Weight8)", "[field][exact]") {
+  using dirfield::internal::Weight8;
+  CHECK(sizeof(Weight8) == 1);
+  CHECK(float(Weight8()) == 0.f);
+  CHECK(float(Weight8(std::numeric_limits<double>::quiet_NaN())) == 0.f);
+  CHECK(float(Weight8(17.)) == 0.f);  // past exp(-16.8)
+  CHECK(float(Weight8(0.)) == 1.f);
+  CHECK(float(Weight8(-0.5)) == 1.f);
   float previous = 1;  // decoding keeps the order
-  for (double x = 0; x <= 42; x += 0.01) {  // exp(-42) = 2^-60.6: every weight of an edge up to 6.4 h
-    const float w = std::exp(float(-x)), decoded = Weight16(w);
-    INFO("x " << x << ": " << w << " decoded " << decoded);
-    CHECK(std::abs(decoded - w) <= w * 0x1p-11f);
+  for (double t = 0; t <= 16.8; t += 0.001) {  // t = |p_i - p|^2 / h^2: up to the radius, then the graph's extra edges
+    const double w = std::exp(-t), decoded = Weight8(t);
+    INFO("t " << t << ": " << w << " decoded " << decoded);
+    CHECK(std::abs(decoded - w) <= w * (t <= 1 ? 0x1p-8 : 0.065));
     CHECK(decoded <= previous);
-    previous = decoded;
+    previous = float(decoded);
   }
 }
 

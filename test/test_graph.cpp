@@ -334,7 +334,7 @@ TEST_CASE("graph: bad input gets a clear error", "[graph][errors]") {
 
 TEST_CASE("graph: a radius that would not fit in memory is refused at once", "[graph][errors]") {
   const auto points = test::cube_samples(100000, 2);
-  // All 10^10 pairs: about 40 GB of neighbor lists.
+  // All 10^10 pairs: about 20 GB of neighbor lists.
   CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points, params::neighbor_radius(10.)), dirfield::Resource_error);
   CHECK_THROWS_WITH(dirfield::build_neighborhood_graph(points, params::neighbor_radius(10.)),
                     Catch::Matchers::Contains("smaller radius"));

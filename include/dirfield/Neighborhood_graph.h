@@ -369,7 +369,7 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
   estimate.upper = estimate.mean + 3 * std::sqrt(std::max(0., sum2 / m - estimate.mean * estimate.mean) / m);
   estimate.sparse_upper = std::min(1., (sparse + 3 * std::sqrt(sparse + 1)) / m);
   const double edges = estimate.upper * double(n);
-  const double bytes = edges * sizeof(std::uint32_t);
+  const double bytes = edges * sizeof(std::int16_t);  // (a few lists take 32 bits: internal/Neighbor_lists.h)
   if (bytes > max_bytes || edges >= double(std::numeric_limits<std::uint32_t>::max()))
     throw Resource_error("neighborhood radius " + std::to_string(h) + " gives about " +
                          std::to_string(std::llround(estimate.mean)) + " neighbors per point; the graph of " +

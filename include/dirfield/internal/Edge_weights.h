@@ -1,9 +1,10 @@
 // Internal: the weight of every directed edge of the graph in the field's averages (Eq. 2),
 // exp(-|p_i - p|^2 / h^2), and zero for a neighbor whose normal disagrees with the point's by more than the
 // normal-agreement angle: near thin gaps (fingers, an ear close to the head) Euclidean neighbors lie on
-// another sheet of the surface and must not be averaged. Computed once and stored in 16 bits per edge (10
-// mantissa bits, rounded: relative error at most 2^-11, down to 2^-62; below that, fewer): the weights are
-// the largest array of the field's passes after the graph itself, 70 bytes per point at 35 neighbors.
+// another sheet of the surface and must not be averaged. Computed once and stored in one byte per edge
+// (`Weight8`: relative error at most 2^-8 within h): the weights are the largest array of the field's passes
+// after the graph itself, 35 bytes per point at 35 neighbors (70 in 16 bits, which put the paper's pipeline
+// on a million points 35 bytes per point above its 250 target).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_EDGE_WEIGHTS_H
@@ -15,9 +16,9 @@
 #include <dirfield/parameters.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
-#include <cstring>
 
 namespace dirfield {
 
@@ -26,31 +27,46 @@ constexpr double default_normal_agreement_degrees = 60;
 
 namespace internal {
 
-/// A weight in [0, 1] in 16 bits: the upper bits of the float w * 2^-64, whose exponent then fits in 6 bits,
-/// with the mantissa rounded to 10 bits. Decoding is a shift and a multiplication, and 0 stays 0.
-class Weight16 {
+/// exp(-x) for 0 <= x <= 17, at compile time: the Taylor series of exp(-x / 16), squared 4 times (relative
+/// error below 1e-14).
+constexpr double exp_minus(double x) {
+  const double y = -x / 16;
+  double term = 1, sum = 1;
+  for (int k = 1; k != 30; ++k) sum += term *= y / k;
+  for (int k = 0; k != 4; ++k) sum *= sum;
+  return sum;
+}
+
+/// exp(-t) at the 255 values of t that `Weight8` represents, and 0.
+constexpr std::array<float, 256> weight8_table() {
+  std::array<float, 256> t{};  // t[255] = 0
+  for (int c = 0; c != 255; ++c) t[std::size_t(c)] = float(exp_minus(c <= 128 ? c / 128. : 1 + (c - 128) / 8.));
+  return t;
+}
+inline constexpr std::array<float, 256> weight8_values = weight8_table();
+
+/// The weight of an edge, exp(-t) for t = |p_i - p|^2 / h^2, in one byte, decoded by a table: t in steps of
+/// 1/128 up to 1 (the graph's own edges: relative error at most 2^-8), in steps of 1/8 up to 16.75 beyond
+/// (edges the graph added for sparse points, or edges longer than a pass's radius: relative error at most
+/// 6.5%), and zero past that or for an edge left out.
+class Weight8 {
  public:
-  Weight16() = default;
-  explicit Weight16(float w) {
-    if (!(w > 0)) return;  // also NaN
-    const float scaled = std::min(w, 1.f) * 0x1p-64f;
-    std::uint32_t bits;
-    std::memcpy(&bits, &scaled, sizeof bits);
-    bits_ = std::uint16_t((bits + (1u << 12)) >> 13);
+  Weight8() = default;  // zero
+  /// The weight exp(-t); zero for t past 16.8 or not a number.
+  explicit Weight8(double t) {
+    if (t <= 1)
+      code_ = std::uint8_t(std::lround(std::max(t, 0.) * 128));
+    else if (t < 16.75 + 1. / 16)
+      code_ = std::uint8_t(128 + std::lround((t - 1) * 8));
   }
-  operator float() const {
-    const std::uint32_t bits = std::uint32_t(bits_) << 13;
-    float scaled;
-    std::memcpy(&scaled, &bits, sizeof scaled);
-    return scaled * 0x1p64f;
-  }
+  operator float() const { return weight8_values[code_]; }
 
  private:
-  std::uint16_t bits_ = 0;
+  std::uint8_t code_ = 255;
 };
 
 struct Edge_weights {
-  Large_vector<Weight16> weight;  ///< per directed edge, in the graph's CSR order
+  Large_vector<Weight8> weight;   ///< per directed edge, in the graph's CSR order
   double radius = 0;              ///< h of the Gaussian
   double min_normal_cos = 0.5;    ///< cos of the agreement angle
 };
@@ -80,7 +96,7 @@ Edge_weights edge_weights(const Neighborhood_graph& graph, const Direction_field
       const double d2 = CGAL::squared_distance(graph.point(u), graph.point(w_vertex));
       const bool agree = field.normal(u) * field.normal(w_vertex) >= min_normal_cos;
       const bool in_range = !cutoff || d2 <= h * h || d2 > graph_radius2;
-      w.weight[e++] = Weight16(agree && in_range ? std::exp(float(-d2 * inv_h2)) : 0.f);  // float exp: twice as fast
+      w.weight[e++] = agree && in_range ? Weight8(d2 * inv_h2) : Weight8();
     }
   });
   return w;
