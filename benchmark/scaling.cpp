@@ -20,8 +20,8 @@
 // ratio to the kNN cost unit: CGAL's Orthogonal_k_neighbor_search for every point, one thread, k the
 // graph's mean degree. "pipeline" is graph + wavefront + relaxation, as a user runs it, with its peak memory
 // over the points' own (the highest of the three stages'); "multiresolution_pipeline" is graph +
-// multiresolution relaxation, "multiresolution_5_pipeline" graph + its 5-pass setting (with its peak memory:
-// the graph, one field and the stage's own).
+// multiresolution relaxation, "multiresolution_5_pipeline" graph + its 5-pass setting (with its peak memory
+// over the points' own: the graph, its field and the stage's).
 #include "bench_common.h"
 
 #include <dirfield/Direction_field.h>
@@ -105,7 +105,6 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
     return field;
   };
   dirfield::Direction_field paper = initial_field();
-  const double with_field = bench::current_bytes();  // the graph and one field, as the multiresolution pipeline holds
   timed("wavefront", [&] { dirfield::propagate_directions(*graph, paper); });
   dirfield::Relaxation_result relaxed;
   timed("relaxation", [&] { relaxed = dirfield::relax_directions(*graph, paper); });
@@ -115,7 +114,9 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
     if (s.name != "normal_estimation") pipeline_peak = std::max(pipeline_peak, s.peak - before);
 
   const dirfield::Direction_field initial = initial_field();
+  const double before_copy = bench::current_bytes();
   dirfield::Direction_field multilevel = initial;
+  const double field_bytes = bench::current_bytes() - before_copy;  // one field, resident (in huge pages)
   dirfield::Relaxation_result multilevel_result;
   timed("multiresolution", [&] {
     multilevel_result = dirfield::relax_directions(*graph, multilevel, params::multiresolution(true));
@@ -129,9 +130,9 @@ void run(const Input& input, double spacing_factor, bool with_polar, std::ostrea
     fast_result = dirfield::relax_directions(*graph, fast, params::multiresolution(true).number_of_iterations(fast_passes));
   });
   stages.back().energy = fast_result.energy.back();
-  // Its pipeline's peak: the graph build's, or the graph and one field plus the stage's own rise (the other
-  // fields held here for the comparisons are not its).
-  const double fast_pipeline_peak = std::max(graph_peak - before, with_field - before + stages.back().peak_rise);
+  // Its pipeline's peak: the graph build's, or the stage's less the three other fields held here for the
+  // comparisons (paper, initial, multilevel).
+  const double fast_pipeline_peak = std::max(graph_peak - before, stages.back().peak - before - 3 * field_bytes);
   dirfield::Direction_field exact = initial;
   dirfield::Smoothest_field_result exact_result;
   timed("exact", [&] { exact_result = dirfield::smoothest_field(*graph, exact); });

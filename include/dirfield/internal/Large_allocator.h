@@ -1,6 +1,7 @@
 // Internal: an allocator for dirfield's big per-point and per-edge arrays.
 //
-// Arrays of 2 MiB or more are aligned to 2 MiB and marked for transparent huge pages (Linux madvise). On
+// Arrays of 2 MiB or more are aligned to 2 MiB and their whole 2 MiB pages marked for transparent huge pages
+// (Linux madvise; the last part stays in 4 KiB pages, so that it is resident only as far as written). On
 // a kernel in the common "madvise" THP mode this makes first touching the memory up to 40 times cheaper
 // than with 4 KiB pages (64 MiB: 0.2 s against 0.005 s on the 2-core build machine), which was a third of the
 // time of building a 1M-point graph. On Linux they are mapped directly (mmap), not taken from malloc's heap:
@@ -21,6 +22,7 @@
 
 #ifdef __linux__
 #include <sys/mman.h>
+#include <unistd.h>
 #endif
 
 namespace dirfield {
@@ -50,11 +52,14 @@ struct Large_allocator {
     if (head != 0) ::munmap(begin, head);
     ::munmap(aligned + rounded, huge_page - head);  // the tail: what the head did not take of the extra page
 #ifdef MADV_HUGEPAGE
-    ::madvise(aligned, rounded, MADV_HUGEPAGE);  // a hint: failure only means 4 KiB pages
+    // Huge pages for the whole ones only: the array's last part stays in small pages, so that it does not
+    // make up to 2 MiB resident (about 1 MiB per array on average: 10 to 20 bytes per point over a 1M
+    // pipeline's arrays).
+    ::madvise(aligned, bytes / huge_page * huge_page, MADV_HUGEPAGE);  // a hint: failure only means 4 KiB pages
 #endif
     return reinterpret_cast<T*>(aligned);
 #else
-    void* p = std::aligned_alloc(huge_page, rounded);
+    void* p = std::aligned_alloc(huge_page, rounded_size(bytes, huge_page));
     if (!p) throw std::bad_alloc();
     return static_cast<T*>(p);
 #endif
@@ -71,7 +76,16 @@ struct Large_allocator {
 #endif
     }
   }
-  static std::size_t rounded_size(std::size_t bytes) { return (bytes + huge_page - 1) / huge_page * huge_page; }
+  /// Whole pages of `unit` bytes (by default the system's page: what mmap maps).
+  static std::size_t rounded_size(std::size_t bytes, std::size_t unit = page_size()) { return (bytes + unit - 1) / unit * unit; }
+  static std::size_t page_size() {
+#ifdef __linux__
+    static const std::size_t size = std::size_t(::sysconf(_SC_PAGESIZE));
+    return size;
+#else
+    return huge_page;
+#endif
+  }
 
   template <class U>
   bool operator==(const Large_allocator<U>&) const noexcept { return true; }
