@@ -53,8 +53,8 @@ struct Large_allocator {
     ::munmap(aligned + rounded, huge_page - head);  // the tail: what the head did not take of the extra page
 #ifdef MADV_HUGEPAGE
     // Huge pages for the whole ones only: the array's last part stays in small pages, so that it does not
-    // make up to 2 MiB resident (about 1 MiB per array on average: 10 to 20 bytes per point over a 1M
-    // pipeline's arrays).
+    // make up to 2 MiB resident (about 1 MiB per array on average: 7 bytes per point over the arrays of a
+    // pipeline on a million points).
     ::madvise(aligned, bytes / huge_page * huge_page, MADV_HUGEPAGE);  // a hint: failure only means 4 KiB pages
 #endif
     return reinterpret_cast<T*>(aligned);

@@ -2,8 +2,8 @@
 //
 // The graph's vertices are in spatial (Hilbert) order, so nearly all neighbors of a vertex lie within 32,767
 // positions of it. Such a vertex ("narrow") stores its list as the 16-bit differences w - v; the others
-// ("wide": about 5% of the vertices on a million points at 35 neighbors, holding about 1% of the edges) store
-// theirs as 32-bit vertices in a second array. 35 neighbors then take about 74 bytes per point instead of
+// ("wide": about 5% of the vertices on a million points at 35 neighbors, though only 1% of the edges are that
+// long) store theirs as 32-bit vertices in a second array. 35 neighbors then take about 74 bytes per point instead of
 // 140, and iterating a list reads half the memory. A list is decoded by its iterator, which yields vertices.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -15,7 +15,6 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <iterator>
 #include <limits>
 
