@@ -165,7 +165,6 @@ namespace internal {
 struct Degree_estimate {
   double mean = 0;          ///< the mean degree
   double upper = 0;         ///< the mean plus 3 standard errors: the graph's mean degree is below it but by chance
-  double sparse_upper = 0;  ///< the same bound on the share of the vertices below the minimum degree
 };
 
 /// The radius-h neighbors of every point, excluding itself, sorted.
@@ -351,9 +350,9 @@ double spacing_upper_bound(const Point_array& points, std::vector<double>& seven
 /// exceed `max_bytes` or the 32-bit edge index.
 template <class Count_in_ball>
 Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& count_in_ball, double h,
-                                unsigned minimum_degree, double max_bytes) {
+                                double max_bytes) {
   const std::size_t n = points.size(), samples = 1024;
-  double sum = 0, sum2 = 0, sparse = 0;
+  double sum = 0, sum2 = 0;
   for (std::uint64_t s = 0; s != samples; ++s) {
     std::uint64_t x = (s + 1) * 0x9e3779b97f4a7c15ull;  // splitmix64's finalizer
     x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
@@ -361,13 +360,11 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
     const double degree = double(count_in_ball(points[(x ^ (x >> 31)) % n], h)) - 1;  // not the vertex itself
     sum += degree;
     sum2 += degree * degree;
-    if (degree < minimum_degree) ++sparse;
   }
   const double m = double(samples);
   Degree_estimate estimate;
   estimate.mean = sum / m;
   estimate.upper = estimate.mean + 3 * std::sqrt(std::max(0., sum2 / m - estimate.mean * estimate.mean) / m);
-  estimate.sparse_upper = std::min(1., (sparse + 3 * std::sqrt(sparse + 1)) / m);
   const double edges = estimate.upper * double(n);
   const double bytes = edges * sizeof(std::int16_t);  // (a few lists take 32 bits: internal/Neighbor_lists.h)
   if (bytes > max_bytes || edges >= double(std::numeric_limits<std::uint32_t>::max()))
@@ -483,7 +480,7 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
       return found.size();
     };
     const internal::Degree_estimate degree = internal::estimate_degree(
-        sorted, count_in_ball, h, nearest, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
+        sorted, count_in_ball, h, value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes));
     lists = internal::radius_neighbors<ConcurrencyTag>(sorted, grid ? &*grid : nullptr, grid ? nullptr : &kd_tree(), h, degree);
     grid.reset();
     for (std::uint32_t v = 0; v != std::uint32_t(sorted.size()); ++v)

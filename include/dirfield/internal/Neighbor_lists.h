@@ -84,7 +84,7 @@ class Neighbor_lists {
   };
 
   /// Empty lists whose first vertex will be `first_vertex` (a block of a larger graph's lists, see `append`).
-  explicit Neighbor_lists(Vertex first_vertex = 0) : first_vertex_(first_vertex) { clear(first_vertex); }
+  explicit Neighbor_lists(Vertex first_vertex = 0) { clear(first_vertex); }
 
   /// Removes every list, keeping the memory; the next list appended is first_vertex's.
   void clear(Vertex first_vertex) {
