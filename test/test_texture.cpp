@@ -4,6 +4,7 @@
 #include "field_support.h"
 
 #include <dirfield/IO/read_exemplar.h>
+#include <dirfield/internal/similarity_sets.h>
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/synthesize_texture.h>
 
@@ -203,10 +204,40 @@ TEST_CASE("texture: colors come from the exemplar, and a seed gives the same tex
   }
 }
 
+// The search of the whole exemplar (the accelerated search's fallback where no k-coherence candidate fits):
+// a grid copied from a window, whole or with half its cells empty, finds that window.
+TEST_CASE("texture: a grid cut from the exemplar finds its window in PCA coordinates", "[texture]") {
+  const auto image = waves(40, 36);
+  const int radius = 3, size = 2 * radius + 1;
+  const dirfield::internal::Exemplar_torus exemplar(image, radius);
+  const dirfield::internal::Window_pca pca(exemplar, radius, CGAL::Sequential_tag());
+  std::size_t whole = 0, half = 0, tried = 0;
+  for (std::uint32_t p = 0; p < exemplar.pixels(); p += 7, ++tried) {
+    const int x = int(p % 40), y = int(p / 40);
+    std::vector<std::array<float, 3>> colors(std::size_t(size * size));
+    for (int c = 0; c != size * size; ++c) colors[std::size_t(c)] = exemplar.color(exemplar.pixel(x + c % size - radius, y - (c / size - radius)));
+    for (const bool causal : {false, true}) {
+      // The causal half: the rows before the center's (as a first pass sees them once it has moved on).
+      const auto point = pca.project([&](int c) { return c == size * size / 2 || (causal && c / size > radius) ? nullptr : &colors[std::size_t(c)]; });
+      std::vector<std::uint32_t> found;
+      pca.nearest(point, 1, 0, [](std::uint32_t) { return true; }, found);
+      REQUIRE(found.size() == 1);
+      // The nearest window, or (the center left out, the approximate search) one a pixel away on a smooth exemplar.
+      const int dx = std::abs(int(found[0] % 40) - x), dy = std::abs(int(found[0] / 40) - y);
+      (causal ? half : whole) += std::min(dx, 40 - dx) <= 1 && std::min(dy, 36 - dy) <= 1;
+    }
+  }
+  WARN("grids cut from a 40 x 36 exemplar, 7 x 7: " << whole << " of " << tried << " found their window (within a pixel), " << half
+                                                    << " with half their cells empty");
+  CHECK(whole >= tried * 95 / 100);
+  CHECK(half >= tried * 80 / 100);
+}
+
 // Matching error: per vertex, the smallest mean squared RGB difference between its whole final grid and any
 // window of the exemplar (texture_matching_error), averaged over the vertices. The exemplar is the
-// benchmark's (wood1.pat cropped to 64 x 64); pine.pat (64 x 56) is reported: there the accelerated search
-// misses the target. Times are in the benchmark.
+// benchmark's (wood1.pat cropped to 64 x 64) and pine.pat (64 x 56), where k-coherence alone came out 36%
+// above (the search of the whole exemplar where no candidate fits brought it below). Times are in the
+// benchmark.
 TEST_CASE("texture: on the bunny the accelerated search matches within 15% of the exhaustive one", "[texture][data]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
   DIRFIELD_REQUIRE_DATA("patterns/wood1.pat");
@@ -227,8 +258,9 @@ TEST_CASE("texture: on the bunny the accelerated search matches within 15% of th
   const auto wood = errors(dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64));
   const auto pine = errors(dirfield::IO::read_exemplar(dirfield_data::file("patterns/pine.pat")));
   WARN("bunny, 7 x 7, mean matching error accelerated / exhaustive: wood1.pat 64 x 64 " << wood[0] << " / " << wood[1]
-       << "; pine.pat 64 x 56 " << pine[0] << " / " << pine[1] << " (" << 100 * (pine[0] / pine[1] - 1) << "% above)");
+       << "; pine.pat 64 x 56 " << pine[0] << " / " << pine[1]);
   CHECK(wood[0] <= 1.15 * wood[1]);
+  CHECK(pine[0] <= 1.15 * pine[1]);
 }
 
 TEST_CASE("texture: disconnected parts, undirected points and an empty graph", "[texture]") {
@@ -275,6 +307,7 @@ TEST_CASE("texture: bad parameters get a clear error", "[texture]") {
   fails(params::texel_spacing(std::nan("")), "texel_spacing must be positive");
   fails(params::refinement_passes(-1), "refinement_passes");
   fails(params::coherence_candidates(-2), "coherence_candidates");
+  fails(params::pca_candidates(65), "pca_candidates");
   fails(params::color_deviation(0.), "color_deviation");
   fails(params::texture_direction(1), "texture_direction must be from 0 to 0");
   CHECK_THROWS_WITH(dirfield::synthesize_texture(plane.graph, plane.field, dirfield::IO::Image()), Catch::Contains("empty"));

@@ -28,9 +28,11 @@
 //  - `Texture_search::exhaustive`, the paper's: every window of the exemplar, one pass;
 //  - `Texture_search::accelerated` (default): k-coherence candidates (Tong et al. 2002; each colored one of
 //    the 8 cells around the center proposes the window its pixel implies, and the `coherence_candidates`
-//    windows most like that one, found by a kd-tree over PCA-reduced windows), then `refinement_passes`
-//    (default 2) passes after Wei and Levoy's multi-pass method, in which every vertex chooses again with
-//    all its neighbors colored by the previous pass (in parallel).
+//    windows most like that one, found by a kd-tree over PCA-reduced windows); in the first pass, where
+//    none of those fits (see `search_threshold_factor`), also the `pca_candidates` windows nearest the
+//    grid in that tree (Wei and Levoy's search of the whole exemplar, approximate); then
+//    `refinement_passes` (default 2) passes after Wei and Levoy's multi-pass method, in which every vertex
+//    chooses again with all its neighbors colored by the previous pass (in parallel).
 // `texture_matching_error` measures a result independently of how it was made: per vertex, the best match,
 // over every exemplar window, of its whole grid.
 //
@@ -58,6 +60,7 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -97,6 +100,20 @@ struct Texture_result {
 /// 4 texels on 20k plane samples matched the exemplar with a mean error of 0.040 there, 0.021 at two.
 constexpr double default_texel_spacings = 2;
 
+/// The accelerated search's first pass searches the whole exemplar for a vertex whose k-coherence candidates
+/// all match worse than `search_threshold_factor` times the exemplar's typical match error (how closely its
+/// windows match one another) and worse than `search_variance_share` times its color variance (half the
+/// error between unrelated windows). Measured on the bunny with GIMP's patterns cut to 64 x 64: pine's mean
+/// matching error fell from 0.00281 to 0.00192 (exhaustive: 0.00207); over 6 seeds, without the variance
+/// bound, by 30% on average and leopard's rose by 3%; wood1's stayed (no vertex searched). The variance
+/// bound is for exemplars whose windows repeat exactly (typical error 0), such as stripes: there a misfit
+/// comes from the field (stripes parting on the sphere), and searching it broke the stripes' spacing (the
+/// sphere test's correlation across them -0.62 -> -0.18 without the bound, -0.32 at 0.3 of the variance,
+/// -0.55 at 0.5). Searching at every vertex (tried with mean-filled grids, one seed) lowered pine's error
+/// further but raised leopard's by 70%: the best fit of the half grid seen so far is not that of the whole.
+constexpr double search_threshold_factor = 4;
+constexpr double search_variance_share = 0.5;
+
 /// The largest exemplar `synthesize_texture` takes: its similarity sets hold 3 N^2 floats per pixel, and
 /// the exhaustive search costs a pass over all pixels per point.
 constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
@@ -109,6 +126,7 @@ constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
 ///   \cgalParamNBegin{texture_search} `Texture_search::accelerated` (default) or `exhaustive` \cgalParamNEnd
 ///   \cgalParamNBegin{refinement_passes} default 2 with the accelerated search, 0 with the exhaustive one \cgalParamNEnd
 ///   \cgalParamNBegin{coherence_candidates} similar windows per k-coherence candidate; default 4 \cgalParamNEnd
+///   \cgalParamNBegin{pca_candidates} windows nearest the grid added where no k-coherence candidate fits; default 4 \cgalParamNEnd
 ///   \cgalParamNBegin{color_deviation} sigma of the likelihood, in the color range; default 0.02 \cgalParamNEnd
 ///   \cgalParamNBegin{random_seed} default 0 \cgalParamNEnd
 ///   \cgalParamNBegin{callback} `std::function<bool(double)>` called with the progress in [0, 1] during the
@@ -136,6 +154,9 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   const int similar_count = value_or(np, internal_np::coherence_candidates, 4);
   if (similar_count < 0 || similar_count > 64)
     throw Invalid_input("coherence_candidates must be from 0 to 64, not " + std::to_string(similar_count));
+  const int searched_count = value_or(np, internal_np::pca_candidates, 4);
+  if (searched_count < 0 || searched_count > 64)
+    throw Invalid_input("pca_candidates must be from 0 to 64, not " + std::to_string(searched_count));
   const double sigma = value_or(np, internal_np::color_deviation, 0.02);
   if (!(sigma > 0 && sigma <= 1)) throw Invalid_input("color_deviation must be in (0, 1], not " + std::to_string(sigma));
   if (std::size_t(exemplar.width) * std::size_t(exemplar.height) > maximum_exemplar_pixels)
@@ -170,10 +191,17 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   result.seeds = order.seeds;
   result.undirected = internal::texture_axes(graph, field, order, which, result.axis);
   const auto grids = internal::texture_grids<ConcurrencyTag>(graph, tree, field, result.axis, size, result.texel_spacing);
-  std::vector<std::uint32_t> similar;
-  if (search == Texture_search::accelerated) similar = internal::similarity_sets<ConcurrencyTag>(torus, size / 2, similar_count);
-  const internal::Texture_chooser chooser{torus, search == Texture_search::accelerated ? &similar : nullptr, similar_count, size,
-                                          sigma, seed};
+  std::optional<internal::Window_pca> pca;
+  internal::Similarity_sets similar;
+  double search_threshold = 0;
+  if (search == Texture_search::accelerated) {
+    pca.emplace(torus, size / 2, ConcurrencyTag());
+    similar = internal::similarity_sets<ConcurrencyTag>(torus, *pca, std::size_t(std::max(similar_count, 1)));
+    search_threshold = std::max(search_threshold_factor * internal::typical_match_error(torus, size / 2, similar),
+                                search_variance_share * internal::color_variance(torus));
+  }
+  const internal::Texture_chooser chooser{torus, pca ? &similar : nullptr, pca ? &*pca : nullptr, similar_count, searched_count,
+                                          search_threshold, size, sigma, seed};
 
   result.setup_seconds = seconds_since(start);
   const auto search_start = std::chrono::steady_clock::now();
@@ -184,9 +212,8 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   result.source.assign(n, internal::no_cell);
   result.matching_error.assign(n, 0.f);
   {
-    std::vector<internal::Grid_cell> grid;
-    std::vector<std::uint32_t> candidates, stamp(torus.pixels(), 0), causal(std::size_t(size * size));
-    std::vector<float> errors;
+    internal::Choice_scratch scratch(torus.pixels());
+    std::vector<std::uint32_t> causal(std::size_t(size * size));
     const std::size_t report_every = std::max<std::size_t>(1, n / 100);
     for (std::size_t k = 0; k != order.order.size(); ++k) {
       if (k % report_every == 0 && !keep_going(0, k)) break;
@@ -209,8 +236,8 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
         for (int c = 0; c != size * size; ++c)
           causal[std::size_t(c)] = all[c] != internal::no_cell && order.rank[all[c]] < order.rank[v] ? all[c] : internal::no_cell;
         if (std::all_of(causal.begin(), causal.end(), [](std::uint32_t c) { return c == internal::no_cell; })) ++result.random_choices;
-        result.source[v] = chooser.choose<ConcurrencyTag>(v, 0, causal.data(), result.source, internal::no_cell, grid, candidates, errors,
-                                                          stamp, result.matching_error[v], result.windows_compared);
+        result.source[v] = chooser.choose<ConcurrencyTag>(v, 0, causal.data(), result.source, internal::no_cell, scratch,
+                                                          result.matching_error[v], result.windows_compared);
       }
     }
   }
@@ -219,12 +246,10 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     std::vector<std::uint32_t> next(n);
     std::vector<std::size_t> compared((n + 255) / 256, 0);
     internal::for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t b, std::size_t begin, std::size_t end) {
-      std::vector<internal::Grid_cell> grid;
-      std::vector<std::uint32_t> candidates, stamp(torus.pixels(), 0);
-      std::vector<float> errors;
+      internal::Choice_scratch scratch(torus.pixels());
       for (std::size_t v = begin; v != end; ++v)
-        next[v] = chooser.choose<CGAL::Sequential_tag>(v, pass, grids.of(v), result.source, result.source[v], grid,
-                                                       candidates, errors, stamp, result.matching_error[v], compared[b]);
+        next[v] = chooser.choose<CGAL::Sequential_tag>(v, pass, grids.of(v), result.source, result.source[v], scratch,
+                                                       result.matching_error[v], compared[b]);
     });
     for (const std::size_t c : compared) result.windows_compared += c;
     result.source.swap(next);

@@ -61,4 +61,5 @@ DIRFIELD_add_named_parameter(texture_direction_t, texture_direction, texture_dir
 DIRFIELD_add_named_parameter(texture_search_t, texture_search, texture_search)
 DIRFIELD_add_named_parameter(refinement_passes_t, refinement_passes, refinement_passes)
 DIRFIELD_add_named_parameter(coherence_candidates_t, coherence_candidates, coherence_candidates)
+DIRFIELD_add_named_parameter(pca_candidates_t, pca_candidates, pca_candidates)
 DIRFIELD_add_named_parameter(color_deviation_t, color_deviation, color_deviation)

@@ -1,6 +1,6 @@
-// Internal: k-coherence similarity sets (Tong et al. 2002): for every exemplar pixel, the pixels whose
-// windows look most like its own. Windows (3 N^2 values) are reduced by PCA to `reduced_dimension`
-// coordinates and searched, approximately, in a CGAL kd-tree over the reduced points.
+// Internal: the exemplar's windows (3 N^2 values) reduced by PCA to `reduced_dimension` coordinates, in a
+// CGAL kd-tree searched approximately; from it the k-coherence similarity sets (Tong et al. 2002): for every
+// exemplar pixel, the pixels whose windows look most like its own; and the windows nearest a grid.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_SIMILARITY_SETS_H
@@ -41,38 +41,108 @@ struct Reduced_window_coordinates {
   const double* operator()(const Reduced_window& w, int) const { return w.coordinates.data() + reduced_dimension; }
 };
 
-/// similar[p * k + m], m < k: the m-th most similar pixel to p, leaving out p and the pixels within one
-/// pixel of it (their windows overlap it almost entirely; the k-coherence candidates hold them anyway).
-template <class ConcurrencyTag>
-std::vector<std::uint32_t> similarity_sets(const Exemplar_torus& exemplar, int radius, int k) {
-  const std::size_t pixels = exemplar.pixels(), dimension = std::size_t(3 * (2 * radius + 1) * (2 * radius + 1));
-  const auto rows = Eigen::Index(dimension), columns = Eigen::Index(pixels);
-  Eigen::MatrixXf windows(rows, columns);
-  for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) { exemplar.window(std::uint32_t(p), radius, windows.col(Eigen::Index(p)).data()); });
-  const Eigen::VectorXd mean = windows.cast<double>().rowwise().mean();
-  // The covariance from at most 20,000 windows, spread evenly: plenty for the leading directions.
-  const std::size_t used = std::min<std::size_t>(pixels, 20000);
-  Eigen::MatrixXd centered(rows, Eigen::Index(used));
-  for (std::size_t u = 0; u != used; ++u)
-    centered.col(Eigen::Index(u)) = windows.col(Eigen::Index(u * pixels / used)).cast<double>() - mean;
-  const Eigen::MatrixXd covariance = centered * centered.transpose() / double(used);
-  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(covariance);
-  const int kept = std::min<int>(reduced_dimension, int(dimension));
-  const Eigen::MatrixXd basis = solver.eigenvectors().rightCols(kept);  // eigenvalues ascend
+/// The exemplar's windows in PCA coordinates (the window space's leading `reduced_dimension` directions),
+/// in a kd-tree.
+class Window_pca {
+ public:
+  template <class ConcurrencyTag>
+  Window_pca(const Exemplar_torus& exemplar, int radius, ConcurrencyTag)
+      : dimension_(std::size_t(3 * (2 * radius + 1) * (2 * radius + 1))), reduced_(exemplar.pixels()) {
+    const std::size_t pixels = exemplar.pixels();
+    const auto rows = Eigen::Index(dimension_), columns = Eigen::Index(pixels);
+    Eigen::MatrixXf windows(rows, columns);
+    for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) { exemplar.window(std::uint32_t(p), radius, windows.col(Eigen::Index(p)).data()); });
+    mean_ = windows.cast<double>().rowwise().mean();
+    // The covariance from at most 20,000 windows, spread evenly: plenty for the leading directions.
+    const std::size_t used = std::min<std::size_t>(pixels, 20000);
+    Eigen::MatrixXd centered(rows, Eigen::Index(used));
+    for (std::size_t u = 0; u != used; ++u)
+      centered.col(Eigen::Index(u)) = windows.col(Eigen::Index(u * pixels / used)).cast<double>() - mean_;
+    const Eigen::MatrixXd covariance = centered * centered.transpose() / double(used);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(covariance);
+    const int kept = std::min<int>(reduced_dimension, int(dimension_));
+    basis_ = solver.eigenvectors().rightCols(kept);  // eigenvalues ascend
+    variance_ = solver.eigenvalues().tail(kept);
+    const Eigen::Index dropped = rows - kept;
+    noise_ = dropped > 0 ? std::max(solver.eigenvalues().head(dropped).sum(), 0.) / double(dropped) : 1e-12;
+    for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
+      const Eigen::VectorXd c = basis_.transpose() * (windows.col(Eigen::Index(p)).cast<double>() - mean_);
+      reduced_[p].coordinates.fill(0);
+      for (Eigen::Index d = 0; d != c.size(); ++d) reduced_[p].coordinates[std::size_t(d)] = c[d];
+      reduced_[p].pixel = std::uint32_t(p);
+    });
+    tree_.insert(reduced_.begin(), reduced_.end());
+    tree_.build();  // before the parallel queries: CGAL builds lazily otherwise
+  }
 
-  std::vector<Reduced_window> reduced(pixels);
-  for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
-    const Eigen::VectorXd c = basis.transpose() * (windows.col(Eigen::Index(p)).cast<double>() - mean);
-    reduced[p].coordinates.fill(0);
-    for (int d = 0; d != kept; ++d) reduced[p].coordinates[std::size_t(d)] = c[d];
-    reduced[p].pixel = std::uint32_t(p);
-  });
+  std::size_t pixels() const { return reduced_.size(); }
+  /// Pixel p's window.
+  const Reduced_window& window(std::uint32_t p) const { return reduced_[p]; }
 
+  /// A grid whose cell c (row-major, as in `Exemplar_torus::window`) holds the color color_of(c) points to
+  /// (called for c = 0, 1, ... in turn), or none where that is null. With empty cells this is the most
+  /// likely window given the assigned ones (least squares over them, each coordinate's variance the
+  /// eigenvalue's, the rest of the variance taken as noise). Filling the empty cells with the mean window's
+  /// colors instead draws a half-filled grid toward flat windows: on the bunny, over 6 seeds, leopard's
+  /// matching error rose by 11% with the search that way, by 3% this way.
+  template <class Color_of>
+  Reduced_window project(Color_of color_of) const {
+    const Eigen::Index kept = basis_.cols();
+    Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(kept, kept);
+    Eigen::VectorXd right = Eigen::VectorXd::Zero(kept);
+    for (std::size_t c = 0; c != dimension_ / 3; ++c)
+      if (const std::array<float, 3>* color = color_of(int(c)))
+        for (std::size_t channel = 0; channel != 3; ++channel) {
+          const Eigen::Index k = Eigen::Index(3 * c + channel);
+          normal.noalias() += basis_.row(k).transpose() * basis_.row(k);
+          right += basis_.row(k).transpose() * (double((*color)[channel]) - mean_[k]);
+        }
+    for (Eigen::Index d = 0; d != kept; ++d) normal(d, d) += noise_ / std::max(variance_[d], 1e-12);
+    const Eigen::VectorXd c = normal.ldlt().solve(right);
+    Reduced_window out;
+    out.coordinates.fill(0);
+    for (Eigen::Index d = 0; d != kept; ++d) out.coordinates[std::size_t(d)] = c[d];
+    out.pixel = std::uint32_t(-1);
+    return out;
+  }
+
+  /// Up to `count` pixels whose windows lie nearest `point` (each within 1 + `approximation` times the
+  /// distance of the true count-th nearest) and pass `keep(pixel)`, nearest first, appended to `out`. At most
+  /// `count + extra` are looked at.
+  template <class Keep>
+  void nearest(const Reduced_window& point, std::size_t count, std::size_t extra, const Keep& keep, std::vector<std::uint32_t>& out) const {
+    const Search search(tree_, point, unsigned(std::min(pixels(), count + extra)), approximation);
+    std::size_t found = 0;
+    for (auto it = search.begin(); it != search.end() && found != count; ++it)
+      if (keep(it->first.pixel)) out.push_back(it->first.pixel), ++found;
+  }
+
+ private:
   using Traits = CGAL::Search_traits<double, Reduced_window, const double*, Reduced_window_coordinates,
                                      CGAL::Dimension_tag<reduced_dimension>>;
   using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
-  typename Search::Tree tree(reduced.begin(), reduced.end());
-  tree.build();  // before the parallel queries: CGAL builds lazily otherwise
+
+  std::size_t dimension_;
+  Eigen::VectorXd mean_;
+  Eigen::MatrixXd basis_;
+  Eigen::VectorXd variance_;  // of each coordinate: its eigenvalue
+  double noise_;              // the mean variance of the directions left out
+  std::vector<Reduced_window> reduced_;
+  typename Search::Tree tree_;
+};
+
+/// k-coherence similarity sets: of(p)[m], m < k, is the m-th most similar pixel to p, leaving out p and the
+/// pixels within one pixel of it (their windows overlap it almost entirely; the k-coherence candidates hold
+/// them anyway).
+struct Similarity_sets {
+  std::size_t k = 0;
+  std::vector<std::uint32_t> similar;
+  const std::uint32_t* of(std::uint32_t p) const { return similar.data() + std::size_t(p) * k; }
+};
+
+template <class ConcurrencyTag>
+Similarity_sets similarity_sets(const Exemplar_torus& exemplar, const Window_pca& pca, std::size_t k) {
+  const std::size_t pixels = exemplar.pixels();
   const int width = exemplar.width(), height = exemplar.height();
   const auto apart = [&](std::uint32_t a, std::uint32_t b) {
     int dx = std::abs(int(a % std::uint32_t(width)) - int(b % std::uint32_t(width)));
@@ -80,17 +150,49 @@ std::vector<std::uint32_t> similarity_sets(const Exemplar_torus& exemplar, int r
     dx = std::min(dx, width - dx), dy = std::min(dy, height - dy);
     return std::max(dx, dy) > 1;
   };
-  const std::size_t asked = std::min<std::size_t>(pixels, std::size_t(k) + 9);
-  std::vector<std::uint32_t> similar(pixels * std::size_t(k));
+  Similarity_sets sets{k, std::vector<std::uint32_t>(pixels * k)};
   for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
-    std::size_t found = 0;
-    const Search search(tree, reduced[p], unsigned(asked), approximation);
-    for (auto it = search.begin(); it != search.end() && found != std::size_t(k); ++it)
-      if (apart(it->first.pixel, std::uint32_t(p))) similar[p * std::size_t(k) + found++] = it->first.pixel;
+    std::vector<std::uint32_t> found;
+    found.reserve(k);
+    pca.nearest(pca.window(std::uint32_t(p)), k, 9, [&](std::uint32_t q) { return apart(q, std::uint32_t(p)); }, found);
     // A tiny exemplar may leave too few: repeat the pixel itself.
-    for (; found != std::size_t(k); ++found) similar[p * std::size_t(k) + found] = std::uint32_t(p);
+    found.resize(k, std::uint32_t(p));
+    std::copy(found.begin(), found.end(), sets.similar.begin() + std::ptrdiff_t(p * k));
   });
-  return similar;
+  return sets;
+}
+
+/// The mean, over the exemplar's pixels, of the error between a pixel's window (without its center, as a
+/// grid has it) and its most similar pixel's (sets.k >= 1): how closely the exemplar's windows match one
+/// another.
+inline double typical_match_error(const Exemplar_torus& exemplar, int radius, const Similarity_sets& sets) {
+  std::vector<Grid_cell> window;
+  double sum = 0;
+  const int width = exemplar.width();
+  for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) {
+    window.clear();
+    for (int j = -radius; j <= radius; ++j)
+      for (int i = -radius; i <= radius; ++i)
+        if (i != 0 || j != 0)
+          window.push_back({exemplar.cell_offset(i, j), exemplar.color(exemplar.pixel(int(p % std::uint32_t(width)) + i,
+                                                                                        int(p / std::uint32_t(width)) - j))});
+    sum += double(exemplar.window_error(window, sets.of(p)[0]));
+  }
+  return sum / double(exemplar.pixels());
+}
+
+/// The exemplar's color variance, averaged over the channels: half the expected error between two
+/// unrelated windows.
+inline double color_variance(const Exemplar_torus& exemplar) {
+  std::array<double, 3> sum{}, squares{};
+  for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) {
+    const auto c = exemplar.color(p);
+    for (std::size_t k = 0; k != 3; ++k) sum[k] += double(c[k]), squares[k] += double(c[k]) * double(c[k]);
+  }
+  double variance = 0;
+  const double n = double(exemplar.pixels());
+  for (std::size_t k = 0; k != 3; ++k) variance += std::max(squares[k] / n - (sum[k] / n) * (sum[k] / n), 0.);
+  return variance / 3;
 }
 
 }  // namespace internal

@@ -6,6 +6,7 @@
 #define DIRFIELD_INTERNAL_TEXTURE_CHOICE_H
 
 #include <dirfield/internal/Exemplar_torus.h>
+#include <dirfield/internal/similarity_sets.h>
 #include <dirfield/internal/texture_grids.h>
 
 #include <algorithm>
@@ -66,21 +67,33 @@ inline std::array<int, 8> near_cells(int size) {
   return {center - size - 1, center - size, center - size + 1, center - 1, center + 1, center + size - 1, center + size, center + size + 1};
 }
 
+/// One thread's scratch space for its choices.
+struct Choice_scratch {
+  std::vector<Grid_cell> grid;
+  std::vector<std::uint32_t> candidates, found;
+  std::vector<float> errors;
+  std::vector<std::uint32_t> stamp;  ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
+  explicit Choice_scratch(std::size_t pixels) : stamp(pixels, 0) {}
+};
+
 /// What one choice needs, shared by the passes.
 struct Texture_chooser {
   const Exemplar_torus& exemplar;
-  const std::vector<std::uint32_t>* similar;  ///< k-coherence sets, or null: exhaustive search
-  int similar_count, size;
+  const Similarity_sets* similar;  ///< k-coherence sets, or null: exhaustive search
+  const Window_pca* pca;           ///< with k-coherence: the search of the whole exemplar
+  int similar_count;               ///< similar windows per k-coherence candidate
+  int searched_count;              ///< windows the search adds
+  double search_threshold;         ///< the first pass searches where no candidate's error is below this
+  int size;
   double sigma;
   std::uint64_t seed;
 
   /// The new pixel of vertex v from its grid's cells (`source` holds the neighbors' pixels); `own`, if not
-  /// no_cell, is v's current pixel, a candidate too. Scratch vectors are the caller's (one per thread).
+  /// no_cell, is v's current pixel, a candidate too.
   template <class ConcurrencyTag>
   std::uint32_t choose(std::size_t v, int pass, const std::uint32_t* cells, const std::vector<std::uint32_t>& source,
-                       std::uint32_t own, std::vector<Grid_cell>& grid, std::vector<std::uint32_t>& candidates,
-                       std::vector<float>& errors, std::vector<std::uint32_t>& stamp, float& error,
-                       std::size_t& compared) const {
+                       std::uint32_t own, Choice_scratch& scratch, float& error, std::size_t& compared) const {
+    auto& [grid, candidates, found, errors, stamp] = scratch;
     const double u = texture_uniform(seed, std::uint64_t(pass), v);
     grid_cells(exemplar, cells, size, source, grid);
     if (grid.empty()) {
@@ -112,10 +125,20 @@ struct Texture_chooser {
       const std::uint32_t implied = exemplar.pixel(int(q % std::uint32_t(exemplar.width())) - i,
                                                    int(q / std::uint32_t(exemplar.width())) + j);
       add(implied);
-      for (int m = 0; m != similar_count; ++m) add((*similar)[std::size_t(implied) * std::size_t(similar_count) + std::size_t(m)]);
+      for (int m = 0; m != similar_count; ++m) add(similar->of(implied)[m]);
     }
     errors.resize(candidates.size());
     for (std::size_t k = 0; k != candidates.size(); ++k) errors[k] = exemplar.window_error(grid, candidates[k]);
+    // Where none of them fits (in the first pass, whose grids hold only the cells seen so far), the windows
+    // nearest the whole grid too, an empty cell counted as the mean window's: k-coherence alone can only
+    // continue the patches around it, and one misfit is copied on by the vertices after it.
+    if (pass == 0 && searched_count > 0 && *std::min_element(errors.begin(), errors.end()) > search_threshold) {
+      std::size_t next = 0;  // grid holds the assigned cells in order
+      const auto point = pca->project([&](int c) { return cells[c] == no_cell ? nullptr : &grid[next++].color; });
+      found.clear();
+      pca->nearest(point, std::size_t(searched_count), std::size_t(searched_count), [&](std::uint32_t p) { return stamp[p] != mark; }, found);
+      for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(grid, p));
+    }
     compared += candidates.size();
     return candidates[draw_window(errors.data(), errors.size(), sigma, u, error)];
   }
