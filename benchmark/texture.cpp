@@ -1,12 +1,13 @@
 // Benchmark: texture synthesis (synthesize_texture.h) on the bunny's 37,706 points, a 64 x 64 exemplar
-// (GIMP's wood1.pat, cropped) and a 7 x 7 neighborhood: the accelerated search (k-coherence and two
-// refinement passes) against the paper's exhaustive one, in time (whole call, and its setup and search
+// (GIMP's wood1.pat, cropped) and a 7 x 7 neighborhood: the accelerated search (k-coherence, a PCA search
+// where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call, and its setup and search
 // parts) and in mean matching error (texture_matching_error: each point's whole grid against its best
 // exemplar window).
 //
 //   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
 //                                    --patterns: both searches over every GIMP pattern the data script
-//                                    fetches, each cropped to at most 64 x 64, one run each)
+//                                    fetches, each cropped to at most 64 x 64, and wood1 uncut (96 x 96),
+//                                    one run each)
 #include "bench_common.h"
 
 #include <dirfield/IO/read_exemplar.h>
@@ -46,6 +47,7 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
                      .field("setup_seconds", texture.setup_seconds)
                      .field("search_seconds", texture.search_seconds)
                      .field("windows_compared", double(texture.windows_compared))
+                     .field("searched", double(texture.searched))
                      .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
                      .field("peak_rise_bytes", time.peak_rise_bytes)
                      .str()
@@ -77,6 +79,8 @@ int main(int argc, char** argv) {
     }
     for (const std::string name : {"wood1", "pine", "bark", "brick", "burlap", "leaves", "leopard", "Stripes2px"})
       compare(field, name + ".pat", pattern(name), false, 1);
+    // The exhaustive search's cost grows with the exemplar, the accelerated one's hardly: wood1 uncut.
+    compare(field, "wood1.pat uncut", dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), false, 1);
   } catch (const std::exception& e) {
     std::cerr << "texture: " << e.what() << "\n";
     return 1;

@@ -245,10 +245,12 @@ TEST_CASE("texture: on the bunny the accelerated search matches within 15% of th
   auto bunny = test::bunny_with_estimated_normals();
   const auto result = dirfield::compute_direction_field(
       bunny, params::point_map(test::pm).normal_map(test::nm).discontinuities(test::bunny_head_to_feet).guidance(dirfield::Guidance::harmonic));
+  // Accelerated, exhaustive, and how many vertices the accelerated search searched the whole exemplar for.
   const auto errors = [&](const dirfield::IO::Image& exemplar) {
-    std::array<double, 2> error{};
+    std::array<double, 3> error{};
     for (const auto search : {Texture_search::accelerated, Texture_search::exhaustive}) {
       const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar, params::texture_search(search));
+      if (search == Texture_search::accelerated) error[2] = double(texture.searched);
       const auto matching = dirfield::texture_matching_error(result.graph, result.field, exemplar, texture);
       error[search == Texture_search::exhaustive] = std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size());
       CHECK(in_exemplar(exemplar, texture.color));
@@ -258,7 +260,8 @@ TEST_CASE("texture: on the bunny the accelerated search matches within 15% of th
   const auto wood = errors(dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64));
   const auto pine = errors(dirfield::IO::read_exemplar(dirfield_data::file("patterns/pine.pat")));
   WARN("bunny, 7 x 7, mean matching error accelerated / exhaustive: wood1.pat 64 x 64 " << wood[0] << " / " << wood[1]
-       << "; pine.pat 64 x 56 " << pine[0] << " / " << pine[1]);
+       << " (searched at " << wood[2] << " vertices); pine.pat 64 x 56 " << pine[0] << " / " << pine[1] << " (searched at "
+       << pine[2] << ")");
   CHECK(wood[0] <= 1.15 * wood[1]);
   CHECK(pine[0] <= 1.15 * pine[1]);
 }

@@ -42,6 +42,7 @@ int run_texture_command(const Arguments& args) {
   report.count("texture_seeds", double(texture.seeds));
   report.count("texture_random_choices", double(texture.random_choices));
   report.count("texture_windows_compared", double(texture.windows_compared));
+  report.count("texture_searched", double(texture.searched));
   report.count("texture_mean_matching_error", texture.mean_matching_error());
 
   report.stage("write");
@@ -71,7 +72,7 @@ const Command& texture_command() {
   options.push_back({"texel", "S", "the grid's spacing, the texture's scale on the surface (default: 2 average spacings)"});
   options.push_back({"texture-direction", "K", "which of the field's N directions (0 to --symmetry - 1) the texture's x axis follows (default 0)"});
   options.push_back({"exhaustive", "", "the paper's search: every window of the exemplar, one pass (default: k-coherence "
-                                       "candidates and refinement passes)"});
+                                       "candidates, a PCA search where none fits, and refinement passes)"});
   options.push_back({"refinement-passes", "P", "passes after the first, each point choosing again (default 2, or 0 with --exhaustive)"});
   static const Command command{
       "texture",

@@ -83,6 +83,7 @@ struct Texture_result {
   std::size_t random_choices = 0;                  ///< vertices with no colored neighbor in reach (seeds too)
   std::size_t undirected = 0;                      ///< vertices without a direction: their axis is their neighbors'
   std::size_t windows_compared = 0;                ///< over all passes
+  std::size_t searched = 0;                        ///< accelerated: first-pass vertices that searched the whole exemplar
   double setup_seconds = 0;   ///< wall-clock: order, axes, grids and (accelerated) similarity sets
   double search_seconds = 0;  ///< wall-clock: the passes
   bool cancelled = false;     ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
@@ -240,6 +241,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
                                                           result.matching_error[v], result.windows_compared);
       }
     }
+    result.searched = scratch.searches;
   }
   // Refinement: every vertex again, with all its neighbors as the previous pass left them.
   for (int pass = 1; pass <= passes && keep_going(pass, 0); ++pass) {

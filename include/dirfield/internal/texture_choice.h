@@ -73,6 +73,7 @@ struct Choice_scratch {
   std::vector<std::uint32_t> candidates, found;
   std::vector<float> errors;
   std::vector<std::uint32_t> stamp;  ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
+  std::size_t searches = 0;          ///< choices that searched the whole exemplar
   explicit Choice_scratch(std::size_t pixels) : stamp(pixels, 0) {}
 };
 
@@ -93,7 +94,10 @@ struct Texture_chooser {
   template <class ConcurrencyTag>
   std::uint32_t choose(std::size_t v, int pass, const std::uint32_t* cells, const std::vector<std::uint32_t>& source,
                        std::uint32_t own, Choice_scratch& scratch, float& error, std::size_t& compared) const {
-    auto& [grid, candidates, found, errors, stamp] = scratch;
+    auto& grid = scratch.grid;
+    auto& candidates = scratch.candidates;
+    auto& errors = scratch.errors;
+    auto& stamp = scratch.stamp;
     const double u = texture_uniform(seed, std::uint64_t(pass), v);
     grid_cells(exemplar, cells, size, source, grid);
     if (grid.empty()) {
@@ -130,11 +134,13 @@ struct Texture_chooser {
     errors.resize(candidates.size());
     for (std::size_t k = 0; k != candidates.size(); ++k) errors[k] = exemplar.window_error(grid, candidates[k]);
     // Where none of them fits (in the first pass, whose grids hold only the cells seen so far), the windows
-    // nearest the whole grid too, an empty cell counted as the mean window's: k-coherence alone can only
-    // continue the patches around it, and one misfit is copied on by the vertices after it.
+    // nearest the grid too (its empty cells estimated from the others, Window_pca::project): k-coherence
+    // alone can only continue the patches around it, and one misfit is copied on by the vertices after it.
     if (pass == 0 && searched_count > 0 && *std::min_element(errors.begin(), errors.end()) > search_threshold) {
       std::size_t next = 0;  // grid holds the assigned cells in order
       const auto point = pca->project([&](int c) { return cells[c] == no_cell ? nullptr : &grid[next++].color; });
+      ++scratch.searches;
+      auto& found = scratch.found;
       found.clear();
       pca->nearest(point, std::size_t(searched_count), std::size_t(searched_count), [&](std::uint32_t p) { return stamp[p] != mark; }, found);
       for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(grid, p));
