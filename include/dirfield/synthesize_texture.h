@@ -113,6 +113,7 @@ constexpr double default_texel_spacings = 2;
 /// -0.55 at 0.5). Searching at every vertex (tried with mean-filled grids, one seed) lowered pine's error
 /// further but raised leopard's by 70%: the best fit of the half grid seen so far is not that of the whole.
 constexpr double search_threshold_factor = 4;
+/// The second bound of that search, a share of the exemplar's color variance (see `search_threshold_factor`).
 constexpr double search_variance_share = 0.5;
 
 /// The largest exemplar `synthesize_texture` takes: its similarity sets hold 3 N^2 floats per pixel, and
