@@ -1,8 +1,8 @@
 // Benchmark: texture synthesis (synthesize_texture.h) on the bunny's 37,706 points, a 64 x 64 exemplar
 // (GIMP's wood1.pat, cropped) and a 7 x 7 neighborhood: the accelerated search (k-coherence, a PCA search
-// where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call, and its setup and search
-// parts) and in mean matching error (texture_matching_error: each point's whole grid against its best
-// exemplar window).
+// where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call,
+// and its setup and search parts) and in mean matching error (texture_matching_error: each point's whole
+// grid against its best exemplar window).
 //
 //   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
 //                                    --patterns: both searches over every GIMP pattern the data script

@@ -198,6 +198,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   double search_threshold = 0;
   if (search == Texture_search::accelerated) {
     pca.emplace(torus, size / 2, ConcurrencyTag());
+    // At least one similar pixel each: the typical match error reads the first.
     similar = internal::similarity_sets<ConcurrencyTag>(torus, *pca, std::size_t(std::max(similar_count, 1)));
     search_threshold = std::max(search_threshold_factor * internal::typical_match_error(torus, size / 2, similar),
                                 search_variance_share * internal::color_variance(torus));

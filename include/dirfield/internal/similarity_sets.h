@@ -66,10 +66,7 @@ class Window_pca {
     const Eigen::Index dropped = rows - kept;
     noise_ = dropped > 0 ? std::max(solver.eigenvalues().head(dropped).sum(), 0.) / double(dropped) : 1e-12;
     for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
-      const Eigen::VectorXd c = basis_.transpose() * (windows.col(Eigen::Index(p)).cast<double>() - mean_);
-      reduced_[p].coordinates.fill(0);
-      for (Eigen::Index d = 0; d != c.size(); ++d) reduced_[p].coordinates[std::size_t(d)] = c[d];
-      reduced_[p].pixel = std::uint32_t(p);
+      reduced_[p] = reduced(basis_.transpose() * (windows.col(Eigen::Index(p)).cast<double>() - mean_), std::uint32_t(p));
     });
     tree_.insert(reduced_.begin(), reduced_.end());
     tree_.build();  // before the parallel queries: CGAL builds lazily otherwise
@@ -98,12 +95,7 @@ class Window_pca {
           right += basis_.row(k).transpose() * (double((*color)[channel]) - mean_[k]);
         }
     for (Eigen::Index d = 0; d != kept; ++d) normal(d, d) += noise_ / std::max(variance_[d], 1e-12);
-    const Eigen::VectorXd c = normal.ldlt().solve(right);
-    Reduced_window out;
-    out.coordinates.fill(0);
-    for (Eigen::Index d = 0; d != kept; ++d) out.coordinates[std::size_t(d)] = c[d];
-    out.pixel = std::uint32_t(-1);
-    return out;
+    return reduced(normal.ldlt().solve(right), std::uint32_t(-1));
   }
 
   /// Up to `count` pixels whose windows lie nearest `point` (each within 1 + `approximation` times the
@@ -121,6 +113,15 @@ class Window_pca {
   using Traits = CGAL::Search_traits<double, Reduced_window, const double*, Reduced_window_coordinates,
                                      CGAL::Dimension_tag<reduced_dimension>>;
   using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
+
+  /// PCA coordinates (up to `reduced_dimension`; zero beyond) as a kd-tree point.
+  static Reduced_window reduced(const Eigen::VectorXd& coordinates, std::uint32_t pixel) {
+    Reduced_window out;
+    out.coordinates.fill(0);
+    for (Eigen::Index d = 0; d != coordinates.size(); ++d) out.coordinates[std::size_t(d)] = coordinates[d];
+    out.pixel = pixel;
+    return out;
+  }
 
   std::size_t dimension_;
   Eigen::VectorXd mean_;
