@@ -214,7 +214,7 @@ TEST_CASE("texture: a grid cut from the exemplar finds its window in PCA coordin
   std::size_t whole = 0, half = 0, tried = 0;
   for (std::uint32_t p = 0; p < exemplar.pixels(); p += 7, ++tried) {
     const int x = int(p % 40), y = int(p / 40);
-    std::vector<std::array<float, 3>> colors(std::size_t(size * size));
+    std::vector<dirfield::internal::Texel> colors(std::size_t(size * size));
     for (int c = 0; c != size * size; ++c) colors[std::size_t(c)] = exemplar.color(exemplar.pixel(x + c % size - radius, y - (c / size - radius)));
     for (const bool causal : {false, true}) {
       // The causal half: the rows before the center's (as a first pass sees them once it has moved on).
@@ -264,6 +264,65 @@ TEST_CASE("texture: on the bunny the accelerated search matches within 15% of th
        << pine[2] << ")");
   CHECK(wood[0] <= 1.15 * wood[1]);
   CHECK(pine[0] <= 1.15 * pine[1]);
+}
+
+// The grids are built from the neighbors within a reach that holds every cell's closest one nearly always,
+// and again from a wider one where it might not (near holes and edges): the same as a search of every point.
+TEST_CASE("texture: each grid cell holds its closest flattened neighbor within 2 spacings", "[texture]") {
+  using dirfield::internal::Vector;
+  std::vector<test::Point> points;
+  dirfield::internal::Vector_array normals;
+  for (const auto& p : plane_samples(6000, 3)) {
+    // Holes: a large one, and small ones (about 3 texels across) where a cell's closest may lie beyond the
+    // first reach, on the hole's far side.
+    if (CGAL::squared_distance(p, test::Point(0.5, 0.5, 0)) < 0.15 * 0.15) continue;
+    const test::Point hole(0.1 + 0.2 * std::floor(p.x() * 5), 0.1 + 0.2 * std::floor(p.y() * 5), 0);
+    if (CGAL::squared_distance(p, hole) < 0.035 * 0.035) continue;
+    points.push_back(test::Point(p.x(), p.y(), 0.1 * std::sin(6 * p.x())));           // curved along x
+    const Vector normal(-0.6 * std::cos(6 * p.x()), 0, 1);
+    normals.push_back(normal / std::sqrt(normal.squared_length()));
+  }
+  const auto graph = dirfield::build_neighborhood_graph(points, params::default_values());
+  const dirfield::Direction_field field(normals, 1);
+  dirfield::internal::Vector_array axis;
+  for (const auto& n : normals) axis.push_back(dirfield::internal::tangent_unit(Vector(1, 0.3 * n.x(), 0.2), n));
+  const dirfield::internal::Point_tree tree(graph.points(), CGAL::Sequential_tag());
+  const double spacing = 2 * dirfield::internal::average_spacing<CGAL::Sequential_tag>(graph.points(), tree);
+  const int size = 7, r = size / 2;
+  const auto grids = dirfield::internal::texture_grids<CGAL::Parallel_if_available_tag>(graph, tree, field, axis, size, spacing);
+  std::size_t cells = 0, assigned = 0, differ = 0;
+  std::vector<std::uint32_t> near;
+  for (Vertex v = 0; v < graph.number_of_vertices(); v += 3) {
+    const dirfield::internal::Flattening flatten(graph.point(v), normals[v], axis[v], spacing);
+    // Every point a cell could take lies within r sqrt(2) + 2 spacings; these are more.
+    near.clear();
+    tree.points_in_ball(graph.point(v), 2 * (r + 2) * spacing, near);
+    std::sort(near.begin(), near.end());
+    for (int c = 0; c != size * size; ++c, ++cells) {
+      const int i = c % size - r, j = c / size - r;
+      double best = 4;
+      std::uint32_t who = dirfield::internal::no_cell;
+      for (const std::uint32_t q : near) {
+        if (i == 0 && j == 0) break;
+        dirfield::internal::Planar f;
+        if (q == v || normals[q] * normals[v] <= 0 || !flatten(graph.point(q), f)) continue;
+        const double d2 = (f.x - i) * (f.x - i) + (f.y - j) * (f.y - j);
+        if (d2 < best) best = d2, who = q;
+      }
+      const std::uint32_t got = grids.of(v)[c];
+      assigned += got != dirfield::internal::no_cell;
+      if (got == who) continue;
+      // The grids flatten in float: a different choice only where the two are as close to the cell.
+      dirfield::internal::Planar f;
+      const bool tie = got != dirfield::internal::no_cell && who != dirfield::internal::no_cell && flatten(graph.point(got), f) &&
+                       std::abs((f.x - i) * (f.x - i) + (f.y - j) * (f.y - j) - best) < 1e-5;
+      differ += !tie;
+    }
+  }
+  WARN("grids of a third of " << graph.number_of_vertices() << " points around holes, 7 x 7: " << assigned << " of " << cells
+                              << " cells assigned, " << differ << " differ from a search of every point within reach");
+  CHECK(differ == 0);
+  CHECK(assigned > cells * 8 / 10);
 }
 
 TEST_CASE("texture: disconnected parts, undirected points and an empty graph", "[texture]") {

@@ -13,6 +13,8 @@
 #include <dirfield/errors.h>
 #include <dirfield/internal/parallel.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -21,10 +23,13 @@
 namespace dirfield {
 namespace internal {
 
-/// One assigned cell of a neighborhood grid: where it falls in a window, and the color it holds.
+/// An RGB color and a zero: one SIMD register, so that a window error costs one vector operation per cell.
+using Texel = std::array<float, 4>;
+
+/// One assigned cell of a neighborhood grid: the color it holds, and where it falls in a window.
 struct Grid_cell {
+  Texel color;
   std::int32_t offset;  ///< padded index of the cell in the window at (0, 0)
-  std::array<float, 3> color;
 };
 
 class Exemplar_torus {
@@ -35,12 +40,12 @@ class Exemplar_torus {
       throw Invalid_input("texture exemplar: empty or inconsistent image");
     const std::size_t padded = std::size_t(padded_width_) * std::size_t(height_ + 2 * pad);
     for (auto& plane : planes_) plane.resize(padded);
-    interleaved_.resize(3 * padded);
+    texels_.resize(padded, Texel{0, 0, 0, 0});
     for (int y = -pad; y != height_ + pad; ++y)
       for (int x = -pad; x != width_ + pad; ++x) {
         const std::uint8_t* p = image.pixel(IO::wrapped(x, width_), IO::wrapped(y, height_));
         const std::size_t k = padded_index(x, y);
-        for (int c = 0; c != 3; ++c) planes_[c][k] = interleaved_[3 * k + std::size_t(c)] = float(p[c]) / 255.f;
+        for (int c = 0; c != 3; ++c) planes_[c][k] = texels_[k][std::size_t(c)] = float(p[c]) / 255.f;
       }
   }
 
@@ -58,21 +63,23 @@ class Exemplar_torus {
   std::uint32_t random_pixel(double u) const { return std::uint32_t(std::min(pixels() - 1, std::size_t(u * double(pixels())))); }
   /// The pixel at (x, y), wrapped onto the exemplar.
   std::uint32_t pixel(int x, int y) const { return std::uint32_t(IO::wrapped(y, height_) * width_ + IO::wrapped(x, width_)); }
-  std::array<float, 3> color(std::uint32_t p) const {
-    const float* c = &interleaved_[3 * padded_index(int(p % std::uint32_t(width_)), int(p / std::uint32_t(width_)))];
-    return {c[0], c[1], c[2]};
-  }
+  const Texel& color(std::uint32_t p) const { return texels_[padded_index(int(p % std::uint32_t(width_)), int(p / std::uint32_t(width_)))]; }
   /// The mean squared RGB difference (each channel in [0, 1], averaged over channels and cells) between the
   /// cells and the window at pixel p.
   float window_error(const std::vector<Grid_cell>& cells, std::uint32_t p) const {
-    const std::size_t base = window_base(p);
-    float sum = 0;
-    for (const Grid_cell& cell : cells) {
-      const float* e = &interleaved_[3 * (base + std::size_t(cell.offset))];
-      const float d0 = e[0] - cell.color[0], d1 = e[1] - cell.color[1], d2 = e[2] - cell.color[2];
-      sum += d0 * d0 + d1 * d1 + d2 * d2;
+    using Lanes = Eigen::Map<const Eigen::Array4f>;  // unaligned loads
+    const Texel* window = &texels_[window_base(p)];
+    // Two sums: one alone waits on the latency of each addition.
+    Eigen::Array4f even = Eigen::Array4f::Zero(), odd = Eigen::Array4f::Zero();
+    const std::size_t count = cells.size();
+    std::size_t k = 0;
+    for (; k + 1 < count; k += 2) {
+      even += (Lanes(window[cells[k].offset].data()) - Lanes(cells[k].color.data())).square();
+      odd += (Lanes(window[cells[k + 1].offset].data()) - Lanes(cells[k + 1].color.data())).square();
     }
-    return sum / float(3 * cells.size());
+    if (k != count) even += (Lanes(window[cells[k].offset].data()) - Lanes(cells[k].color.data())).square();
+    even += odd;
+    return ((even[0] + even[1]) + even[2]) / float(3 * count);
   }
 
   /// `window_error` at every pixel (errors[p]), row blocks in parallel with a parallel tag.
@@ -100,7 +107,7 @@ class Exemplar_torus {
     const std::size_t base = window_base(p);
     for (int j = -radius; j <= radius; ++j)
       for (int i = -radius; i <= radius; ++i) {
-        const float* e = &interleaved_[3 * (base + std::size_t(cell_offset(i, j)))];
+        const Texel& e = texels_[base + std::size_t(cell_offset(i, j))];
         *out++ = e[0], *out++ = e[1], *out++ = e[2];
       }
   }
@@ -108,7 +115,7 @@ class Exemplar_torus {
  private:
   int width_, height_, pad_, padded_width_;
   std::array<std::vector<float>, 3> planes_;
-  std::vector<float> interleaved_;
+  std::vector<Texel> texels_;
 };
 
 }  // namespace internal

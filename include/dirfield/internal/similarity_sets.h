@@ -88,7 +88,7 @@ class Window_pca {
     Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(kept, kept);
     Eigen::VectorXd right = Eigen::VectorXd::Zero(kept);
     for (std::size_t c = 0; c != dimension_ / 3; ++c)
-      if (const std::array<float, 3>* color = color_of(int(c)))
+      if (const Texel* color = color_of(int(c)))
         for (std::size_t channel = 0; channel != 3; ++channel) {
           const Eigen::Index k = Eigen::Index(3 * c + channel);
           normal.noalias() += basis_.row(k).transpose() * basis_.row(k);
@@ -175,8 +175,8 @@ inline double typical_match_error(const Exemplar_torus& exemplar, int radius, co
     for (int j = -radius; j <= radius; ++j)
       for (int i = -radius; i <= radius; ++i)
         if (i != 0 || j != 0)
-          window.push_back({exemplar.cell_offset(i, j), exemplar.color(exemplar.pixel(int(p % std::uint32_t(width)) + i,
-                                                                                        int(p / std::uint32_t(width)) - j))});
+          window.push_back({exemplar.color(exemplar.pixel(int(p % std::uint32_t(width)) + i, int(p / std::uint32_t(width)) - j)),
+                            exemplar.cell_offset(i, j)});
     sum += double(exemplar.window_error(window, sets.of(p)[0]));
   }
   return sum / double(exemplar.pixels());

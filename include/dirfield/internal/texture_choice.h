@@ -36,25 +36,28 @@ inline void grid_cells(const Exemplar_torus& exemplar, const std::uint32_t* cell
   out.clear();
   const int r = size / 2;
   for (int c = 0; c != size * size; ++c)
-    if (cells[c] != no_cell) out.push_back({exemplar.cell_offset(c % size - r, c / size - r), exemplar.color(source[cells[c]])});
+    if (cells[c] != no_cell) out.push_back({exemplar.color(source[cells[c]]), exemplar.cell_offset(c % size - r, c / size - r)});
 }
 
-/// Draws one of `count` windows with likelihood exp(-(E - E_min) / (2 sigma^2)), u uniform in [0, 1).
-inline std::size_t draw_window(const float* errors, std::size_t count, double sigma, double u, float& chosen_error) {
+/// Draws one of `count` windows with likelihood exp(-(E - E_min) / (2 sigma^2)), u uniform in [0, 1);
+/// `weights` is scratch space.
+inline std::size_t draw_window(const float* errors, std::size_t count, double sigma, double u, std::vector<double>& weights,
+                               float& chosen_error) {
   const float lowest = *std::min_element(errors, errors + count);
   const double scale = 1 / (2 * sigma * sigma), negligible = 40;  // e^-40: below double's resolution of the sum
+  weights.resize(count);
   double total = 0;
   for (std::size_t k = 0; k != count; ++k) {
     const double x = (double(errors[k]) - lowest) * scale;
-    if (x < negligible) total += std::exp(-x);
+    weights[k] = x < negligible ? std::exp(-x) : 0;  // never 0 otherwise (at least e^-40)
+    total += weights[k];
   }
   double target = u * total;
   std::size_t last = 0;
   for (std::size_t k = 0; k != count; ++k) {
-    const double x = (double(errors[k]) - lowest) * scale;
-    if (x >= negligible) continue;
+    if (weights[k] == 0) continue;
     last = k;
-    target -= std::exp(-x);
+    target -= weights[k];
     if (target < 0) break;
   }
   chosen_error = errors[last];
@@ -72,6 +75,7 @@ struct Choice_scratch {
   std::vector<Grid_cell> grid;
   std::vector<std::uint32_t> candidates, found;
   std::vector<float> errors;
+  std::vector<double> weights;
   std::vector<std::uint32_t> stamp;  ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
   std::size_t searches = 0;          ///< choices that searched the whole exemplar
   explicit Choice_scratch(std::size_t pixels) : stamp(pixels, 0) {}
@@ -107,7 +111,7 @@ struct Texture_chooser {
     if (!similar) {
       exemplar.all_window_errors<ConcurrencyTag>(grid, errors);
       compared += errors.size();
-      return std::uint32_t(draw_window(errors.data(), errors.size(), sigma, u, error));
+      return std::uint32_t(draw_window(errors.data(), errors.size(), sigma, u, scratch.weights, error));
     }
     // k-coherence: the windows the neighbors' pixels imply, and those most like them.
     candidates.clear();
@@ -146,7 +150,7 @@ struct Texture_chooser {
       for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(grid, p));
     }
     compared += candidates.size();
-    return candidates[draw_window(errors.data(), errors.size(), sigma, u, error)];
+    return candidates[draw_window(errors.data(), errors.size(), sigma, u, scratch.weights, error)];
   }
 };
 

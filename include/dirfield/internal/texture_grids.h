@@ -14,6 +14,8 @@
 #include <dirfield/internal/tangent.h>
 #include <dirfield/propagate_directions.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -145,6 +147,112 @@ struct Texture_grids {
   const std::uint32_t* of(std::size_t v) const { return cells.data() + v * std::size_t(size * size); }
 };
 
+/// One thread's builder of grids: flattens a vertex's candidate neighbors (as `Flattening` does, in float
+/// and in vector operations), puts them in buckets by their rounded position, and gives each cell the
+/// closest. On the bunny the grids came out the same as flattened one by one in double.
+class Grid_builder {
+ public:
+  explicit Grid_builder(int size) : size_(size), r_(size / 2), reach_cells_(r_ + 2), buckets_(2 * reach_cells_ + 1),
+                                    start_(std::size_t(buckets_ * buckets_ + 2)) {}
+
+  /// The grid of vertex v at p (its normal, its grid's x axis) from `candidates`, which must hold every
+  /// vertex within `reach` spacings of p; false (the grid not final) where a cell's closest neighbor might
+  /// lie beyond: a cell within 2 spacings of no candidate, or whose closest is farther than reach minus the
+  /// cell's distance from p.
+  bool build(const Neighborhood_graph& graph, const Direction_field& field, Neighborhood_graph::Vertex v, const Vector& axis,
+             double spacing, const std::vector<std::uint32_t>& candidates, double reach, std::uint32_t* grid) {
+    flatten(graph, field, v, axis, spacing, candidates);
+    sort_into_buckets(candidates);
+    bool final = true;
+    for (int j = -r_; j <= r_; ++j)
+      for (int i = -r_; i <= r_; ++i) {
+        if (i == 0 && j == 0) continue;
+        float best = 4;  // squared, in spacings: within 2
+        grid[(j + r_) * size_ + i + r_] = closest(i, j, best);
+        // Every vertex beyond the reach lies farther than reach - |(i, j)| from the cell (the flattened
+        // distance from p is the true one), with a margin for rounding.
+        const double margin = reach - std::sqrt(double(i * i + j * j));
+        final = final && margin > 0 && double(best) < margin * margin * (1 - 1e-5);
+      }
+    return final;
+  }
+
+ private:
+  struct Flat {
+    std::uint32_t vertex;
+    float x, y;
+  };
+
+  void flatten(const Neighborhood_graph& graph, const Direction_field& field, Neighborhood_graph::Vertex v, const Vector& axis,
+               double spacing, const std::vector<std::uint32_t>& candidates) {
+    const Point& p = graph.point(v);
+    const Vector& normal = field.normal(v);
+    const Vector side = CGAL::cross_product(normal, axis);
+    const auto m = Eigen::Index(candidates.size());
+    for (auto* a : {&ox_, &oy_, &oz_}) a->resize(m);
+    keep_.resize(m);
+    const double inverse = 1 / spacing;
+    for (Eigen::Index k = 0; k != m; ++k) {
+      const std::uint32_t q = candidates[std::size_t(k)];
+      const Vector o = (graph.point(q) - p) * inverse;
+      ox_[k] = float(o.x()), oy_[k] = float(o.y()), oz_[k] = float(o.z());
+      // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
+      keep_[k] = q != v && field.normal(q) * normal > 0;
+    }
+    // In Eigen's vector operations (a loop with std::sqrt does not vectorize where sqrt may set errno). A
+    // point straight above p (no tangent part) gets an infinite or NaN position and fails the bucket test.
+    const auto dot = [&](const Vector& d) { return ox_ * float(d.x()) + oy_ * float(d.y()) + oz_ * float(d.z()); };
+    length2_ = ox_.square() + oy_.square() + oz_.square();
+    scale_ = (length2_ / (length2_ - dot(normal).square())).sqrt();  // true distance / tangent length
+    x_ = dot(axis) * scale_;
+    y_ = dot(side) * scale_;
+    const float shift = float(reach_cells_) + 0.5f, limit = float(buckets_);  // bucket coordinates (truncated: >= 0)
+    inside_ = (x_ + shift >= 0.f) && (y_ + shift >= 0.f) && (x_ + shift < limit) && (y_ + shift < limit);
+    keep_ = keep_ && inside_;
+    // The points not kept go to an extra bucket after the others, which no cell looks at.
+    bucket_ = keep_.select(inside_.select(y_ + shift, 0.f).cast<std::int32_t>() * buckets_ + inside_.select(x_ + shift, 0.f).cast<std::int32_t>(),
+                           buckets_ * buckets_);
+  }
+
+  // A counting sort of the kept points by bucket: bucket b's points are sorted_[start_[b], start_[b + 1]).
+  void sort_into_buckets(const std::vector<std::uint32_t>& candidates) {
+    std::fill(start_.begin(), start_.end(), 0);
+    for (Eigen::Index k = 0; k != bucket_.size(); ++k) ++start_[std::size_t(bucket_[k] + 1)];
+    for (std::size_t b = 1; b != start_.size(); ++b) start_[b] += start_[b - 1];
+    sorted_.resize(std::size_t(start_.back()));
+    next_.assign(start_.begin(), start_.end() - 1);
+    for (Eigen::Index k = 0; k != bucket_.size(); ++k)
+      sorted_[std::size_t(next_[std::size_t(bucket_[k])]++)] = {candidates[std::size_t(k)], x_[k], y_[k]};
+  }
+
+  // The closest kept point to cell (i, j) with squared distance below `best` (ties: the lower vertex), or
+  // no_cell: the buckets ring by ring around the cell's own, until no farther ring can hold a closer one.
+  std::uint32_t closest(int i, int j, float& best) const {
+    std::uint32_t who = no_cell;
+    for (int ring = 0; ring <= 2; ++ring) {
+      if (ring > 0 && who != no_cell && best <= (ring - 0.5f) * (ring - 0.5f)) break;
+      for (int bj = j - ring; bj <= j + ring; ++bj)
+        for (int bi = i - ring; bi <= i + ring; ++bi) {
+          if (std::max(std::abs(bi - i), std::abs(bj - j)) != ring) continue;
+          const int b = (bj + reach_cells_) * buckets_ + bi + reach_cells_;
+          for (int k = start_[std::size_t(b)]; k != start_[std::size_t(b) + 1]; ++k) {
+            const Flat& f = sorted_[std::size_t(k)];
+            const float d2 = (f.x - float(i)) * (f.x - float(i)) + (f.y - float(j)) * (f.y - float(j));
+            if (d2 < best || (d2 == best && f.vertex < who)) best = d2, who = f.vertex;
+          }
+        }
+    }
+    return who;
+  }
+
+  int size_, r_, reach_cells_, buckets_;
+  Eigen::ArrayXf ox_, oy_, oz_, length2_, scale_, x_, y_;  // per candidate (offsets in spacings)
+  Eigen::Array<bool, Eigen::Dynamic, 1> keep_, inside_;
+  Eigen::Array<std::int32_t, Eigen::Dynamic, 1> bucket_;
+  std::vector<std::int32_t> start_, next_;
+  std::vector<Flat> sorted_;
+};
+
 template <class ConcurrencyTag>
 Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& tree, const Direction_field& field,
                             const Vector_array& axis, int size, double spacing) {
@@ -153,78 +261,31 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
   Texture_grids grids;
   grids.size = size;
   grids.cells.assign(n * cells, no_cell);
-  const double reach = spacing * (r * std::sqrt(2.) + 2);
-  // The flattened neighbors are put in buckets by their rounded position; a cell then looks at the
-  // buckets around it, ring by ring, until no farther ring can hold a closer point.
-  const int reach_cells = r + 2, buckets = 2 * reach_cells + 1;
-  struct Flat {
-    std::uint32_t vertex;
-    double x, y;
-  };
-  std::optional<Cell_grid> cell_grid;  // faster than the kd-tree for these searches of one radius
-  if (Cell_grid::usable(graph.points(), reach)) cell_grid.emplace(graph.points(), reach);
+  // In spacings: every vertex within 2 of a cell (`full`), or within 1 (`first`, tried first: a 7 x 7 grid
+  // then flattens 30% fewer points, and a cell's closest is nearly always within 1; on the bunny 15% of
+  // the grids, near its holes, need the full reach).
+  const double full = r * std::sqrt(2.) + 2, first = full - 1;
+  std::optional<Cell_grid> first_cells, full_cells;  // faster than the kd-tree for these searches of one radius
+  if (Cell_grid::usable(graph.points(), first * spacing))  // then also at the full reach
+    first_cells.emplace(graph.points(), first * spacing), full_cells.emplace(graph.points(), full * spacing);
   for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::uint32_t> found;
-    Cell_grid::Runs runs;
-    std::vector<int> bucket_of, start(std::size_t(buckets * buckets + 1));
-    std::vector<Flat> flat, sorted;
+    Cell_grid::Runs first_runs, full_runs;
+    Grid_builder builder(size);
     for (std::size_t v = begin; v != end; ++v) {
-      const Point& p = graph.point(Neighborhood_graph::Vertex(v));
-      const Vector& normal = field.normal(Neighborhood_graph::Vertex(v));
-      found.clear();
-      if (cell_grid)
-        cell_grid->points_in_ball(p, reach, runs, found);
-      else
-        tree.points_in_ball(p, reach, found);
-      // Without branches (about a tenth of the ball lies outside the buckets, in no predictable order): each
-      // point is written, and kept by advancing the count.
-      flat.resize(found.size());
-      bucket_of.resize(found.size());
-      std::size_t kept = 0;
-      const Flattening flatten(p, normal, axis[v], spacing);
-      for (const std::uint32_t q : found) {
-        Planar f{0, 0};
-        const bool flat_ok = flatten(graph.point(q), f);
-        // Rounded to the nearest bucket (std::lround and std::floor are library calls without SSE4.1; any
-        // rounding within 0.5 will do).
-        const auto floor_of = [](double t) { const long i = long(t); return i - long(t < double(i)); };
-        const long bi = floor_of(f.x + 0.5) + reach_cells, bj = floor_of(f.y + 0.5) + reach_cells;
-        flat[kept] = {q, f.x, f.y};
-        bucket_of[kept] = int(bj * buckets + bi);
-        // Points facing away (the other side of a thin part, an ear) are not this side's neighbors.
-        kept += flat_ok & (q != v) & (field.normal(q) * normal > 0) & (bi >= 0) & (bj >= 0) & (bi < buckets) & (bj < buckets);
-      }
-      flat.resize(kept);
-      bucket_of.resize(kept);
-      std::fill(start.begin(), start.end(), 0);
-      for (const int b : bucket_of) ++start[std::size_t(b + 1)];
-      for (std::size_t b = 1; b != start.size(); ++b) start[b] += start[b - 1];
-      sorted.resize(flat.size());
-      {
-        std::vector<int> next(start.begin(), start.end() - 1);
-        for (std::size_t k = 0; k != flat.size(); ++k) sorted[std::size_t(next[std::size_t(bucket_of[k])]++)] = flat[k];
-      }
+      const auto vertex = Neighborhood_graph::Vertex(v);
+      const Point& p = graph.point(vertex);
       std::uint32_t* grid = grids.cells.data() + v * cells;
-      for (int j = -r; j <= r; ++j)
-        for (int i = -r; i <= r; ++i) {
-          if (i == 0 && j == 0) continue;
-          double best = 4;  // squared, in spacings: within 2
-          std::uint32_t who = no_cell;
-          for (int ring = 0; ring <= 2; ++ring) {
-            if (ring > 0 && who != no_cell && best <= (ring - 0.5) * (ring - 0.5)) break;  // the ring is farther
-            for (int bj = j - ring; bj <= j + ring; ++bj)
-              for (int bi = i - ring; bi <= i + ring; ++bi) {
-                if (std::max(std::abs(bi - i), std::abs(bj - j)) != ring) continue;
-                const int b = (bj + reach_cells) * buckets + bi + reach_cells;
-                for (int k = start[std::size_t(b)]; k != start[std::size_t(b) + 1]; ++k) {
-                  const Flat& f = sorted[std::size_t(k)];
-                  const double d2 = (f.x - i) * (f.x - i) + (f.y - j) * (f.y - j);
-                  if (d2 < best || (d2 == best && f.vertex < who)) best = d2, who = f.vertex;
-                }
-              }
-          }
-          grid[(j + r) * size + i + r] = who;
-        }
+      found.clear();
+      if (first_cells) {
+        first_cells->points_in_ball(p, first * spacing, first_runs, found);
+        if (builder.build(graph, field, vertex, axis[v], spacing, found, first, grid)) continue;
+        found.clear();
+        full_cells->points_in_ball(p, full * spacing, full_runs, found);
+      } else {
+        tree.points_in_ball(p, full * spacing, found);
+      }
+      builder.build(graph, field, vertex, axis[v], spacing, found, full, grid);
     }
   });
   return grids;
