@@ -47,6 +47,8 @@ class Exemplar_torus {
         const std::size_t k = padded_index(x, y);
         for (int c = 0; c != 3; ++c) planes_[c][k] = texels_[k][std::size_t(c)] = float(p[c]) / 255.f;
       }
+    window_base_.resize(pixels());
+    for (std::uint32_t p = 0; p != pixels(); ++p) window_base_[p] = (p / std::uint32_t(width_)) * std::uint32_t(padded_width_) + p % std::uint32_t(width_);
   }
 
   int width() const { return width_; }
@@ -56,14 +58,20 @@ class Exemplar_torus {
 
   /// x in [-pad, width + pad), y in [-pad, height + pad).
   std::size_t padded_index(int x, int y) const { return std::size_t(y + pad_) * std::size_t(padded_width_) + std::size_t(x + pad_); }
-  /// The padded index of pixel p's window corner, for a cell offset (see Grid_cell).
-  std::size_t window_base(std::uint32_t p) const { return std::size_t(p / std::uint32_t(width_)) * std::size_t(padded_width_) + p % std::uint32_t(width_); }
+  /// The padded index of pixel p's window corner, for a cell offset (see Grid_cell). (A table: the divisions
+  /// by the width cost more than a window error's arithmetic.)
+  std::size_t window_base(std::uint32_t p) const { return window_base_[p]; }
   std::int32_t cell_offset(int i, int j) const { return std::int32_t(padded_index(i, -j)); }
   /// The pixel a uniform u in [0, 1) picks.
   std::uint32_t random_pixel(double u) const { return std::uint32_t(std::min(pixels() - 1, std::size_t(u * double(pixels())))); }
   /// The pixel at (x, y), wrapped onto the exemplar.
-  std::uint32_t pixel(int x, int y) const { return std::uint32_t(IO::wrapped(y, height_) * width_ + IO::wrapped(x, width_)); }
-  const Texel& color(std::uint32_t p) const { return texels_[padded_index(int(p % std::uint32_t(width_)), int(p / std::uint32_t(width_)))]; }
+  std::uint32_t pixel(int x, int y) const { return std::uint32_t(wrap(y, height_) * width_ + wrap(x, width_)); }
+  /// The pixel (dx, dy) from p, wrapped.
+  std::uint32_t offset_pixel(std::uint32_t p, int dx, int dy) const {
+    const std::uint32_t y = p / std::uint32_t(width_);
+    return pixel(int(p - y * std::uint32_t(width_)) + dx, int(y) + dy);
+  }
+  const Texel& color(std::uint32_t p) const { return texels_[window_base(p) + std::size_t(pad_) * std::size_t(padded_width_ + 1)]; }
   /// The mean squared RGB difference (each channel in [0, 1], averaged over channels and cells) between the
   /// cells and the window at pixel p.
   float window_error(const std::vector<Grid_cell>& cells, std::uint32_t p) const {
@@ -113,9 +121,12 @@ class Exemplar_torus {
   }
 
  private:
+  static int wrap(int v, int n) { return v >= 0 && v < n ? v : IO::wrapped(v, n); }  // mostly without a division
+
   int width_, height_, pad_, padded_width_;
   std::array<std::vector<float>, 3> planes_;
   std::vector<Texel> texels_;
+  std::vector<std::uint32_t> window_base_;  // per pixel
 };
 
 }  // namespace internal

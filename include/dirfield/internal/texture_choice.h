@@ -35,8 +35,9 @@ inline void grid_cells(const Exemplar_torus& exemplar, const std::uint32_t* cell
                        const std::vector<std::uint32_t>& source, std::vector<Grid_cell>& out) {
   out.clear();
   const int r = size / 2;
-  for (int c = 0; c != size * size; ++c)
-    if (cells[c] != no_cell) out.push_back({exemplar.color(source[cells[c]]), exemplar.cell_offset(c % size - r, c / size - r)});
+  for (int j = -r; j <= r; ++j)
+    for (int i = -r; i <= r; ++i, ++cells)
+      if (*cells != no_cell) out.push_back({exemplar.color(source[*cells]), exemplar.cell_offset(i, j)});
 }
 
 /// Draws one of `count` windows with likelihood exp(-(E - E_min) / (2 sigma^2)), u uniform in [0, 1);
@@ -125,16 +126,15 @@ struct Texture_chooser {
     const int r = size / 2;
     const auto near = near_cells(size);
     const bool near_empty = std::all_of(near.begin(), near.end(), [&](int c) { return cells[c] == no_cell; });
-    for (int c = 0; c != size * size; ++c) {
-      if (cells[c] == no_cell) continue;
-      const int i = c % size - r, j = c / size - r;
-      if (!near_empty && (std::abs(i) > 1 || std::abs(j) > 1)) continue;
-      const std::uint32_t q = source[cells[c]];
-      const std::uint32_t implied = exemplar.pixel(int(q % std::uint32_t(exemplar.width())) - i,
-                                                   int(q / std::uint32_t(exemplar.width())) + j);
-      add(implied);
-      for (int m = 0; m != similar_count; ++m) add(similar->of(implied)[m]);
-    }
+    for (int j = -r; j <= r; ++j)
+      for (int i = -r; i <= r; ++i) {
+        if (!near_empty && (std::abs(i) > 1 || std::abs(j) > 1)) continue;
+        const std::uint32_t cell = cells[(j + r) * size + i + r];
+        if (cell == no_cell) continue;
+        const std::uint32_t implied = exemplar.offset_pixel(source[cell], -i, j);
+        add(implied);
+        for (int m = 0; m != similar_count; ++m) add(similar->of(implied)[m]);
+      }
     errors.resize(candidates.size());
     for (std::size_t k = 0; k != candidates.size(); ++k) errors[k] = exemplar.window_error(grid, candidates[k]);
     // Where none of them fits (in the first pass, whose grids hold only the cells seen so far), the windows
