@@ -1,8 +1,9 @@
 // Benchmark: texture synthesis (synthesize_texture.h) on the bunny's 37,706 points, a 64 x 64 exemplar
 // (GIMP's wood1.pat, cropped) and a 7 x 7 neighborhood: the accelerated search (k-coherence, a PCA search
 // where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call,
-// and its setup and search parts) and in mean matching error (texture_matching_error: each point's whole
-// grid against its best exemplar window).
+// and its setup and search parts; the exhaustive line gives the ratios, accelerated_speedup and
+// accelerated_search_speedup) and in mean matching error (texture_matching_error: each point's whole grid
+// against its best exemplar window).
 //
 //   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
 //                                    --patterns: both searches over every GIMP pattern the data script
@@ -28,6 +29,7 @@ namespace {
 /// Both searches (or the accelerated one alone) on the bunny with one exemplar: one JSON line each.
 void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
              int accelerated_runs) {
+  double accelerated_seconds = 0, accelerated_search_seconds = 0;  // for the exhaustive line's ratios
   for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
     if (quick && search == dirfield::Texture_search::exhaustive) break;
     dirfield::Texture_result texture;
@@ -35,23 +37,28 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
       texture = dirfield::synthesize_texture(field.graph, field.field, exemplar, dirfield::parameters::texture_search(search));
     });
     const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
-    std::cout << bench::Json()
-                     .field("benchmark", "texture")
-                     .field("machine", bench::machine())
-                     .field("search", search == dirfield::Texture_search::accelerated ? "accelerated" : "exhaustive")
-                     .field("points", double(field.graph.number_of_vertices()))
-                     .field("exemplar", name + ", " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height))
-                     .field("neighborhood", double(texture.neighborhood))
-                     .field("passes", double(texture.passes))
-                     .field("seconds", time.seconds)
-                     .field("setup_seconds", texture.setup_seconds)
-                     .field("search_seconds", texture.search_seconds)
-                     .field("windows_compared", double(texture.windows_compared))
-                     .field("searched", double(texture.searched))
-                     .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
-                     .field("peak_rise_bytes", time.peak_rise_bytes)
-                     .str()
-              << std::endl;
+    bench::Json json;
+    json.field("benchmark", "texture")
+        .field("machine", bench::machine())
+        .field("search", search == dirfield::Texture_search::accelerated ? "accelerated" : "exhaustive")
+        .field("points", double(field.graph.number_of_vertices()))
+        .field("exemplar", name + ", " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height))
+        .field("neighborhood", double(texture.neighborhood))
+        .field("passes", double(texture.passes))
+        .field("seconds", time.seconds)
+        .field("setup_seconds", texture.setup_seconds)
+        .field("search_seconds", texture.search_seconds)
+        .field("windows_compared", double(texture.windows_compared))
+        .field("searched", double(texture.searched))
+        .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
+        .field("peak_rise_bytes", time.peak_rise_bytes);
+    if (search == dirfield::Texture_search::accelerated) {
+      accelerated_seconds = time.seconds, accelerated_search_seconds = texture.search_seconds;
+    } else {  // how many times faster the accelerated search was: the whole call, and the search passes
+      json.field("accelerated_speedup", time.seconds / accelerated_seconds)
+          .field("accelerated_search_speedup", texture.search_seconds / accelerated_search_seconds);
+    }
+    std::cout << json.str() << std::endl;
   }
 }
 
