@@ -228,9 +228,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
       } else if (center != internal::no_cell) {
         internal::Planar f{0, 0};
         internal::Flattening(graph.point(center), field.normal(center), result.axis[center], result.texel_spacing)(graph.point(v), f);
-        const auto width = std::uint32_t(torus.width());
-        result.source[v] = torus.pixel(int(result.source[center] % width) + int(std::lround(f.x)),
-                                       int(result.source[center] / width) - int(std::lround(f.y)));
+        result.source[v] = torus.offset_pixel(result.source[center], int(std::lround(f.x)), -int(std::lround(f.y)));
       } else {
         // What the first pass sees: the cells whose closest point is colored already. (Filling every cell
         // from the closest colored point would carry the front's colors 2 spacings ahead of it, and a

@@ -169,14 +169,11 @@ Similarity_sets similarity_sets(const Exemplar_torus& exemplar, const Window_pca
 inline double typical_match_error(const Exemplar_torus& exemplar, int radius, const Similarity_sets& sets) {
   std::vector<Grid_cell> window;
   double sum = 0;
-  const int width = exemplar.width();
   for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) {
     window.clear();
     for (int j = -radius; j <= radius; ++j)
       for (int i = -radius; i <= radius; ++i)
-        if (i != 0 || j != 0)
-          window.push_back({exemplar.color(exemplar.pixel(int(p % std::uint32_t(width)) + i, int(p / std::uint32_t(width)) - j)),
-                            exemplar.cell_offset(i, j)});
+        if (i != 0 || j != 0) window.push_back({exemplar.color(exemplar.offset_pixel(p, i, -j)), exemplar.cell_offset(i, j)});
     sum += double(exemplar.window_error(window, sets.of(p)[0]));
   }
   return sum / double(exemplar.pixels());

@@ -152,8 +152,11 @@ struct Texture_grids {
 /// closest. On the bunny the grids came out the same as flattened one by one in double.
 class Grid_builder {
  public:
-  explicit Grid_builder(int size) : size_(size), r_(size / 2), reach_cells_(r_ + 2), buckets_(2 * reach_cells_ + 1),
-                                    start_(std::size_t(buckets_ * buckets_ + 2)) {}
+  explicit Grid_builder(int size)
+      : size_(size), r_(size / 2), reach_cells_(r_ + 2), buckets_(2 * reach_cells_ + 1), start_(std::size_t(buckets_ * buckets_ + 2)) {
+    for (int j = -r_; j <= r_; ++j)
+      for (int i = -r_; i <= r_; ++i) cell_distance_.push_back(std::sqrt(double(i * i + j * j)));
+  }
 
   /// The grid of vertex v at p (its normal, its grid's x axis) from `candidates`, which must hold every
   /// vertex within `reach` spacings of p; false (the grid not final) where a cell's closest neighbor might
@@ -171,7 +174,7 @@ class Grid_builder {
         grid[(j + r_) * size_ + i + r_] = closest(i, j, best);
         // Every vertex beyond the reach lies farther than reach - |(i, j)| from the cell (the flattened
         // distance from p is the true one), with a margin for rounding.
-        const double margin = reach - std::sqrt(double(i * i + j * j));
+        const double margin = reach - cell_distance_[std::size_t((j + r_) * size_ + i + r_)];
         final = final && margin > 0 && double(best) < margin * margin * (1 - 1e-5);
       }
     return final;
@@ -207,10 +210,10 @@ class Grid_builder {
     x_ = dot(axis) * scale_;
     y_ = dot(side) * scale_;
     const float shift = float(reach_cells_) + 0.5f, limit = float(buckets_);  // bucket coordinates (truncated: >= 0)
-    inside_ = (x_ + shift >= 0.f) && (y_ + shift >= 0.f) && (x_ + shift < limit) && (y_ + shift < limit);
-    keep_ = keep_ && inside_;
-    // The points not kept go to an extra bucket after the others, which no cell looks at.
-    bucket_ = keep_.select(inside_.select(y_ + shift, 0.f).cast<std::int32_t>() * buckets_ + inside_.select(x_ + shift, 0.f).cast<std::int32_t>(),
+    keep_ = keep_ && (x_ + shift >= 0.f) && (y_ + shift >= 0.f) && (x_ + shift < limit) && (y_ + shift < limit);
+    // The points not kept go to an extra bucket after the others, which no cell looks at (their positions,
+    // maybe NaN, replaced before the cast to int).
+    bucket_ = keep_.select(keep_.select(y_ + shift, 0.f).cast<std::int32_t>() * buckets_ + keep_.select(x_ + shift, 0.f).cast<std::int32_t>(),
                            buckets_ * buckets_);
   }
 
@@ -247,9 +250,10 @@ class Grid_builder {
 
   int size_, r_, reach_cells_, buckets_;
   Eigen::ArrayXf ox_, oy_, oz_, length2_, scale_, x_, y_;  // per candidate (offsets in spacings)
-  Eigen::Array<bool, Eigen::Dynamic, 1> keep_, inside_;
+  Eigen::Array<bool, Eigen::Dynamic, 1> keep_;
   Eigen::Array<std::int32_t, Eigen::Dynamic, 1> bucket_;
   std::vector<std::int32_t> start_, next_;
+  std::vector<double> cell_distance_;  // per cell: its distance from the grid's center, in spacings
   std::vector<Flat> sorted_;
 };
 
