@@ -1,8 +1,9 @@
 // Benchmark: texture synthesis (synthesize_texture.h) on the bunny's 37,706 points, a 64 x 64 exemplar
 // (GIMP's wood1.pat, cropped) and a 7 x 7 neighborhood: the accelerated search (k-coherence, a PCA search
 // where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call,
-// and its setup and search parts; the exhaustive line gives the ratios, accelerated_speedup and
-// accelerated_search_speedup) and in mean matching error (texture_matching_error: each point's whole grid
+// and its setup and search parts; the exhaustive line gives the ratios: accelerated_speedup, of the whole
+// calls, and accelerated_search_speedup, of the searches alone: the exhaustive pass against the accelerated
+// passes with their exemplar analysis, analysis_seconds) and in mean matching error (texture_matching_error: each point's whole grid
 // against its best exemplar window).
 //
 //   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
@@ -47,14 +48,15 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
         .field("passes", double(texture.passes))
         .field("seconds", time.seconds)
         .field("setup_seconds", texture.setup_seconds)
+        .field("analysis_seconds", texture.analysis_seconds)
         .field("search_seconds", texture.search_seconds)
         .field("windows_compared", double(texture.windows_compared))
         .field("searched", double(texture.searched))
         .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
         .field("peak_rise_bytes", time.peak_rise_bytes);
     if (search == dirfield::Texture_search::accelerated) {
-      accelerated_seconds = time.seconds, accelerated_search_seconds = texture.search_seconds;
-    } else {  // how many times faster the accelerated search was: the whole call, and the search passes
+      accelerated_seconds = time.seconds, accelerated_search_seconds = texture.analysis_seconds + texture.search_seconds;
+    } else {  // how many times faster the accelerated search was: the whole call, and the search (passes and analysis)
       json.field("accelerated_speedup", time.seconds / accelerated_seconds)
           .field("accelerated_search_speedup", texture.search_seconds / accelerated_search_seconds);
     }

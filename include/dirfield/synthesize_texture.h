@@ -84,7 +84,8 @@ struct Texture_result {
   std::size_t undirected = 0;                      ///< vertices without a direction: their axis is their neighbors'
   std::size_t windows_compared = 0;                ///< over all passes
   std::size_t searched = 0;                        ///< accelerated: first-pass vertices that searched the whole exemplar
-  double setup_seconds = 0;   ///< wall-clock: order, axes, grids and (accelerated) similarity sets
+  double setup_seconds = 0;   ///< wall-clock: order, axes, grids and (accelerated) the exemplar analysis
+  double analysis_seconds = 0;  ///< wall-clock, part of `setup_seconds`: the accelerated search's exemplar analysis (PCA, kd-tree, similarity sets)
   double search_seconds = 0;  ///< wall-clock: the passes
   bool cancelled = false;     ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
 
@@ -196,6 +197,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   std::optional<internal::Window_pca> pca;
   internal::Similarity_sets similar;
   double search_threshold = 0;
+  const auto analysis_start = std::chrono::steady_clock::now();
   if (search == Texture_search::accelerated) {
     pca.emplace(torus, size / 2, ConcurrencyTag());
     // At least one similar pixel each: the typical match error reads the first.
@@ -203,6 +205,7 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
     search_threshold = std::max(search_threshold_factor * internal::typical_match_error(torus, size / 2, similar),
                                 search_variance_share * internal::color_variance(torus));
   }
+  result.analysis_seconds = seconds_since(analysis_start);
   const internal::Texture_chooser chooser{torus, pca ? &similar : nullptr, pca ? &*pca : nullptr, similar_count, searched_count,
                                           search_threshold, size, sigma, seed};
 

@@ -53,21 +53,26 @@ class Window_pca {
     Eigen::MatrixXf windows(rows, columns);
     for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) { exemplar.window(std::uint32_t(p), radius, windows.col(Eigen::Index(p)).data()); });
     mean_ = windows.cast<double>().rowwise().mean();
-    // The covariance from at most 20,000 windows, spread evenly: plenty for the leading directions.
+    windows.colwise() -= mean_.cast<float>();
+    // The covariance from at most 20,000 windows, spread evenly: plenty for the leading directions. (In
+    // float, as whole-matrix products: colors in [0, 1], centered, lose nothing the leading directions need.)
     const std::size_t used = std::min<std::size_t>(pixels, 20000);
-    Eigen::MatrixXd centered(rows, Eigen::Index(used));
-    for (std::size_t u = 0; u != used; ++u)
-      centered.col(Eigen::Index(u)) = windows.col(Eigen::Index(u * pixels / used)).cast<double>() - mean_;
-    const Eigen::MatrixXd covariance = centered * centered.transpose() / double(used);
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(covariance);
+    Eigen::MatrixXf covariance = Eigen::MatrixXf::Zero(rows, rows);
+    if (used == pixels) {
+      covariance.selfadjointView<Eigen::Lower>().rankUpdate(windows, 1.f / float(used));
+    } else {
+      Eigen::MatrixXf sample(rows, Eigen::Index(used));
+      for (std::size_t u = 0; u != used; ++u) sample.col(Eigen::Index(u)) = windows.col(Eigen::Index(u * pixels / used));
+      covariance.selfadjointView<Eigen::Lower>().rankUpdate(sample, 1.f / float(used));
+    }
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(covariance.cast<double>().selfadjointView<Eigen::Lower>());
     const int kept = std::min<int>(reduced_dimension, int(dimension_));
     basis_ = solver.eigenvectors().rightCols(kept);  // eigenvalues ascend
     variance_ = solver.eigenvalues().tail(kept);
     const Eigen::Index dropped = rows - kept;
     noise_ = dropped > 0 ? std::max(solver.eigenvalues().head(dropped).sum(), 0.) / double(dropped) : 1e-12;
-    for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
-      reduced_[p] = reduced(basis_.transpose() * (windows.col(Eigen::Index(p)).cast<double>() - mean_), std::uint32_t(p));
-    });
+    const Eigen::MatrixXf coordinates = basis_.cast<float>().transpose() * windows;
+    for (std::size_t p = 0; p != pixels; ++p) reduced_[p] = reduced(coordinates.col(Eigen::Index(p)), std::uint32_t(p));
     tree_.insert(reduced_.begin(), reduced_.end());
     tree_.build();  // before the parallel queries: CGAL builds lazily otherwise
   }
@@ -115,10 +120,11 @@ class Window_pca {
   using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
 
   /// PCA coordinates (up to `reduced_dimension`; zero beyond) as a kd-tree point.
-  static Reduced_window reduced(const Eigen::VectorXd& coordinates, std::uint32_t pixel) {
+  template <class Coordinates>
+  static Reduced_window reduced(const Coordinates& coordinates, std::uint32_t pixel) {
     Reduced_window out;
     out.coordinates.fill(0);
-    for (Eigen::Index d = 0; d != coordinates.size(); ++d) out.coordinates[std::size_t(d)] = coordinates[d];
+    for (Eigen::Index d = 0; d != coordinates.size(); ++d) out.coordinates[std::size_t(d)] = double(coordinates[d]);
     out.pixel = pixel;
     return out;
   }
