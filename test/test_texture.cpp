@@ -220,7 +220,7 @@ TEST_CASE("texture: a grid cut from the exemplar finds its window in PCA coordin
       // The causal half: the rows before the center's (as a first pass sees them once it has moved on).
       const auto point = pca.project([&](int c) { return c == size * size / 2 || (causal && c / size > radius) ? nullptr : &colors[std::size_t(c)]; });
       std::vector<std::uint32_t> found;
-      pca.nearest(point, 1, 0, [](std::uint32_t) { return true; }, found);
+      pca.nearest(point, 1, 0, dirfield::internal::search_approximation, [](std::uint32_t) { return true; }, found);
       REQUIRE(found.size() == 1);
       // The nearest window, or (the center left out, the approximate search) one a pixel away on a smooth exemplar.
       const int dx = std::abs(int(found[0] % 40) - x), dy = std::abs(int(found[0] / 40) - y);
@@ -231,6 +231,50 @@ TEST_CASE("texture: a grid cut from the exemplar finds its window in PCA coordin
                                                     << " with half their cells empty");
   CHECK(whole >= tried * 95 / 100);
   CHECK(half >= tried * 80 / 100);
+}
+
+// k-coherence similarity sets, from the kd-tree's approximate search (set_approximation): against every
+// pair of windows on a real exemplar (wood1.pat, 48 x 48), each pixel's k windows lie about as near as the
+// true k nearest (their distance in PCA coordinates, on average), none within a pixel of it, none twice.
+TEST_CASE("texture: similarity sets hold windows nearly as close as the nearest", "[texture][data]") {
+  DIRFIELD_REQUIRE_DATA("patterns/wood1.pat");
+  const auto image = dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 48, 48);
+  const int radius = 3;
+  const std::size_t k = 4;
+  const dirfield::internal::Exemplar_torus exemplar(image, radius);
+  const dirfield::internal::Window_pca pca(exemplar, radius, CGAL::Sequential_tag());
+  const auto sets = dirfield::internal::similarity_sets<CGAL::Parallel_tag>(exemplar, pca, k);
+  const auto distance = [&](std::uint32_t a, std::uint32_t b) {
+    double sum = 0;
+    for (int d = 0; d != dirfield::internal::reduced_dimension; ++d) {
+      const double x = pca.window(a).coordinates[std::size_t(d)] - pca.window(b).coordinates[std::size_t(d)];
+      sum += x * x;
+    }
+    return std::sqrt(sum);
+  };
+  const auto near = [&](std::uint32_t a, std::uint32_t b) {
+    const int dx = std::abs(int(a % 48) - int(b % 48)), dy = std::abs(int(a / 48) - int(b / 48));
+    return std::min(dx, 48 - dx) <= 1 && std::min(dy, 48 - dy) <= 1;
+  };
+  double found = 0, nearest = 0;
+  std::size_t bad = 0;
+  std::vector<double> all;
+  for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) {
+    all.clear();
+    for (std::uint32_t q = 0; q != exemplar.pixels(); ++q)
+      if (!near(p, q)) all.push_back(distance(p, q));
+    std::partial_sort(all.begin(), all.begin() + std::ptrdiff_t(k), all.end());
+    const std::set<std::uint32_t> distinct(sets.of(p), sets.of(p) + k);
+    bad += distinct.size() != k;
+    for (std::size_t m = 0; m != k; ++m) {
+      nearest += all[m];
+      found += distance(p, sets.of(p)[m]);
+      bad += near(p, sets.of(p)[m]);
+    }
+  }
+  WARN("similarity sets of wood1.pat 48 x 48, 4 each: mean distance " << found / nearest << " times the true 4 nearest's");
+  CHECK(bad == 0);
+  CHECK(found <= 1.05 * nearest);
 }
 
 // Matching error: per vertex, the smallest mean squared RGB difference between its whole final grid and any

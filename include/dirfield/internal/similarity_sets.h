@@ -25,9 +25,14 @@ namespace dirfield {
 namespace internal {
 
 constexpr int reduced_dimension = 16;
-/// The kd-tree search's epsilon: each window found is within (1 + epsilon) times the distance of the true
+/// The kd-tree searches' epsilon: each window found is within (1 + epsilon) times the distance of the true
 /// k-th nearest; in 16 dimensions an exact search visits nearly every window (3 times slower on 64 x 64).
-constexpr double approximation = 1;
+/// The search of the whole exemplar for a grid takes 1; the similarity sets take 2, twice as fast (0.027 ->
+/// 0.014 s on 64 x 64, 0.17 -> 0.08 s on 128 x 128), their windows on average 2.5% farther than the true
+/// nearest (0.3% at 1), and no worse textures: on the bunny, over 4 seeds, the mean matching error of
+/// wood1, pine, leopard, bark and leaves changed by -2.2, -1.4, +0.4, +3.1 and +1.4%.
+constexpr double search_approximation = 1;
+constexpr double set_approximation = 2;
 
 /// A pixel's window in PCA coordinates.
 struct Reduced_window {
@@ -103,12 +108,13 @@ class Window_pca {
     return reduced(normal.ldlt().solve(right), std::uint32_t(-1));
   }
 
-  /// Up to `count` pixels whose windows lie nearest `point` (each within 1 + `approximation` times the
+  /// Up to `count` pixels whose windows lie nearest `point` (each within 1 + `epsilon` times the
   /// distance of the true count-th nearest) and pass `keep(pixel)`, nearest first, appended to `out`. At most
   /// `count + extra` are looked at.
   template <class Keep>
-  void nearest(const Reduced_window& point, std::size_t count, std::size_t extra, const Keep& keep, std::vector<std::uint32_t>& out) const {
-    const Search search(tree_, point, unsigned(std::min(pixels(), count + extra)), approximation);
+  void nearest(const Reduced_window& point, std::size_t count, std::size_t extra, double epsilon, const Keep& keep,
+               std::vector<std::uint32_t>& out) const {
+    const Search search(tree_, point, unsigned(std::min(pixels(), count + extra)), epsilon);
     std::size_t found = 0;
     for (auto it = search.begin(); it != search.end() && found != count; ++it)
       if (keep(it->first.pixel)) out.push_back(it->first.pixel), ++found;
@@ -161,7 +167,7 @@ Similarity_sets similarity_sets(const Exemplar_torus& exemplar, const Window_pca
   for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
     std::vector<std::uint32_t> found;
     found.reserve(k);
-    pca.nearest(pca.window(std::uint32_t(p)), k, 9, [&](std::uint32_t q) { return apart(q, std::uint32_t(p)); }, found);
+    pca.nearest(pca.window(std::uint32_t(p)), k, 9, set_approximation, [&](std::uint32_t q) { return apart(q, std::uint32_t(p)); }, found);
     // A tiny exemplar may leave too few: repeat the pixel itself.
     found.resize(k, std::uint32_t(p));
     std::copy(found.begin(), found.end(), sets.similar.begin() + std::ptrdiff_t(p * k));

@@ -146,7 +146,7 @@ struct Texture_chooser {
       ++scratch.searches;
       auto& found = scratch.found;
       found.clear();
-      pca->nearest(point, std::size_t(searched_count), std::size_t(searched_count), [&](std::uint32_t p) { return stamp[p] != mark; }, found);
+      pca->nearest(point, std::size_t(searched_count), std::size_t(searched_count), search_approximation, [&](std::uint32_t p) { return stamp[p] != mark; }, found);
       for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(grid, p));
     }
     compared += candidates.size();
