@@ -7,9 +7,9 @@
 // against its best exemplar window).
 //
 //   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
-//                                    --patterns: both searches over every GIMP pattern the data script
-//                                    fetches, each cropped to at most 64 x 64, and wood1 uncut (96 x 96),
-//                                    one run each)
+//                                    --patterns: both searches over the data script's GIMP patterns, eight
+//                                    cropped to at most 64 x 64, and uncut: wood1 (96 x 96), walnut
+//                                    (128 x 128), stone33 (156 x 156); one run each)
 #include "bench_common.h"
 
 #include <dirfield/IO/read_exemplar.h>
@@ -88,8 +88,10 @@ int main(int argc, char** argv) {
     }
     for (const std::string name : {"wood1", "pine", "bark", "brick", "burlap", "leaves", "leopard", "Stripes2px"})
       compare(field, name + ".pat", pattern(name), false, 1);
-    // The exhaustive search's cost grows with the exemplar, the accelerated one's hardly: wood1 uncut.
-    compare(field, "wood1.pat uncut", dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), false, 1);
+    // The exhaustive search's cost grows with the exemplar, the accelerated one's less: uncut, wood1 (96 x 96),
+    // walnut (128 x 128) and stone33 (156 x 156, GIMP's largest).
+    for (const std::string name : {"wood1", "walnut", "stone33"})
+      compare(field, name + ".pat uncut", dirfield::IO::read_exemplar(dirfield_data::file("patterns/" + name + ".pat")), false, 1);
   } catch (const std::exception& e) {
     std::cerr << "texture: " << e.what() << "\n";
     return 1;

@@ -24,7 +24,7 @@ if [ ${#missing[@]} -gt 0 ]; then
   tar -xzf "$cgal_data" -C "$dest" --strip-components=1 "${missing[@]}"
 fi
 gimp_patterns=/usr/share/gimp/2.0/patterns
-patterns=(Animal/leopard Wood/pine Wood/wood1 Wood/bark Stone/brick Fabric/burlap Plant/leaves Legacy/Stripes2px)
+patterns=(Animal/leopard Wood/pine Wood/wood1 Wood/bark Stone/brick Fabric/burlap Plant/leaves Legacy/Stripes2px Wood/walnut Stone/stone33)
 if [ ! -d "$gimp_patterns" ]; then
   if [ "$(id -u)" -ne 0 ]; then
     echo "get-data.sh: GIMP's patterns are missing; as root run: apt-get install -y --no-install-recommends gimp-data" >&2

@@ -175,6 +175,10 @@ TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sph
   // The plane's thresholds, except along the meridians: 0.5, not 0.7. The meridians part from the poles,
   // and the stripes widen between them more than new ones split off, so a stripe's edge slants against
   // its meridian (measured: 0.62 within 20 degrees of the equator, 0.58 within 45).
+  // Where the synthesis starts matters: seed 0's patch lies near the equator (z = 0.10), where the stripes
+  // keep their width. From near a pole they widen all the way to the equator: seeds 1, 3, 4 and 5 (patches
+  // at z = 0.74 to 0.97) measured 0.92 to 0.97 along and +0.16 to +0.65 across (seed 2, z = 0.22: 0.64 and
+  // -0.50). A known limit of growing the texture from one seed (README, "Texture synthesis").
   CHECK(along >= 0.5);
   CHECK(across <= -0.5);
 }
