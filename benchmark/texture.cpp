@@ -3,8 +3,8 @@
 // where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call,
 // and its setup and search parts; the exhaustive line gives the ratios: accelerated_speedup, of the whole
 // calls, and accelerated_search_speedup, of the searches alone: the exhaustive pass against the accelerated
-// passes with their exemplar analysis, analysis_seconds) and in mean matching error (texture_matching_error: each point's whole grid
-// against its best exemplar window).
+// passes with their exemplar analysis, analysis_seconds) and in mean matching error
+// (texture_matching_error: each point's whole grid against its best exemplar window).
 //
 //   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
 //                                    --patterns: both searches over the data script's GIMP patterns, eight

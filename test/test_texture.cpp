@@ -247,7 +247,7 @@ TEST_CASE("texture: similarity sets hold windows nearly as close as the nearest"
   const std::size_t k = 4;
   const dirfield::internal::Exemplar_torus exemplar(image, radius);
   const dirfield::internal::Window_pca pca(exemplar, radius, CGAL::Sequential_tag());
-  const auto sets = dirfield::internal::similarity_sets<CGAL::Parallel_tag>(exemplar, pca, k);
+  const auto sets = dirfield::internal::similarity_sets<CGAL::Sequential_tag>(exemplar, pca, k);
   const auto distance = [&](std::uint32_t a, std::uint32_t b) {
     double sum = 0;
     for (int d = 0; d != dirfield::internal::reduced_dimension; ++d) {

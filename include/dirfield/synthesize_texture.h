@@ -84,9 +84,9 @@ struct Texture_result {
   std::size_t undirected = 0;                      ///< vertices without a direction: their axis is their neighbors'
   std::size_t windows_compared = 0;                ///< over all passes
   std::size_t searched = 0;                        ///< accelerated: first-pass vertices that searched the whole exemplar
-  double setup_seconds = 0;   ///< wall-clock: order, axes, grids and (accelerated) the exemplar analysis
-  double analysis_seconds = 0;  ///< wall-clock, part of `setup_seconds`: the accelerated search's exemplar analysis (PCA, kd-tree, similarity sets)
-  double search_seconds = 0;  ///< wall-clock: the passes
+  double setup_seconds = 0;     ///< wall-clock: order, axes, grids and (accelerated) the exemplar analysis
+  double analysis_seconds = 0;  ///< wall-clock, in `setup_seconds`: PCA, kd-tree and similarity sets (accelerated)
+  double search_seconds = 0;    ///< wall-clock: the passes
   bool cancelled = false;     ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
 
   /// The mean of `matching_error` over the vertices (0 if there are none).

@@ -28,9 +28,9 @@ constexpr int reduced_dimension = 16;
 /// The kd-tree searches' epsilon: each window found is within (1 + epsilon) times the distance of the true
 /// k-th nearest; in 16 dimensions an exact search visits nearly every window (3 times slower on 64 x 64).
 /// The search of the whole exemplar for a grid takes 1; the similarity sets take 2, twice as fast (0.027 ->
-/// 0.014 s on 64 x 64, 0.17 -> 0.08 s on 128 x 128), their windows on average 2.5% farther than the true
-/// nearest (0.3% at 1), and no worse textures: on the bunny, over 4 seeds, the mean matching error of
-/// wood1, pine, leopard, bark and leaves changed by -2.2, -1.4, +0.4, +3.1 and +1.4%.
+/// 0.014 s on 64 x 64, 0.17 -> 0.08 s on 128 x 128), their squared distances on wood1 on average 2.5% above
+/// the true nearest's (0.3% at 1), and no worse textures: on the bunny, over 4 seeds, the mean matching
+/// error of wood1, pine, leopard, bark and leaves changed by -2.2, -1.4, +0.4, +3.1 and +1.4%.
 constexpr double search_approximation = 1;
 constexpr double set_approximation = 2;
 
