@@ -87,7 +87,7 @@ struct Texture_result {
   double setup_seconds = 0;     ///< wall-clock: order, axes, grids and (accelerated) the exemplar analysis
   double analysis_seconds = 0;  ///< wall-clock, in `setup_seconds`: PCA, kd-tree and similarity sets (accelerated)
   double search_seconds = 0;    ///< wall-clock: the passes
-  bool cancelled = false;     ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
+  bool cancelled = false;       ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
 
   /// The mean of `matching_error` over the vertices (0 if there are none).
   double mean_matching_error() const {

@@ -62,14 +62,13 @@ class Window_pca {
     // The covariance from at most 20,000 windows, spread evenly: plenty for the leading directions. (In
     // float, as whole-matrix products: colors in [0, 1], centered, lose nothing the leading directions need.)
     const std::size_t used = std::min<std::size_t>(pixels, 20000);
-    Eigen::MatrixXf covariance = Eigen::MatrixXf::Zero(rows, rows);
-    if (used == pixels) {
-      covariance.selfadjointView<Eigen::Lower>().rankUpdate(windows, 1.f / float(used));
-    } else {
-      Eigen::MatrixXf sample(rows, Eigen::Index(used));
+    Eigen::MatrixXf sample;  // the windows used, where not all
+    if (used != pixels) {
+      sample.resize(rows, Eigen::Index(used));
       for (std::size_t u = 0; u != used; ++u) sample.col(Eigen::Index(u)) = windows.col(Eigen::Index(u * pixels / used));
-      covariance.selfadjointView<Eigen::Lower>().rankUpdate(sample, 1.f / float(used));
     }
+    Eigen::MatrixXf covariance = Eigen::MatrixXf::Zero(rows, rows);
+    covariance.selfadjointView<Eigen::Lower>().rankUpdate(used == pixels ? windows : sample, 1.f / float(used));
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> solver(covariance.cast<double>().selfadjointView<Eigen::Lower>());
     const int kept = std::min<int>(reduced_dimension, int(dimension_));
     basis_ = solver.eigenvectors().rightCols(kept);  // eigenvalues ascend
