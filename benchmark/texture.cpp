@@ -6,10 +6,13 @@
 // passes with their exemplar analysis, analysis_seconds) and in mean matching error
 // (texture_matching_error: each point's whole grid against its best exemplar window).
 //
-//   texture [--quick | --patterns]   one JSON object per search (--quick: the accelerated search only;
-//                                    --patterns: both searches over the data script's GIMP patterns, eight
-//                                    cropped to at most 64 x 64, and uncut: wood1 (96 x 96), walnut
-//                                    (128 x 128), stone33 (156 x 156); one run each)
+//   texture [--quick | --patterns | --seeds]
+//     one JSON object per search (--quick: the accelerated search only; --patterns: both searches over the
+//     data script's GIMP patterns, eight cropped to at most 64 x 64, and uncut: wood1 (96 x 96), walnut
+//     (128 x 128), stone33 (156 x 156); one run each); --seeds: per exemplar (wood1 64 x 64, pine 64 x 56),
+//     the mean matching error of both searches at random seeds 0 to 11 (where the synthesis starts, and
+//     its draws): the least, mean and largest, and at how many seeds the accelerated one is within 15% of
+//     the exhaustive one at the same seed (test_texture checks seed 0 only).
 #include "bench_common.h"
 
 #include <dirfield/IO/read_exemplar.h>
@@ -20,8 +23,11 @@
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
+#include <algorithm>
+#include <array>
 #include <cstring>
 #include <numeric>
+#include <vector>
 
 using Setup = dirfield_programs::Bunny_and_sphere<CGAL::Exact_predicates_inexact_constructions_kernel>;
 
@@ -64,6 +70,32 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
   }
 }
 
+/// The matching error of both searches over random seeds: one JSON line.
+void compare_seeds(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar) {
+  constexpr int seeds = 12;
+  std::array<std::vector<double>, 2> error;  // accelerated, exhaustive
+  for (int seed = 0; seed != seeds; ++seed)
+    for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
+      const auto texture = dirfield::synthesize_texture(field.graph, field.field, exemplar,
+                                                        dirfield::parameters::texture_search(search).random_seed(unsigned(seed)));
+      const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
+      error[search == dirfield::Texture_search::exhaustive].push_back(std::accumulate(matching.begin(), matching.end(), 0.) /
+                                                                      double(matching.size()));
+    }
+  int within = 0;
+  for (int seed = 0; seed != seeds; ++seed) within += error[0][std::size_t(seed)] <= 1.15 * error[1][std::size_t(seed)];
+  bench::Json json;
+  json.field("benchmark", "texture seeds").field("machine", bench::machine()).field("exemplar", name + ", " +
+      std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height)).field("seeds", double(seeds));
+  for (const int k : {0, 1}) {
+    const std::string search = k == 0 ? "accelerated" : "exhaustive";
+    json.field(search + "_least", *std::min_element(error[k].begin(), error[k].end()))
+        .field(search + "_mean", std::accumulate(error[k].begin(), error[k].end(), 0.) / seeds)
+        .field(search + "_largest", *std::max_element(error[k].begin(), error[k].end()));
+  }
+  std::cout << json.field("seeds_within_15_percent", double(within)).str() << std::endl;
+}
+
 /// A GIMP pattern of the data script's, cropped to at most 64 x 64.
 dirfield::IO::Image pattern(const std::string& name) {
   const auto exemplar = dirfield::IO::read_exemplar(dirfield_data::file("patterns/" + name + ".pat"));
@@ -75,13 +107,18 @@ dirfield::IO::Image pattern(const std::string& name) {
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool patterns = argc > 1 && std::strcmp(argv[1], "--patterns") == 0;
-  if (argc > 2 || (argc == 2 && !quick && !patterns)) {
-    std::cerr << "usage: texture [--quick | --patterns]\n";
+  const bool seeds = argc > 1 && std::strcmp(argv[1], "--seeds") == 0;
+  if (argc > 2 || (argc == 2 && !quick && !patterns && !seeds)) {
+    std::cerr << "usage: texture [--quick | --patterns | --seeds]\n";
     return 2;
   }
   try {
     auto bunny = Setup::read_bunny();
     const auto field = dirfield::compute_direction_field(bunny, Setup::np().discontinuities(Setup::head_to_feet()).guidance(dirfield::Guidance::harmonic));
+    if (seeds) {
+      for (const std::string name : {"wood1", "pine"}) compare_seeds(field, name + ".pat", pattern(name));
+      return 0;
+    }
     if (!patterns) {
       compare(field, "wood1.pat", pattern("wood1"), quick, 3);
       return 0;
