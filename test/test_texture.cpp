@@ -109,6 +109,46 @@ struct Plane {
   }
 };
 
+/// The unit sphere, 40k samples, with the meridian field (south) or, `along_parallels`, the parallel one (east).
+struct Sphere {
+  dirfield::Neighborhood_graph graph;
+  dirfield::Direction_field field;
+  explicit Sphere(bool along_parallels = false) {
+    graph = dirfield::build_neighborhood_graph(test::sphere_samples(40000, 3), params::point_map(test::pm));
+    dirfield::internal::Vector_array normals;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v) normals.push_back(graph.point(v) - CGAL::ORIGIN);
+    field = dirfield::Direction_field(normals, 1);
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v)
+      field.set_direction(v, along_parallels ? CGAL::cross_product(test::Vector(0, 0, 1), normals[v]) : test::Vector(0, 0, -1));
+  }
+};
+
+/// The share of the luminance gradient's energy that points east-west, over the vertices within `latitude`
+/// of the equator (each one's gradient fitted by least squares to its graph neighbors): 1 where every
+/// stripe's edge runs along a meridian, 0 where they all run along the parallels. It sees the stripes'
+/// direction alone, not their width.
+double meridian_alignment(const dirfield::Neighborhood_graph& graph, const dirfield::Texture_result& texture, double latitude) {
+  double east_energy = 0, energy = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const test::Vector p = graph.point(v) - CGAL::ORIGIN;
+    if (std::abs(p.z()) > std::sin(latitude)) continue;
+    const test::Vector to_east = CGAL::cross_product(test::Vector(0, 0, 1), p);
+    const test::Vector east = to_east / std::sqrt(to_east.squared_length()), south = CGAL::cross_product(east, p);
+    double xx = 0, xy = 0, yy = 0, xl = 0, yl = 0;  // normal equations of l = g . (x, y)
+    for (const Vertex w : graph.neighbors(v)) {
+      const test::Vector o = graph.point(w) - graph.point(v);
+      const double x = o * east, y = o * south, l = luminance(texture.color[w]) - luminance(texture.color[v]);
+      xx += x * x, xy += x * y, yy += y * y, xl += x * l, yl += y * l;
+    }
+    const double det = xx * yy - xy * xy;
+    if (!(det > 0)) continue;
+    const double g_east = (yy * xl - xy * yl) / det, g_south = (xx * yl - xy * xl) / det;
+    east_energy += g_east * g_east, energy += g_east * g_east + g_south * g_south;
+  }
+  REQUIRE(energy > 0);
+  return east_energy / energy;
+}
+
 }  // namespace
 
 // The measure: the Pearson correlation of the luminance at pairs of samples a given offset apart. Stripes
@@ -146,13 +186,9 @@ TEST_CASE("texture: texture_direction turns the stripes to another of the field'
 }
 
 TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sphere]") {
-  const auto samples = test::sphere_samples(40000, 3);
-  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(test::pm));
-  dirfield::internal::Vector_array normals;
-  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) normals.push_back(graph.point(v) - CGAL::ORIGIN);
-  dirfield::Direction_field field(normals, 1);
-  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) field.set_direction(v, test::Vector(0, 0, -1));  // south
-  const auto texture = dirfield::synthesize_texture(graph, field, stripes(32, 32, 8), params::default_values());
+  const Sphere sphere;
+  const auto& graph = sphere.graph;
+  const auto texture = dirfield::synthesize_texture(graph, sphere.field, stripes(32, 32, 8), params::default_values());
   const double period = 8 * texture.texel_spacing;
   // From each vertex within `latitude` of the equator, along its meridian or its parallel, on the sphere.
   // Meridians converge: stripes of constant width must end on the way to the poles, and where they do the
@@ -178,9 +214,32 @@ TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sph
   // Where the synthesis starts matters: seed 0's patch lies near the equator (z = 0.10), where the stripes
   // keep their width. From near a pole they widen all the way to the equator: seeds 1, 3, 4 and 5 (patches
   // at z = 0.74 to 0.97) measured 0.92 to 0.97 along and +0.16 to +0.65 across (seed 2, z = 0.22: 0.64 and
-  // -0.50). A known limit of growing the texture from one seed (README, "Texture synthesis").
+  // -0.42): the stripes still follow the meridians (the next test), but not at their width. A known limit
+  // of growing the texture from one seed (README, "Texture synthesis").
   CHECK(along >= 0.5);
   CHECK(across <= -0.5);
+}
+
+// The direction alone, from any start: the share of the color gradient's energy that points east-west
+// (`meridian_alignment`: 1 for stripes along the meridians, 0 along the parallels) within 70 degrees of
+// the equator (nearer the poles the stripes must end), at seeds 0 to 5, with the parallel field as the
+// control. Thresholds: at least 0.85 (measured: 0.93 to 0.96), and with the parallel field at most 0.15
+// (measured: 0.04).
+TEST_CASE("texture: on the sphere, stripes follow the meridians from any start", "[texture][sphere][slow]") {
+  const double latitude = 70 * M_PI / 180;
+  const auto exemplar = stripes(32, 32, 8);
+  const Sphere sphere;
+  for (unsigned seed = 0; seed != 6; ++seed) {
+    const auto texture = dirfield::synthesize_texture(sphere.graph, sphere.field, exemplar, params::random_seed(seed));
+    const double alignment = meridian_alignment(sphere.graph, texture, latitude);
+    WARN("sphere, meridian field, seed " << seed << ": " << alignment << " of the color gradient's energy east-west");
+    CHECK(alignment >= 0.85);
+  }
+  const Sphere parallels(true);
+  const auto texture = dirfield::synthesize_texture(parallels.graph, parallels.field, exemplar, params::default_values());
+  const double alignment = meridian_alignment(parallels.graph, texture, latitude);
+  WARN("sphere, parallel field: " << alignment << " of the color gradient's energy east-west");
+  CHECK(alignment <= 0.15);
 }
 
 TEST_CASE("texture: colors come from the exemplar, and a seed gives the same texture at 1 and 2 threads", "[texture]") {
