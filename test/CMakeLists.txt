@@ -15,8 +15,8 @@ add_dependencies(dirfield_tests dirfield_cli)
 # Test names must not hold ';' (CMake would split them into names that match no test). --warn NoTests
 # makes a name that matches nothing fail instead of passing silently.
 # The sanitizer build leaves out the tests on the real scans ([data]: the bunny, the hand, the kitten) and the
-# two [slow] ones (every point traced on a 20k sphere; two sphere maps): they run the same code as the other
-# tests on larger inputs, and take most of an hour under ASan without threads.
+# [slow] ones (every point traced on a 20k sphere; two sphere maps; sphere textures from six starts): they
+# run the same code as the other tests on larger inputs, and take most of an hour under ASan without threads.
 option(DIRFIELD_TESTS_WITHOUT_DATA "Leave out the [data] and [slow] tests (the asan preset does)" OFF)
 if(DIRFIELD_TESTS_WITHOUT_DATA)
   catch_discover_tests(dirfield_tests TEST_SPEC "~[data]~[slow]" EXTRA_ARGS --warn NoTests)

@@ -109,17 +109,16 @@ struct Plane {
   }
 };
 
-/// The unit sphere, 40k samples, with the meridian field (south) or, `along_parallels`, the parallel one (east).
+/// The unit sphere, 40k samples, and its meridian field (south) or parallel one (east).
 struct Sphere {
-  dirfield::Neighborhood_graph graph;
-  dirfield::Direction_field field;
-  explicit Sphere(bool along_parallels = false) {
-    graph = dirfield::build_neighborhood_graph(test::sphere_samples(40000, 3), params::point_map(test::pm));
+  dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(test::sphere_samples(40000, 3), params::point_map(test::pm));
+  dirfield::Direction_field field(bool along_parallels = false) const {
     dirfield::internal::Vector_array normals;
     for (Vertex v = 0; v != graph.number_of_vertices(); ++v) normals.push_back(graph.point(v) - CGAL::ORIGIN);
-    field = dirfield::Direction_field(normals, 1);
+    dirfield::Direction_field out(normals, 1);
     for (Vertex v = 0; v != graph.number_of_vertices(); ++v)
-      field.set_direction(v, along_parallels ? CGAL::cross_product(test::Vector(0, 0, 1), normals[v]) : test::Vector(0, 0, -1));
+      out.set_direction(v, along_parallels ? CGAL::cross_product(test::Vector(0, 0, 1), normals[v]) : test::Vector(0, 0, -1));
+    return out;
   }
 };
 
@@ -188,7 +187,7 @@ TEST_CASE("texture: texture_direction turns the stripes to another of the field'
 TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sphere]") {
   const Sphere sphere;
   const auto& graph = sphere.graph;
-  const auto texture = dirfield::synthesize_texture(graph, sphere.field, stripes(32, 32, 8), params::default_values());
+  const auto texture = dirfield::synthesize_texture(graph, sphere.field(), stripes(32, 32, 8), params::default_values());
   const double period = 8 * texture.texel_spacing;
   // From each vertex within `latitude` of the equator, along its meridian or its parallel, on the sphere.
   // Meridians converge: stripes of constant width must end on the way to the poles, and where they do the
@@ -229,15 +228,15 @@ TEST_CASE("texture: on the sphere, stripes follow the meridians from any start",
   const double latitude = 70 * M_PI / 180;
   const auto exemplar = stripes(32, 32, 8);
   const Sphere sphere;
+  const auto meridians = sphere.field();
   for (unsigned seed = 0; seed != 6; ++seed) {
-    const auto texture = dirfield::synthesize_texture(sphere.graph, sphere.field, exemplar, params::random_seed(seed));
+    const auto texture = dirfield::synthesize_texture(sphere.graph, meridians, exemplar, params::random_seed(seed));
     const double alignment = meridian_alignment(sphere.graph, texture, latitude);
     WARN("sphere, meridian field, seed " << seed << ": " << alignment << " of the color gradient's energy east-west");
     CHECK(alignment >= 0.85);
   }
-  const Sphere parallels(true);
-  const auto texture = dirfield::synthesize_texture(parallels.graph, parallels.field, exemplar, params::default_values());
-  const double alignment = meridian_alignment(parallels.graph, texture, latitude);
+  const auto texture = dirfield::synthesize_texture(sphere.graph, sphere.field(true), exemplar, params::default_values());
+  const double alignment = meridian_alignment(sphere.graph, texture, latitude);
   WARN("sphere, parallel field: " << alignment << " of the color gradient's energy east-west");
   CHECK(alignment <= 0.15);
 }
