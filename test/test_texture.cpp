@@ -110,7 +110,7 @@ struct Plane {
 };
 
 /// The unit sphere, 40k samples, and its meridian field (south) or parallel one (east).
-struct Sphere {
+struct Texture_sphere {
   dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(test::sphere_samples(40000, 3), params::point_map(test::pm));
   dirfield::Direction_field field(bool along_parallels = false) const {
     dirfield::internal::Vector_array normals;
@@ -185,7 +185,7 @@ TEST_CASE("texture: texture_direction turns the stripes to another of the field'
 }
 
 TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sphere]") {
-  const Sphere sphere;
+  const Texture_sphere sphere;
   const auto& graph = sphere.graph;
   const auto texture = dirfield::synthesize_texture(graph, sphere.field(), stripes(32, 32, 8), params::default_values());
   const double period = 8 * texture.texel_spacing;
@@ -227,7 +227,7 @@ TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sph
 TEST_CASE("texture: on the sphere, stripes follow the meridians from any start", "[texture][sphere][slow]") {
   const double latitude = 70 * M_PI / 180;
   const auto exemplar = stripes(32, 32, 8);
-  const Sphere sphere;
+  const Texture_sphere sphere;
   const auto meridians = sphere.field();
   for (unsigned seed = 0; seed != 6; ++seed) {
     const auto texture = dirfield::synthesize_texture(sphere.graph, meridians, exemplar, params::random_seed(seed));
