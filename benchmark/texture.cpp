@@ -33,6 +33,12 @@ using Setup = dirfield_programs::Bunny_and_sphere<CGAL::Exact_predicates_inexact
 
 namespace {
 
+/// The mean of a non-empty list.
+template <class T>
+double mean(const std::vector<T>& values) {
+  return std::accumulate(values.begin(), values.end(), 0.) / double(values.size());
+}
+
 /// Both searches (or the accelerated one alone) on the bunny with one exemplar: one JSON line each.
 void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
              int accelerated_runs) {
@@ -58,7 +64,7 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
         .field("search_seconds", texture.search_seconds)
         .field("windows_compared", double(texture.windows_compared))
         .field("searched", double(texture.searched))
-        .field("mean_matching_error", std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size()))
+        .field("mean_matching_error", mean(matching))
         .field("peak_rise_bytes", time.peak_rise_bytes);
     if (search == dirfield::Texture_search::accelerated) {
       accelerated_seconds = time.seconds, accelerated_search_seconds = texture.analysis_seconds + texture.search_seconds;
@@ -79,8 +85,7 @@ void compare_seeds(const dirfield::Direction_field_result& field, const std::str
       const auto texture = dirfield::synthesize_texture(field.graph, field.field, exemplar,
                                                         dirfield::parameters::texture_search(search).random_seed(unsigned(seed)));
       const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
-      error[search == dirfield::Texture_search::exhaustive].push_back(std::accumulate(matching.begin(), matching.end(), 0.) /
-                                                                      double(matching.size()));
+      error[search == dirfield::Texture_search::exhaustive].push_back(mean(matching));
     }
   int within = 0;
   for (int seed = 0; seed != seeds; ++seed) within += error[0][std::size_t(seed)] <= 1.15 * error[1][std::size_t(seed)];
@@ -90,7 +95,7 @@ void compare_seeds(const dirfield::Direction_field_result& field, const std::str
   for (const int k : {0, 1}) {
     const std::string search = k == 0 ? "accelerated" : "exhaustive";
     json.field(search + "_least", *std::min_element(error[k].begin(), error[k].end()))
-        .field(search + "_mean", std::accumulate(error[k].begin(), error[k].end(), 0.) / seeds)
+        .field(search + "_mean", mean(error[k]))
         .field(search + "_largest", *std::max_element(error[k].begin(), error[k].end()));
   }
   std::cout << json.field("seeds_within_15_percent", double(within)).str() << std::endl;
