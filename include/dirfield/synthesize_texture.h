@@ -22,7 +22,9 @@
 // connected component, as the paper does, with two differences, both because otherwise stripes did not
 // form (measured on a plane): the seed is a patch, the vertices within N/2 texels of a random vertex,
 // copied from the window of a random pixel; and a cell counts only if its closest point is colored already
-// (Wei and Levoy's causal neighborhood), not if merely some colored point lies within 2 spacings.
+// (Wei and Levoy's causal neighborhood), not if merely some colored point lies within 2 spacings. The
+// vertices that do not see one another choose in parallel (`internal::texture_levels`), each seeing what
+// the order shows it: the colors are those of the sequential order.
 //
 // `texture_search`:
 //  - `Texture_search::exhaustive`, the paper's: every window of the exemplar, one pass;
@@ -214,20 +216,22 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
 
   // The first pass, in order: each seed patch is a copy of the window at a random pixel, laid out in its
   // center's grid (a single seed point would give its first neighbors grids of one color, and the texture
-  // can lock into that color); then each vertex sees the ones before it.
+  // can lock into that color); then each vertex sees the ones before it. By levels (texture_levels; on
+  // the bunny 1,148 of 33 vertices on average): the exhaustive search took 1.10 s there, not 1.75 s as
+  // vertex by vertex, each search split over the threads.
   result.source.assign(n, internal::no_cell);
   result.matching_error.assign(n, 0.f);
+  const auto make_scratch = [&] { return internal::Choice_scratch(torus.pixels()); };
   {
-    internal::Choice_scratch scratch(torus.pixels());
-    std::vector<std::uint32_t> causal(std::size_t(size * size));
-    const std::size_t report_every = std::max<std::size_t>(1, n / 100);
-    for (std::size_t k = 0; k != order.order.size(); ++k) {
-      if (k % report_every == 0 && !keep_going(0, k)) break;
-      const auto v = order.order[k];
+    const internal::Texture_levels levels = internal::texture_levels(order, grids);
+    internal::Per_thread<ConcurrencyTag, internal::Choice_scratch> scratch(make_scratch);
+    // A level of few vertices runs on this thread, its choices (the exhaustive search's) parallel inside.
+    constexpr std::size_t level_block = 4;
+    const auto visit = [&](auto tag, std::uint32_t v, internal::Choice_scratch& local) {
       const std::uint32_t center = order.patch_center[v];
       if (center == v) {
         result.source[v] = torus.random_pixel(internal::texture_uniform(seed, 0, v));
-        ++result.random_choices;
+        ++local.random_choices;
       } else if (center != internal::no_cell) {
         internal::Planar f{0, 0};
         internal::Flattening(graph.point(center), field.normal(center), result.axis[center], result.texel_spacing)(graph.point(v), f);
@@ -237,26 +241,42 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
         // from the closest colored point would carry the front's colors 2 spacings ahead of it, and a
         // texture so extrapolated matches best by going on unchanged: stripes widened without end.)
         const std::uint32_t* all = grids.of(v);
+        local.causal.resize(std::size_t(size * size));
         for (int c = 0; c != size * size; ++c)
-          causal[std::size_t(c)] = all[c] != internal::no_cell && order.rank[all[c]] < order.rank[v] ? all[c] : internal::no_cell;
-        if (std::all_of(causal.begin(), causal.end(), [](std::uint32_t c) { return c == internal::no_cell; })) ++result.random_choices;
-        result.source[v] = chooser.choose<ConcurrencyTag>(v, 0, causal.data(), result.source, internal::no_cell, scratch,
-                                                          result.matching_error[v], result.windows_compared);
+          local.causal[std::size_t(c)] = all[c] != internal::no_cell && order.rank[all[c]] < order.rank[v] ? all[c] : internal::no_cell;
+        result.source[v] = chooser.choose<decltype(tag)>(v, 0, local.causal.data(), result.source, internal::no_cell, local,
+                                                         result.matching_error[v]);
       }
+    };
+    const std::size_t report_every = std::max<std::size_t>(1, n / 100);
+    for (std::size_t l = 0, done = 0, reported = 0; l + 1 < levels.start.size(); ++l) {
+      if (done >= reported && !keep_going(0, done)) break;
+      if (done >= reported) reported = done + report_every;
+      const std::size_t begin = levels.start[l], count = levels.start[l + 1] - begin;
+      if (count < 2 * level_block) {
+        for (std::size_t k = begin; k != begin + count; ++k) visit(ConcurrencyTag(), levels.vertices[k], scratch.local());
+      } else {
+        internal::for_each_block<ConcurrencyTag>(count, level_block, [&](std::size_t, std::size_t first, std::size_t last) {
+          internal::Choice_scratch& local = scratch.local();
+          for (std::size_t k = begin + first; k != begin + last; ++k) visit(CGAL::Sequential_tag(), levels.vertices[k], local);
+        });
+      }
+      done += count;
     }
-    result.searched = scratch.searches;
+    scratch.each([&](const internal::Choice_scratch& local) {
+      result.searched += local.searches, result.windows_compared += local.compared, result.random_choices += local.random_choices;
+    });
   }
   // Refinement: every vertex again, with all its neighbors as the previous pass left them.
   for (int pass = 1; pass <= passes && keep_going(pass, 0); ++pass) {
     std::vector<std::uint32_t> next(n);
-    std::vector<std::size_t> compared((n + 255) / 256, 0);
-    internal::for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t b, std::size_t begin, std::size_t end) {
-      internal::Choice_scratch scratch(torus.pixels());
+    internal::Per_thread<ConcurrencyTag, internal::Choice_scratch> scratch(make_scratch);
+    internal::for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
+      internal::Choice_scratch& local = scratch.local();
       for (std::size_t v = begin; v != end; ++v)
-        next[v] = chooser.choose<CGAL::Sequential_tag>(v, pass, grids.of(v), result.source, result.source[v], scratch,
-                                                       result.matching_error[v], compared[b]);
+        next[v] = chooser.choose<CGAL::Sequential_tag>(v, pass, grids.of(v), result.source, result.source[v], local, result.matching_error[v]);
     });
-    for (const std::size_t c : compared) result.windows_compared += c;
+    scratch.each([&](const internal::Choice_scratch& local) { result.windows_compared += local.compared; });
     result.source.swap(next);
   }
   result.search_seconds = seconds_since(search_start);

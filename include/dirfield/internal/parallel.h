@@ -16,6 +16,7 @@
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #endif
@@ -71,6 +72,37 @@ void run_beside(const A& a, const B& b) {
   a();
   b();
 }
+
+/// One T per thread that runs a loop's blocks (one in all without TBB or with `CGAL::Sequential_tag`),
+/// made by `make()`: scratch space that outlives blocks, or per-thread sums. What a T holds must not
+/// change a block's result.
+template <class ConcurrencyTag, class T>
+class Per_thread {
+ public:
+  template <class Make>
+  explicit Per_thread(Make make) : local_(make) {}
+  T& local() { return local_.local(); }
+  /// Calls f on each thread's T (in an unspecified order: f must commute, as sums do).
+  template <class F>
+  void each(F f) {
+    for (T& t : local_) f(t);
+  }
+
+ private:
+  struct Single {  // sequential: one T, made at once
+    template <class Make>
+    explicit Single(Make make) : value(make()) {}
+    T& local() { return value; }
+    T* begin() { return &value; }
+    T* end() { return &value + 1; }
+    T value;
+  };
+#ifdef CGAL_LINKED_WITH_TBB
+  std::conditional_t<is_parallel<ConcurrencyTag>(), tbb::enumerable_thread_specific<T>, Single> local_;
+#else
+  Single local_;
+#endif
+};
 
 }  // namespace internal
 }  // namespace dirfield

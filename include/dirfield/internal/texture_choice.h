@@ -78,7 +78,10 @@ struct Choice_scratch {
   std::vector<float> errors;
   std::vector<double> weights;
   std::vector<std::uint32_t> stamp;  ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
+  std::vector<std::uint32_t> causal; ///< the first pass's grid: the cells seen so far
   std::size_t searches = 0;          ///< choices that searched the whole exemplar
+  std::size_t compared = 0;          ///< windows compared
+  std::size_t random_choices = 0;    ///< choices with no colored neighbor in reach
   explicit Choice_scratch(std::size_t pixels) : stamp(pixels, 0) {}
 };
 
@@ -98,7 +101,7 @@ struct Texture_chooser {
   /// no_cell, is v's current pixel, a candidate too.
   template <class ConcurrencyTag>
   std::uint32_t choose(std::size_t v, int pass, const std::uint32_t* cells, const std::vector<std::uint32_t>& source,
-                       std::uint32_t own, Choice_scratch& scratch, float& error, std::size_t& compared) const {
+                       std::uint32_t own, Choice_scratch& scratch, float& error) const {
     auto& grid = scratch.grid;
     auto& candidates = scratch.candidates;
     auto& errors = scratch.errors;
@@ -106,12 +109,13 @@ struct Texture_chooser {
     const double u = texture_uniform(seed, std::uint64_t(pass), v);
     grid_cells(exemplar, cells, size, source, grid);
     if (grid.empty()) {
+      ++scratch.random_choices;
       error = 0;
       return exemplar.random_pixel(u);
     }
     if (!similar) {
       exemplar.all_window_errors<ConcurrencyTag>(grid, errors);
-      compared += errors.size();
+      scratch.compared += errors.size();
       return std::uint32_t(draw_window(errors.data(), errors.size(), sigma, u, scratch.weights, error));
     }
     // k-coherence: the windows the neighbors' pixels imply, and those most like them.
@@ -149,7 +153,7 @@ struct Texture_chooser {
       pca->nearest(point, std::size_t(searched_count), std::size_t(searched_count), search_approximation, [&](std::uint32_t p) { return stamp[p] != mark; }, found);
       for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(grid, p));
     }
-    compared += candidates.size();
+    scratch.compared += candidates.size();
     return candidates[draw_window(errors.data(), errors.size(), sigma, u, scratch.weights, error)];
   }
 };

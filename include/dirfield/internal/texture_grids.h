@@ -295,6 +295,40 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
   return grids;
 }
 
+/// The first pass's levels: a vertex's level is one more than the highest among the vertices it sees
+/// (its cells' vertices that come before it in the order; a seed patch's vertices see its center, the
+/// center none). A level's vertices see only lower levels: they choose in parallel, each seeing what the
+/// order alone would show it. Level l is vertices[start[l], start[l + 1]), in the order.
+struct Texture_levels {
+  std::vector<std::uint32_t> vertices;
+  std::vector<std::size_t> start;
+};
+
+inline Texture_levels texture_levels(const Texture_order& order, const Texture_grids& grids) {
+  const std::size_t n = order.order.size(), cells = std::size_t(grids.size * grids.size);
+  std::vector<std::uint32_t> level(n, 0);
+  std::uint32_t top = 0;
+  for (const auto v : order.order) {
+    std::uint32_t l = 0;
+    if (order.patch_center[v] != no_cell) {
+      l = order.patch_center[v] == v ? 0 : 1;
+    } else {
+      const std::uint32_t* grid = grids.of(v);
+      for (std::size_t c = 0; c != cells; ++c)
+        if (grid[c] != no_cell && order.rank[grid[c]] < order.rank[v]) l = std::max(l, level[grid[c]] + 1);
+    }
+    level[v] = l, top = std::max(top, l);
+  }
+  Texture_levels out;
+  out.start.assign(std::size_t(top) + 2, 0);
+  for (const std::uint32_t l : level) ++out.start[l + 1];
+  for (std::size_t l = 1; l != out.start.size(); ++l) out.start[l] += out.start[l - 1];
+  out.vertices.resize(n);
+  std::vector<std::size_t> next(out.start.begin(), out.start.end() - 1);
+  for (const auto v : order.order) out.vertices[next[level[v]]++] = std::uint32_t(v);
+  return out;
+}
+
 }  // namespace internal
 }  // namespace dirfield
 
