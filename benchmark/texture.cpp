@@ -7,9 +7,10 @@
 // (texture_matching_error: each point's whole grid against its best exemplar window).
 //
 //   texture [--quick | --patterns | --seeds]
-//     one JSON object per search (--quick: the accelerated search only; --patterns: both searches over the
-//     data script's GIMP patterns, eight cropped to at most 64 x 64, and uncut: wood1 (96 x 96), walnut
-//     (128 x 128), stone33 (156 x 156); one run each); --seeds: per exemplar (wood1 64 x 64, pine 64 x 56),
+//     one JSON object per search, the medians of its runs (accelerated 7, exhaustive 3; --quick: the
+//     accelerated search only; --patterns: both searches over the data script's GIMP patterns, eight cropped
+//     to at most 64 x 64, and uncut: wood1 (96 x 96), walnut (128 x 128), stone33 (156 x 156); accelerated
+//     3 runs, exhaustive 1); --seeds: per exemplar (wood1 64 x 64, pine 64 x 56),
 //     the mean matching error of both searches at random seeds 0 to 11 (where the synthesis starts, and
 //     its draws): the least, mean and largest, and at how many seeds the accelerated one is within 15% of
 //     the exhaustive one at the same seed (test_texture checks seed 0 only).
@@ -39,16 +40,27 @@ double mean(const std::vector<T>& values) {
   return std::accumulate(values.begin(), values.end(), 0.) / double(values.size());
 }
 
-/// Both searches (or the accelerated one alone) on the bunny with one exemplar: one JSON line each.
+/// The median of a non-empty list.
+double median(std::vector<double> values) {
+  std::sort(values.begin(), values.end());
+  return values[values.size() / 2];
+}
+
+/// Both searches (or the accelerated one alone) on the bunny with one exemplar, each run `runs` times: one
+/// JSON line each, with the median of the runs' times (this machine's timings vary by 10% from run to run).
 void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
-             int accelerated_runs) {
+             int accelerated_runs, int exhaustive_runs) {
   double accelerated_seconds = 0, accelerated_search_seconds = 0;  // for the exhaustive line's ratios
   for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
     if (quick && search == dirfield::Texture_search::exhaustive) break;
     dirfield::Texture_result texture;
-    const auto time = bench::measure(search == dirfield::Texture_search::accelerated ? accelerated_runs : 1, [&] {
+    std::array<std::vector<double>, 3> parts;  // per run: setup, analysis, search seconds
+    const auto time = bench::measure(search == dirfield::Texture_search::accelerated ? accelerated_runs : exhaustive_runs, [&] {
       texture = dirfield::synthesize_texture(field.graph, field.field, exemplar, dirfield::parameters::texture_search(search));
+      for (const auto& [k, seconds] : {std::pair{0, texture.setup_seconds}, {1, texture.analysis_seconds}, {2, texture.search_seconds}})
+        parts[std::size_t(k)].push_back(seconds);
     });
+    const double setup = median(parts[0]), analysis = median(parts[1]), passes = median(parts[2]);
     const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
     bench::Json json;
     json.field("benchmark", "texture")
@@ -59,18 +71,19 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
         .field("neighborhood", double(texture.neighborhood))
         .field("passes", double(texture.passes))
         .field("seconds", time.seconds)
-        .field("setup_seconds", texture.setup_seconds)
-        .field("analysis_seconds", texture.analysis_seconds)
-        .field("search_seconds", texture.search_seconds)
+        .field("runs", double(parts[0].size()))
+        .field("setup_seconds", setup)
+        .field("analysis_seconds", analysis)
+        .field("search_seconds", passes)
         .field("windows_compared", double(texture.windows_compared))
         .field("searched", double(texture.searched))
         .field("mean_matching_error", mean(matching))
         .field("peak_rise_bytes", time.peak_rise_bytes);
     if (search == dirfield::Texture_search::accelerated) {
-      accelerated_seconds = time.seconds, accelerated_search_seconds = texture.analysis_seconds + texture.search_seconds;
+      accelerated_seconds = time.seconds, accelerated_search_seconds = analysis + passes;
     } else {  // how many times faster the accelerated search was: the whole call, and the search (passes and analysis)
       json.field("accelerated_speedup", time.seconds / accelerated_seconds)
-          .field("accelerated_search_speedup", texture.search_seconds / accelerated_search_seconds);
+          .field("accelerated_search_speedup", passes / accelerated_search_seconds);
     }
     std::cout << json.str() << std::endl;
   }
@@ -125,15 +138,15 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (!patterns) {
-      compare(field, "wood1.pat", pattern("wood1"), quick, 3);
+      compare(field, "wood1.pat", pattern("wood1"), quick, 7, 3);
       return 0;
     }
     for (const std::string name : {"wood1", "pine", "bark", "brick", "burlap", "leaves", "leopard", "Stripes2px"})
-      compare(field, name + ".pat", pattern(name), false, 1);
+      compare(field, name + ".pat", pattern(name), false, 3, 1);
     // The exhaustive search's cost grows with the exemplar, the accelerated one's less: uncut, wood1 (96 x 96),
     // walnut (128 x 128) and stone33 (156 x 156, GIMP's largest).
     for (const std::string name : {"wood1", "walnut", "stone33"})
-      compare(field, name + ".pat uncut", dirfield::IO::read_exemplar(dirfield_data::file("patterns/" + name + ".pat")), false, 1);
+      compare(field, name + ".pat uncut", dirfield::IO::read_exemplar(dirfield_data::file("patterns/" + name + ".pat")), false, 3, 1);
   } catch (const std::exception& e) {
     std::cerr << "texture: " << e.what() << "\n";
     return 1;
