@@ -77,11 +77,11 @@ struct Choice_scratch {
   std::vector<std::uint32_t> candidates, found;
   std::vector<float> errors;
   std::vector<double> weights;
-  std::vector<std::uint32_t> stamp;  ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
-  std::vector<std::uint32_t> causal; ///< the first pass's grid: the cells seen so far
-  std::size_t searches = 0;          ///< choices that searched the whole exemplar
-  std::size_t compared = 0;          ///< windows compared
-  std::size_t random_choices = 0;    ///< choices with no colored neighbor in reach
+  std::vector<std::uint32_t> stamp;   ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
+  std::vector<std::uint32_t> causal;  ///< the first pass's grid: the cells seen so far
+  std::size_t searches = 0;           ///< choices that searched the whole exemplar
+  std::size_t compared = 0;           ///< windows compared
+  std::size_t random_choices = 0;     ///< choices with no colored neighbor in reach
   explicit Choice_scratch(std::size_t pixels) : stamp(pixels, 0) {}
 };
 
