@@ -431,6 +431,51 @@ TEST_CASE("texture: each grid cell holds its closest flattened neighbor within 2
   CHECK(assigned > cells * 8 / 10);
 }
 
+// The first pass runs by levels (internal::texture_levels): each vertex comes after every vertex it sees
+// (its cells' vertices before it in the visiting order), so the vertices of a level can choose at once and
+// each still sees exactly what the order shows it; the levels are few enough to run in parallel.
+TEST_CASE("texture: the first pass's levels put every vertex after what it sees", "[texture]") {
+  const Plane plane(20000, 0.5, 1);
+  const auto& graph = plane.graph;
+  const dirfield::internal::Point_tree tree(graph.points(), CGAL::Sequential_tag());
+  const double spacing = 2 * dirfield::internal::average_spacing<CGAL::Sequential_tag>(graph.points(), tree);
+  const int size = 7;
+  const auto order = dirfield::internal::texture_order(graph, tree, (size / 2) * spacing, 3);
+  dirfield::internal::Vector_array axis;
+  dirfield::internal::texture_axes(graph, plane.field, order, 0, axis);
+  const auto grids = dirfield::internal::texture_grids<CGAL::Sequential_tag>(graph, tree, plane.field, axis, size, spacing);
+  const auto levels = dirfield::internal::texture_levels(order, grids);
+  const std::size_t n = graph.number_of_vertices(), count = levels.start.size() - 1;
+  REQUIRE(levels.start.front() == 0);
+  REQUIRE(levels.start.back() == n);
+  std::vector<std::size_t> level_of(n, n);
+  for (std::size_t l = 0; l != count; ++l)
+    for (std::size_t k = levels.start[l]; k != levels.start[l + 1]; ++k) {
+      REQUIRE(level_of[levels.vertices[k]] == n);  // each vertex once
+      level_of[levels.vertices[k]] = l;
+      if (k > levels.start[l]) CHECK(order.rank[levels.vertices[k - 1]] < order.rank[levels.vertices[k]]);  // in the order
+    }
+  std::size_t seen = 0, late = 0;
+  for (Vertex v = 0; v != n; ++v) {
+    const std::uint32_t center = order.patch_center[v];
+    if (center != dirfield::internal::no_cell) {
+      late += center == v ? level_of[v] != 0 : level_of[v] <= level_of[center];
+      continue;
+    }
+    for (int c = 0; c != size * size; ++c) {
+      const std::uint32_t w = grids.of(v)[c];
+      if (w == dirfield::internal::no_cell || order.rank[w] > order.rank[v]) continue;
+      ++seen;
+      late += level_of[w] >= level_of[v];
+    }
+  }
+  WARN("plane, 20k samples, 7 x 7: " << count << " levels, " << double(n) / double(count) << " vertices each on average; "
+                                      << seen << " cells seen in the first pass");
+  CHECK(late == 0);
+  CHECK(seen > n * 10);
+  CHECK(count * 10 < n);
+}
+
 TEST_CASE("texture: disconnected parts, undirected points and an empty graph", "[texture]") {
   auto points = plane_samples(4000, 1);
   for (const auto& p : plane_samples(4000, 2)) points.push_back(test::Point(p.x() + 3, p.y(), 0));
