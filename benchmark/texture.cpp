@@ -46,8 +46,9 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-/// Both searches (or the accelerated one alone) on the bunny with one exemplar, each run `runs` times: one
-/// JSON line each, with the median of the runs' times (this machine's timings vary by 10% from run to run).
+/// Both searches (or the accelerated one alone) on the bunny with one exemplar, the accelerated one
+/// `accelerated_runs` times and the exhaustive one `exhaustive_runs` times: one JSON line each, with the
+/// medians of the runs' times (this machine's timings vary by 10% from run to run).
 void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
              int accelerated_runs, int exhaustive_runs) {
   double accelerated_seconds = 0, accelerated_search_seconds = 0;  // for the exhaustive line's ratios

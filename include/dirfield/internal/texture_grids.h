@@ -1,6 +1,7 @@
 // Internal: what texture synthesis knows of the points' neighborhoods: the visiting order with its seed
-// patches, the grids' axes (the field combed along that order), and each vertex's grid of cells, the
-// neighbor closest to each cell's center once flattened onto the tangent plane.
+// patches, the grids' axes (the field combed along that order), each vertex's grid of cells, the
+// neighbor closest to each cell's center once flattened onto the tangent plane, and from the order and
+// the grids the first pass's levels (which vertices can choose at once).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_TEXTURE_GRIDS_H
