@@ -243,15 +243,17 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
         const std::uint32_t* all = grids.of(v);
         local.causal.resize(std::size_t(size * size));
         for (int c = 0; c != size * size; ++c)
-          local.causal[std::size_t(c)] = all[c] != internal::no_cell && order.rank[all[c]] < order.rank[v] ? all[c] : internal::no_cell;
+          local.causal[std::size_t(c)] = internal::sees(order, v, all[c]) ? all[c] : internal::no_cell;
         result.source[v] = chooser.choose<decltype(tag)>(v, 0, local.causal.data(), result.source, internal::no_cell, local,
                                                          result.matching_error[v]);
       }
     };
     const std::size_t report_every = std::max<std::size_t>(1, n / 100);
     for (std::size_t l = 0, done = 0, reported = 0; l + 1 < levels.start.size(); ++l) {
-      if (done >= reported && !keep_going(0, done)) break;
-      if (done >= reported) reported = done + report_every;
+      if (done >= reported) {
+        if (!keep_going(0, done)) break;
+        reported = done + report_every;
+      }
       const std::size_t begin = levels.start[l], count = levels.start[l + 1] - begin;
       if (count < 2 * level_block) {
         for (std::size_t k = begin; k != begin + count; ++k) visit(ConcurrencyTag(), levels.vertices[k], scratch.local());

@@ -305,6 +305,12 @@ struct Texture_levels {
   std::vector<std::size_t> start;
 };
 
+/// Whether the first pass shows vertex v the vertex `cell` of one of its cells: one that is there and comes
+/// before v in the order.
+inline bool sees(const Texture_order& order, std::uint32_t v, std::uint32_t cell) {
+  return cell != no_cell && order.rank[cell] < order.rank[v];
+}
+
 inline Texture_levels texture_levels(const Texture_order& order, const Texture_grids& grids) {
   const std::size_t n = order.order.size(), cells = std::size_t(grids.size * grids.size);
   std::vector<std::uint32_t> level(n, 0);
@@ -316,7 +322,7 @@ inline Texture_levels texture_levels(const Texture_order& order, const Texture_g
     } else {
       const std::uint32_t* grid = grids.of(v);
       for (std::size_t c = 0; c != cells; ++c)
-        if (grid[c] != no_cell && order.rank[grid[c]] < order.rank[v]) l = std::max(l, level[grid[c]] + 1);
+        if (sees(order, std::uint32_t(v), grid[c])) l = std::max(l, level[grid[c]] + 1);
     }
     level[v] = l, top = std::max(top, l);
   }
