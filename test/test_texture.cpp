@@ -13,6 +13,7 @@
 #endif
 
 #include <fstream>
+#include <random>
 #include <set>
 
 namespace params = dirfield::parameters;
@@ -263,6 +264,39 @@ TEST_CASE("texture: colors come from the exemplar, and a seed gives the same tex
     CHECK(colors[0] == colors[1]);
     const auto other = dirfield::synthesize_texture(result.graph, result.field, exemplar, params::texture_search(search).random_seed(12));
     CHECK(other.color != colors[0]);
+  }
+}
+
+// The two window errors: the k-coherence candidates' (8-bit, exact, Packed_grid) and the exhaustive sweep's
+// (float) agree at every window, for grids of 3 x 3 to 31 x 31 with any cells empty, on an exemplar whose
+// size is no multiple of anything and whose windows wrap around its edges (the sanitizers' CI run reads
+// the last window's last chunk, which runs past the exemplar's last row).
+TEST_CASE("texture: the packed window error equals the exhaustive sweep's", "[texture]") {
+  dirfield::IO::Image image;
+  image.width = 37, image.height = 23;
+  std::mt19937 random(5);
+  for (int k = 0; k != 37 * 23 * 3; ++k) image.rgb.push_back(std::uint8_t(random() % 256));
+  for (const int size : {3, 7, 9, 31}) {
+    const dirfield::internal::Exemplar_torus exemplar(image, size / 2);
+    for (const double share : {1., 0.6, 0.1}) {  // of the cells assigned
+      std::vector<std::uint32_t> pixel_of(std::size_t(size * size));
+      std::vector<dirfield::internal::Grid_cell> cells;
+      for (int c = 0; c != size * size; ++c) {
+        const bool assigned = c != size * size / 2 && double(random() % 1000) < share * 1000;
+        pixel_of[std::size_t(c)] = assigned ? std::uint32_t(random() % exemplar.pixels()) : dirfield::internal::Exemplar_torus::no_pixel;
+        if (assigned) cells.push_back({exemplar.color(pixel_of[std::size_t(c)]), exemplar.cell_offset(c % size - size / 2, c / size - size / 2)});
+      }
+      if (cells.empty()) continue;
+      dirfield::internal::Packed_grid packed;
+      exemplar.pack(size, [&](int c) { return pixel_of[std::size_t(c)]; }, packed);
+      CHECK(packed.cells == cells.size());
+      std::vector<float> sweep;
+      exemplar.all_window_errors<CGAL::Sequential_tag>(cells, sweep);
+      double worst = 0;
+      for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) worst = std::max(worst, std::abs(double(exemplar.window_error(packed, p)) - double(sweep[p])));
+      INFO(size << " x " << size << ", " << cells.size() << " cells assigned: largest difference " << worst);
+      CHECK(worst < 1e-6);
+    }
   }
 }
 

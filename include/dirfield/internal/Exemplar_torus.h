@@ -1,6 +1,8 @@
-// Internal: a texture exemplar as texture synthesis reads it: float RGB in [0, 1] on a torus (the exemplar
-// wraps around at its edges, as GIMP's tileable patterns do), padded so that no window needs a modulo, and
-// the errors between a neighborhood grid and the exemplar's windows.
+// Internal: a texture exemplar as texture synthesis reads it: RGB on a torus (the exemplar wraps around at
+// its edges, as GIMP's tileable patterns do), padded so that no window needs a modulo, and the errors
+// between a neighborhood grid and the exemplar's windows: for a few windows (the k-coherence candidates)
+// exact, from 8-bit colors in SIMD registers, four cells at a time; for every window (the exhaustive
+// search) in float, a whole row of windows at a time.
 //
 // A window at position (x, y) puts grid cell (i, j) (i along the texture's x axis, j along its y axis) on
 // pixel (x + i, y - j): image rows grow downward while j grows to the left of the x axis, seen from outside.
@@ -13,17 +15,20 @@
 #include <dirfield/errors.h>
 #include <dirfield/internal/parallel.h>
 
-#include <Eigen/Core>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 namespace dirfield {
 namespace internal {
 
-/// An RGB color and a zero: one SIMD register, so that a window error costs one vector operation per cell.
+/// An RGB color and a zero.
 using Texel = std::array<float, 4>;
 
 /// One assigned cell of a neighborhood grid: the color it holds, and where it falls in a window.
@@ -32,8 +37,24 @@ struct Grid_cell {
   std::int32_t offset;  ///< padded index of the cell in the window at (0, 0)
 };
 
+/// A grid packed for `Exemplar_torus::window_error`: its assigned cells' colors as 8-bit RGB and a zero, by
+/// rows, four cells to a 16-byte chunk (one SIMD register) with a mask of the assigned ones; the chunks
+/// without any are left out.
+struct Packed_grid {
+  struct Chunk {
+    std::array<std::uint8_t, 16> color, mask;
+    std::int32_t offset;  ///< padded index of the chunk's first cell in the window at (0, 0)
+  };
+  std::vector<Chunk> chunks;
+  std::size_t cells = 0;  ///< assigned
+  double scale = 0;       ///< from the sum of squared 8-bit differences to the error: 1 / (255^2 * 3 * cells)
+};
+
 class Exemplar_torus {
  public:
+  /// No pixel: an unassigned cell.
+  static constexpr std::uint32_t no_pixel = 0xffffffffu;
+
   Exemplar_torus(const IO::Image& image, int pad)
       : width_(image.width), height_(image.height), pad_(pad), padded_width_(image.width + 2 * pad) {
     if (image.width <= 0 || image.height <= 0 || image.rgb.size() != std::size_t(image.width) * std::size_t(image.height) * 3)
@@ -41,14 +62,19 @@ class Exemplar_torus {
     const std::size_t padded = std::size_t(padded_width_) * std::size_t(height_ + 2 * pad);
     for (auto& plane : planes_) plane.resize(padded);
     texels_.resize(padded, Texel{0, 0, 0, 0});
+    bytes_.assign(4 * (padded + 3), 0);  // 3 texels more: the last chunk of a window's last row reads past it
     for (int y = -pad; y != height_ + pad; ++y)
       for (int x = -pad; x != width_ + pad; ++x) {
         const std::uint8_t* p = image.pixel(IO::wrapped(x, width_), IO::wrapped(y, height_));
         const std::size_t k = padded_index(x, y);
-        for (int c = 0; c != 3; ++c) planes_[c][k] = texels_[k][std::size_t(c)] = float(p[c]) / 255.f;
+        for (int c = 0; c != 3; ++c) planes_[c][k] = texels_[k][std::size_t(c)] = float(p[c]) / 255.f, bytes_[4 * k + std::size_t(c)] = p[c];
       }
     window_base_.resize(pixels());
-    for (std::uint32_t p = 0; p != pixels(); ++p) window_base_[p] = (p / std::uint32_t(width_)) * std::uint32_t(padded_width_) + p % std::uint32_t(width_);
+    pixel_bytes_.resize(pixels());
+    for (std::uint32_t p = 0; p != pixels(); ++p) {
+      window_base_[p] = (p / std::uint32_t(width_)) * std::uint32_t(padded_width_) + p % std::uint32_t(width_);
+      std::memcpy(&pixel_bytes_[p], &bytes_[4 * color_index(p)], 4);
+    }
   }
 
   int width() const { return width_; }
@@ -71,26 +97,64 @@ class Exemplar_torus {
     const std::uint32_t y = p / std::uint32_t(width_);
     return pixel(int(p - y * std::uint32_t(width_)) + dx, int(y) + dy);
   }
-  const Texel& color(std::uint32_t p) const { return texels_[window_base(p) + std::size_t(pad_) * std::size_t(padded_width_ + 1)]; }
-  /// The mean squared RGB difference (each channel in [0, 1], averaged over channels and cells) between the
-  /// cells and the window at pixel p.
-  float window_error(const std::vector<Grid_cell>& cells, std::uint32_t p) const {
-    using Lanes = Eigen::Map<const Eigen::Array4f>;  // unaligned loads
-    const Texel* window = &texels_[window_base(p)];
-    // Two sums: one alone waits on the latency of each addition.
-    Eigen::Array4f even = Eigen::Array4f::Zero(), odd = Eigen::Array4f::Zero();
-    const std::size_t count = cells.size();
-    std::size_t k = 0;
-    for (; k + 1 < count; k += 2) {
-      even += (Lanes(window[cells[k].offset].data()) - Lanes(cells[k].color.data())).square();
-      odd += (Lanes(window[cells[k + 1].offset].data()) - Lanes(cells[k + 1].color.data())).square();
-    }
-    if (k != count) even += (Lanes(window[cells[k].offset].data()) - Lanes(cells[k].color.data())).square();
-    even += odd;
-    return ((even[0] + even[1]) + even[2]) / float(3 * count);
+  const Texel& color(std::uint32_t p) const { return texels_[color_index(p)]; }
+  /// Packs an N x N grid whose cell c (row j + r, column i + r) holds the color of exemplar pixel
+  /// `pixel_of(c)`, or none where that is `no_pixel`.
+  template <class Pixel_of>
+  void pack(int size, Pixel_of pixel_of, Packed_grid& out) const {
+    out.chunks.clear();
+    out.cells = 0;
+    const int r = size / 2;
+    for (int j = -r; j <= r; ++j)
+      for (int i0 = -r; i0 <= r; i0 += 4) {
+        Packed_grid::Chunk chunk{{}, {}, cell_offset(i0, j)};
+        bool any = false;
+        for (int i = i0; i < i0 + 4 && i <= r; ++i) {
+          const std::uint32_t p = pixel_of((j + r) * size + i + r);
+          if (p == no_pixel) continue;
+          std::memcpy(&chunk.color[std::size_t(4 * (i - i0))], &pixel_bytes_[p], 4);
+          std::memset(&chunk.mask[std::size_t(4 * (i - i0))], 0xff, 4);  // the fourth byte is 0 in both
+          any = true, ++out.cells;
+        }
+        if (any) out.chunks.push_back(chunk);
+      }
+    out.scale = out.cells ? 1 / (255. * 255. * 3. * double(out.cells)) : 0;
   }
 
-  /// `window_error` at every pixel (errors[p]), row blocks in parallel with a parallel tag.
+  /// The mean squared RGB difference (each channel in [0, 1], averaged over channels and cells) between the
+  /// grid and the window at pixel p. Exact: the sum of squared 8-bit differences is an integer.
+  float window_error(const Packed_grid& grid, std::uint32_t p) const {
+    const std::uint8_t* window = &bytes_[4 * window_base(p)];
+    std::int64_t sum = 0;
+#if defined(__SSE2__)
+    // |w - g| as max - min in bytes, widened to 16 bits and squared and summed in pairs (madd).
+    const __m128i zero = _mm_setzero_si128();
+    __m128i low = zero, high = zero;
+    for (const Packed_grid::Chunk& chunk : grid.chunks) {
+      const __m128i w = _mm_loadu_si128(reinterpret_cast<const __m128i*>(window + 4 * std::ptrdiff_t(chunk.offset)));
+      const __m128i g = _mm_loadu_si128(reinterpret_cast<const __m128i*>(chunk.color.data()));
+      const __m128i m = _mm_loadu_si128(reinterpret_cast<const __m128i*>(chunk.mask.data()));
+      const __m128i d = _mm_and_si128(_mm_sub_epi8(_mm_max_epu8(w, g), _mm_min_epu8(w, g)), m);
+      const __m128i dl = _mm_unpacklo_epi8(d, zero), dh = _mm_unpackhi_epi8(d, zero);
+      low = _mm_add_epi32(low, _mm_madd_epi16(dl, dl));
+      high = _mm_add_epi32(high, _mm_madd_epi16(dh, dh));
+    }
+    alignas(16) std::int32_t lanes[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(lanes), _mm_add_epi32(low, high));  // below 2^31: 255^2 * 3 * 31^2
+    sum = std::int64_t(lanes[0]) + lanes[1] + lanes[2] + lanes[3];
+#else
+    for (const Packed_grid::Chunk& chunk : grid.chunks) {
+      const std::uint8_t* w = window + 4 * std::ptrdiff_t(chunk.offset);
+      for (std::size_t k = 0; k != 16; ++k) {
+        const int d = chunk.mask[k] ? int(w[k]) - int(chunk.color[k]) : 0;
+        sum += d * d;
+      }
+    }
+#endif
+    return float(double(sum) * grid.scale);
+  }
+
+  /// The same error (in float) at every pixel: errors[p]; row blocks in parallel with a parallel tag.
   template <class ConcurrencyTag>
   void all_window_errors(const std::vector<Grid_cell>& cells, std::vector<float>& errors) const {
     errors.assign(pixels(), 0.f);
@@ -121,11 +185,14 @@ class Exemplar_torus {
   }
 
  private:
+  std::size_t color_index(std::uint32_t p) const { return window_base(p) + std::size_t(pad_) * std::size_t(padded_width_ + 1); }
   static int wrap(int v, int n) { return v >= 0 && v < n ? v : IO::wrapped(v, n); }  // mostly without a division
 
   int width_, height_, pad_, padded_width_;
   std::array<std::vector<float>, 3> planes_;
   std::vector<Texel> texels_;
+  std::vector<std::uint8_t> bytes_;  // the texels as 8-bit RGB and a zero, for window_error
+  std::vector<std::uint32_t> pixel_bytes_;  // per pixel: its 4 bytes in bytes_
   std::vector<std::uint32_t> window_base_;  // per pixel
 };
 

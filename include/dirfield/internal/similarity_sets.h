@@ -178,13 +178,13 @@ Similarity_sets similarity_sets(const Exemplar_torus& exemplar, const Window_pca
 /// grid has it) and its most similar pixel's (sets.k >= 1): how closely the exemplar's windows match one
 /// another.
 inline double typical_match_error(const Exemplar_torus& exemplar, int radius, const Similarity_sets& sets) {
-  std::vector<Grid_cell> window;
+  Packed_grid window;
+  const int size = 2 * radius + 1, center = radius * (size + 1);
   double sum = 0;
   for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) {
-    window.clear();
-    for (int j = -radius; j <= radius; ++j)
-      for (int i = -radius; i <= radius; ++i)
-        if (i != 0 || j != 0) window.push_back({exemplar.color(exemplar.offset_pixel(p, i, -j)), exemplar.cell_offset(i, j)});
+    exemplar.pack(size, [&](int c) {
+      return c == center ? Exemplar_torus::no_pixel : exemplar.offset_pixel(p, c % size - radius, radius - c / size);
+    }, window);
     sum += double(exemplar.window_error(window, sets.of(p)[0]));
   }
   return sum / double(exemplar.pixels());

@@ -9,6 +9,8 @@
 #include <dirfield/internal/similarity_sets.h>
 #include <dirfield/internal/texture_grids.h>
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -42,27 +44,34 @@ inline void grid_cells(const Exemplar_torus& exemplar, const std::uint32_t* cell
 
 /// Draws one of `count` windows with likelihood exp(-(E - E_min) / (2 sigma^2)), u uniform in [0, 1);
 /// `weights` is scratch space.
-inline std::size_t draw_window(const float* errors, std::size_t count, double sigma, double u, std::vector<double>& weights,
+inline std::size_t draw_window(const float* errors, std::size_t count, double sigma, double u, std::vector<float>& weights,
                                float& chosen_error) {
   const float lowest = *std::min_element(errors, errors + count);
-  const double scale = 1 / (2 * sigma * sigma), negligible = 40;  // e^-40: below double's resolution of the sum
+  const float scale = float(1 / (2 * sigma * sigma)), negligible = 40;  // e^-40: below double's resolution of the sum
   weights.resize(count);
+  // In Eigen's vector operations: std::exp in a loop does not vectorize (7 ns a window; Eigen's 1.7).
+  Eigen::Map<Eigen::ArrayXf> x(weights.data(), Eigen::Index(count));
+  x = (Eigen::Map<const Eigen::ArrayXf>(errors, Eigen::Index(count)) - lowest) * scale;
+  x = (x < negligible).select((-x.min(negligible)).exp(), 0.f);
+  const float* w = weights.data();
   double total = 0;
-  for (std::size_t k = 0; k != count; ++k) {
-    const double x = (double(errors[k]) - lowest) * scale;
-    weights[k] = x < negligible ? std::exp(-x) : 0;  // never 0 otherwise (at least e^-40)
-    total += weights[k];
-  }
+  for (std::size_t k = 0; k != count; ++k) total += double(w[k]);
   double target = u * total;
   std::size_t last = 0;
   for (std::size_t k = 0; k != count; ++k) {
-    if (weights[k] == 0) continue;
+    if (w[k] == 0) continue;
     last = k;
-    target -= weights[k];
+    target -= double(w[k]);
     if (target < 0) break;
   }
   chosen_error = errors[last];
   return last;
+}
+
+/// The same grid packed for `Exemplar_torus::window_error`.
+inline void pack_grid(const Exemplar_torus& exemplar, const std::uint32_t* cells, int size, const std::vector<std::uint32_t>& source,
+                      Packed_grid& out) {
+  exemplar.pack(size, [&](int c) { return cells[c] == no_cell ? Exemplar_torus::no_pixel : source[cells[c]]; }, out);
 }
 
 /// The indices of the 8 cells around the center of an N x N grid.
@@ -74,9 +83,10 @@ inline std::array<int, 8> near_cells(int size) {
 /// One thread's scratch space for its choices.
 struct Choice_scratch {
   std::vector<Grid_cell> grid;
+  Packed_grid packed;
   std::vector<std::uint32_t> candidates, found;
   std::vector<float> errors;
-  std::vector<double> weights;
+  std::vector<float> weights;
   std::vector<std::uint32_t> stamp;   ///< per exemplar pixel: the last vertex that made it a candidate, plus 1
   std::vector<std::uint32_t> causal;  ///< the first pass's grid: the cells seen so far
   std::size_t searches = 0;           ///< choices that searched the whole exemplar
@@ -103,17 +113,18 @@ struct Texture_chooser {
   std::uint32_t choose(std::size_t v, int pass, const std::uint32_t* cells, const std::vector<std::uint32_t>& source,
                        std::uint32_t own, Choice_scratch& scratch, float& error) const {
     auto& grid = scratch.grid;
+    auto& packed = scratch.packed;
     auto& candidates = scratch.candidates;
     auto& errors = scratch.errors;
     auto& stamp = scratch.stamp;
     const double u = texture_uniform(seed, std::uint64_t(pass), v);
-    grid_cells(exemplar, cells, size, source, grid);
-    if (grid.empty()) {
+    if (std::all_of(cells, cells + size * size, [](std::uint32_t c) { return c == no_cell; })) {
       ++scratch.random_choices;
       error = 0;
       return exemplar.random_pixel(u);
     }
     if (!similar) {
+      grid_cells(exemplar, cells, size, source, grid);
       exemplar.all_window_errors<ConcurrencyTag>(grid, errors);
       scratch.compared += errors.size();
       return std::uint32_t(draw_window(errors.data(), errors.size(), sigma, u, scratch.weights, error));
@@ -139,19 +150,21 @@ struct Texture_chooser {
         add(implied);
         for (int m = 0; m != similar_count; ++m) add(similar->of(implied)[m]);
       }
+    pack_grid(exemplar, cells, size, source, packed);
     errors.resize(candidates.size());
-    for (std::size_t k = 0; k != candidates.size(); ++k) errors[k] = exemplar.window_error(grid, candidates[k]);
+    for (std::size_t k = 0; k != candidates.size(); ++k) errors[k] = exemplar.window_error(packed, candidates[k]);
     // Where none of them fits (in the first pass, whose grids hold only the cells seen so far), the windows
     // nearest the grid too (its empty cells estimated from the others, Window_pca::project): k-coherence
     // alone can only continue the patches around it, and one misfit is copied on by the vertices after it.
     if (pass == 0 && searched_count > 0 && *std::min_element(errors.begin(), errors.end()) > search_threshold) {
+      grid_cells(exemplar, cells, size, source, grid);
       std::size_t next = 0;  // grid holds the assigned cells in order
       const auto point = pca->project([&](int c) { return cells[c] == no_cell ? nullptr : &grid[next++].color; });
       ++scratch.searches;
       auto& found = scratch.found;
       found.clear();
       pca->nearest(point, std::size_t(searched_count), std::size_t(searched_count), search_approximation, [&](std::uint32_t p) { return stamp[p] != mark; }, found);
-      for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(grid, p));
+      for (const std::uint32_t p : found) stamp[p] = mark, candidates.push_back(p), errors.push_back(exemplar.window_error(packed, p));
     }
     scratch.compared += candidates.size();
     return candidates[draw_window(errors.data(), errors.size(), sigma, u, scratch.weights, error)];
