@@ -61,20 +61,15 @@ class Exemplar_torus {
       throw Invalid_input("texture exemplar: empty or inconsistent image");
     const std::size_t padded = std::size_t(padded_width_) * std::size_t(height_ + 2 * pad);
     for (auto& plane : planes_) plane.resize(padded);
-    texels_.resize(padded, Texel{0, 0, 0, 0});
     bytes_.assign(4 * (padded + 3), 0);  // 3 texels more: the last chunk of a window's last row reads past it
     for (int y = -pad; y != height_ + pad; ++y)
       for (int x = -pad; x != width_ + pad; ++x) {
         const std::uint8_t* p = image.pixel(IO::wrapped(x, width_), IO::wrapped(y, height_));
         const std::size_t k = padded_index(x, y);
-        for (int c = 0; c != 3; ++c) planes_[c][k] = texels_[k][std::size_t(c)] = float(p[c]) / 255.f, bytes_[4 * k + std::size_t(c)] = p[c];
+        for (int c = 0; c != 3; ++c) planes_[c][k] = float(p[c]) / 255.f, bytes_[4 * k + std::size_t(c)] = p[c];
       }
     window_base_.resize(pixels());
-    pixel_bytes_.resize(pixels());
-    for (std::uint32_t p = 0; p != pixels(); ++p) {
-      window_base_[p] = (p / std::uint32_t(width_)) * std::uint32_t(padded_width_) + p % std::uint32_t(width_);
-      std::memcpy(&pixel_bytes_[p], &bytes_[4 * color_index(p)], 4);
-    }
+    for (std::uint32_t p = 0; p != pixels(); ++p) window_base_[p] = (p / std::uint32_t(width_)) * std::uint32_t(padded_width_) + p % std::uint32_t(width_);
   }
 
   int width() const { return width_; }
@@ -97,7 +92,10 @@ class Exemplar_torus {
     const std::uint32_t y = p / std::uint32_t(width_);
     return pixel(int(p - y * std::uint32_t(width_)) + dx, int(y) + dy);
   }
-  const Texel& color(std::uint32_t p) const { return texels_[color_index(p)]; }
+  Texel color(std::uint32_t p) const {
+    const std::size_t k = color_index(p);
+    return {planes_[0][k], planes_[1][k], planes_[2][k], 0.f};
+  }
   /// Packs an N x N grid whose cell c (row j + r, column i + r) holds the color of exemplar pixel
   /// `pixel_of(c)`, or none where that is `no_pixel`.
   template <class Pixel_of>
@@ -112,7 +110,7 @@ class Exemplar_torus {
         for (int i = i0; i < i0 + 4 && i <= r; ++i) {
           const std::uint32_t p = pixel_of((j + r) * size + i + r);
           if (p == no_pixel) continue;
-          std::memcpy(&chunk.color[std::size_t(4 * (i - i0))], &pixel_bytes_[p], 4);
+          std::memcpy(&chunk.color[std::size_t(4 * (i - i0))], &bytes_[4 * color_index(p)], 4);
           std::memset(&chunk.mask[std::size_t(4 * (i - i0))], 0xff, 4);  // the fourth byte is 0 in both
           any = true, ++out.cells;
         }
@@ -179,8 +177,8 @@ class Exemplar_torus {
     const std::size_t base = window_base(p);
     for (int j = -radius; j <= radius; ++j)
       for (int i = -radius; i <= radius; ++i) {
-        const Texel& e = texels_[base + std::size_t(cell_offset(i, j))];
-        *out++ = e[0], *out++ = e[1], *out++ = e[2];
+        const std::size_t k = base + std::size_t(cell_offset(i, j));
+        *out++ = planes_[0][k], *out++ = planes_[1][k], *out++ = planes_[2][k];
       }
   }
 
@@ -189,10 +187,8 @@ class Exemplar_torus {
   static int wrap(int v, int n) { return v >= 0 && v < n ? v : IO::wrapped(v, n); }  // mostly without a division
 
   int width_, height_, pad_, padded_width_;
-  std::array<std::vector<float>, 3> planes_;
-  std::vector<Texel> texels_;
+  std::array<std::vector<float>, 3> planes_;  // per channel, in [0, 1]: the exhaustive sweep's rows, colors, windows
   std::vector<std::uint8_t> bytes_;  // the texels as 8-bit RGB and a zero, for window_error
-  std::vector<std::uint32_t> pixel_bytes_;  // per pixel: its 4 bytes in bytes_
   std::vector<std::uint32_t> window_base_;  // per pixel
 };
 
