@@ -6,14 +6,15 @@
 // passes with their exemplar analysis, analysis_seconds) and in mean matching error
 // (texture_matching_error: each point's whole grid against its best exemplar window).
 //
-//   texture [--quick | --patterns | --seeds]
+//   texture [--quick | --patterns | --seeds | --repeats]
 //     one JSON object per search, the medians of its runs (accelerated 7, exhaustive 3; --quick: the
 //     accelerated search only; --patterns: both searches over the data script's GIMP patterns, eight cropped
 //     to at most 64 x 64, and uncut: wood1 (96 x 96), walnut (128 x 128), stone33 (156 x 156); accelerated
 //     3 runs, exhaustive 1); --seeds: per exemplar (wood1 64 x 64, pine 64 x 56),
 //     the mean matching error of both searches at random seeds 0 to 11 (where the synthesis starts, and
 //     its draws): the least, mean and largest, and at how many seeds the accelerated one is within 15% of
-//     the exhaustive one at the same seed (test_texture checks seed 0 only).
+//     the exhaustive one at the same seed (test_texture checks seed 0 only); --repeats: the accelerated
+//     search with 2-pixel stripes of 64 x 64, 256 x 256 and 1024 x 1024, whose windows repeat exactly.
 #include "bench_common.h"
 
 #include <dirfield/IO/read_exemplar.h>
@@ -115,6 +116,32 @@ void compare_seeds(const dirfield::Direction_field_result& field, const std::str
   std::cout << json.field("seeds_within_15_percent", double(within)).str() << std::endl;
 }
 
+/// The accelerated search with exemplars whose windows repeat exactly, 2-pixel stripes (as GIMP's
+/// Stripes2px) of 64 x 64 to 1024 x 1024 pixels (the largest exemplar taken): one JSON line each, its time
+/// and the exemplar analysis's (which grew with the square of the repeats before the kd-tree kept only
+/// `max_repeats_in_tree` of each window).
+void time_repeats(const dirfield::Direction_field_result& field) {
+  for (const int size : {64, 256, 1024}) {
+    dirfield::IO::Image exemplar(size, size);
+    for (int y = 0; y != size; ++y)
+      for (int x = 0; x != size; ++x) {
+        const std::uint8_t level = (x / 2) % 2 == 0 ? 30 : 220;
+        std::fill(exemplar.pixel(x, y), exemplar.pixel(x, y) + 3, level);
+      }
+    dirfield::Texture_result texture;
+    const auto time = bench::measure(1, [&] { texture = dirfield::synthesize_texture(field.graph, field.field, exemplar); });
+    bench::Json json;
+    json.field("benchmark", "texture repeats")
+        .field("machine", bench::machine())
+        .field("exemplar", "2-pixel stripes, " + std::to_string(size) + " x " + std::to_string(size))
+        .field("seconds", time.seconds)
+        .field("analysis_seconds", texture.analysis_seconds)
+        .field("search_seconds", texture.search_seconds)
+        .field("peak_rise_bytes", time.peak_rise_bytes);
+    std::cout << json.str() << std::endl;
+  }
+}
+
 /// A GIMP pattern of the data script's, cropped to at most 64 x 64.
 dirfield::IO::Image pattern(const std::string& name) {
   const auto exemplar = dirfield::IO::read_exemplar(dirfield_data::file("patterns/" + name + ".pat"));
@@ -127,13 +154,18 @@ int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool patterns = argc > 1 && std::strcmp(argv[1], "--patterns") == 0;
   const bool seeds = argc > 1 && std::strcmp(argv[1], "--seeds") == 0;
-  if (argc > 2 || (argc == 2 && !quick && !patterns && !seeds)) {
-    std::cerr << "usage: texture [--quick | --patterns | --seeds]\n";
+  const bool repeats = argc > 1 && std::strcmp(argv[1], "--repeats") == 0;
+  if (argc > 2 || (argc == 2 && !quick && !patterns && !seeds && !repeats)) {
+    std::cerr << "usage: texture [--quick | --patterns | --seeds | --repeats]\n";
     return 2;
   }
   try {
     auto bunny = Setup::read_bunny();
     const auto field = dirfield::compute_direction_field(bunny, Setup::np().discontinuities(Setup::head_to_feet()).guidance(dirfield::Guidance::harmonic));
+    if (repeats) {
+      time_repeats(field);
+      return 0;
+    }
     if (seeds) {
       for (const std::string name : {"wood1", "pine"}) compare_seeds(field, name + ".pat", pattern(name));
       return 0;

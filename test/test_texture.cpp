@@ -373,6 +373,31 @@ TEST_CASE("texture: similarity sets hold windows nearly as close as the nearest"
   CHECK(found <= 1.05 * nearest);
 }
 
+// Windows that repeat exactly: 256 x 256 stripes of 8 rows have 8 distinct windows, 8,192 pixels each. The
+// kd-tree takes `max_repeats_in_tree` of each (all of them made building it quadratic: seconds at this
+// size, hours at the largest exemplar; benchmark/texture --repeats times it), and each pixel's similarity
+// set still holds 4 distinct pixels with its own window (the same row of the period), none within a pixel.
+TEST_CASE("texture: windows that repeat exactly keep the kd-tree small and the similarity sets exact", "[texture]") {
+  const int width = 256, height = 256, period = 8, radius = 3;
+  const dirfield::internal::Exemplar_torus exemplar(stripes(width, height, period), radius);
+  const dirfield::internal::Window_pca pca(exemplar, radius, CGAL::Parallel_if_available_tag());
+  CHECK(pca.tree_size() == std::size_t(period) * dirfield::internal::max_repeats_in_tree);
+  const std::size_t k = 4;
+  const auto sets = dirfield::internal::similarity_sets<CGAL::Parallel_if_available_tag>(exemplar, pca, k);
+  std::size_t bad = 0;
+  for (std::uint32_t p = 0; p != exemplar.pixels(); ++p) {
+    const std::set<std::uint32_t> distinct(sets.of(p), sets.of(p) + k);
+    bad += distinct.size() != k;
+    for (std::size_t m = 0; m != k; ++m) {
+      const std::uint32_t q = sets.of(p)[m];
+      const int dx = std::abs(int(q % width) - int(p % width)), dy = std::abs(int(q / width) - int(p / width));
+      bad += (std::min(dx, width - dx) <= 1 && std::min(dy, height - dy) <= 1) || (q / width) % period != (p / width) % period;
+    }
+  }
+  CHECK(bad == 0);
+  CHECK(dirfield::internal::typical_match_error(exemplar, radius, sets) == 0);
+}
+
 // Matching error: per vertex, the smallest mean squared RGB difference between its whole final grid and any
 // window of the exemplar (texture_matching_error), averaged over the vertices. The exemplar is the
 // benchmark's (wood1.pat cropped to 64 x 64) and pine.pat (64 x 56), where k-coherence alone came out 36%

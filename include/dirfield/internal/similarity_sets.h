@@ -19,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <vector>
 
 namespace dirfield {
@@ -46,8 +47,14 @@ struct Reduced_window_coordinates {
   const double* operator()(const Reduced_window& w, int) const { return w.coordinates.data() + reduced_dimension; }
 };
 
+/// At most this many pixels of a window that repeats exactly (stripes, flat areas) go into the kd-tree:
+/// CGAL's sliding midpoint cannot split equal points and peels them off one by one, so building and
+/// searching the tree grew with the square of the repeats (192 x 192 stripes of 4 distinct windows: 5.3 s).
+/// The searches then find the first of them only, as the tree of every pixel kept finding the same few.
+constexpr std::size_t max_repeats_in_tree = 128;
+
 /// The exemplar's windows in PCA coordinates (the window space's leading `reduced_dimension` directions),
-/// in a kd-tree.
+/// in a kd-tree (each window's first `max_repeats_in_tree` pixels).
 class Window_pca {
  public:
   template <class ConcurrencyTag>
@@ -77,11 +84,16 @@ class Window_pca {
     noise_ = dropped > 0 ? std::max(solver.eigenvalues().head(dropped).sum(), 0.) / double(dropped) : 1e-12;
     const Eigen::MatrixXf coordinates = basis_.cast<float>().transpose() * windows;
     for (std::size_t p = 0; p != pixels; ++p) reduced_[p] = reduced(coordinates.col(Eigen::Index(p)), std::uint32_t(p));
-    tree_.insert(reduced_.begin(), reduced_.end());
+    const std::vector<std::uint32_t> window_of = equal_windows<ConcurrencyTag>(windows);
+    std::vector<std::uint32_t> copies(pixels, 0);
+    for (std::size_t p = 0; p != pixels; ++p)
+      if (++copies[window_of[p]] <= max_repeats_in_tree) tree_.insert(reduced_[p]);
     tree_.build();  // before the parallel queries: CGAL builds lazily otherwise
   }
 
   std::size_t pixels() const { return reduced_.size(); }
+  /// The windows in the kd-tree: every pixel's but for repeats beyond `max_repeats_in_tree`.
+  std::size_t tree_size() const { return tree_.size(); }
   /// Pixel p's window.
   const Reduced_window& window(std::uint32_t p) const { return reduced_[p]; }
 
@@ -113,7 +125,7 @@ class Window_pca {
   template <class Keep>
   void nearest(const Reduced_window& point, std::size_t count, std::size_t extra, double epsilon, const Keep& keep,
                std::vector<std::uint32_t>& out) const {
-    const Search search(tree_, point, unsigned(std::min(pixels(), count + extra)), epsilon);
+    const Search search(tree_, point, unsigned(std::min(tree_.size(), count + extra)), epsilon);
     std::size_t found = 0;
     for (auto it = search.begin(); it != search.end() && found != count; ++it)
       if (keep(it->first.pixel)) out.push_back(it->first.pixel), ++found;
@@ -132,6 +144,36 @@ class Window_pca {
     for (Eigen::Index d = 0; d != coordinates.size(); ++d) out.coordinates[std::size_t(d)] = double(coordinates[d]);
     out.pixel = pixel;
     return out;
+  }
+
+  /// Per pixel, the first pixel with an equal window (the same column of `windows`).
+  template <class ConcurrencyTag>
+  static std::vector<std::uint32_t> equal_windows(const Eigen::MatrixXf& windows) {
+    const std::size_t pixels = std::size_t(windows.cols()), length = std::size_t(windows.rows());
+    const auto column = [&](std::size_t p) { return windows.data() + p * length; };
+    std::vector<std::uint64_t> hash(pixels);
+    for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
+      std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a over the floats' bits
+      for (std::size_t i = 0; i != length; ++i) {
+        std::uint32_t bits;
+        std::memcpy(&bits, column(p) + i, sizeof bits);
+        h = (h ^ bits) * 0x100000001b3ull;
+      }
+      hash[p] = h;
+    });
+    // By hash, then pixel: within a run of one hash, each pixel joins the first before it with an equal window.
+    std::vector<std::uint32_t> by_hash(pixels), first(pixels);
+    for (std::uint32_t p = 0; p != pixels; ++p) by_hash[p] = p;
+    std::sort(by_hash.begin(), by_hash.end(), [&](std::uint32_t a, std::uint32_t b) { return hash[a] != hash[b] ? hash[a] < hash[b] : a < b; });
+    std::vector<std::uint32_t> run;  // the distinct windows of the current run, by their first pixel
+    for (std::size_t k = 0; k != pixels; ++k) {
+      const std::uint32_t p = by_hash[k];
+      if (k == 0 || hash[p] != hash[by_hash[k - 1]]) run.clear();
+      const auto same = std::find_if(run.begin(), run.end(), [&](std::uint32_t q) { return std::equal(column(p), column(p) + length, column(q)); });
+      first[p] = same != run.end() ? *same : p;
+      if (first[p] == p) run.push_back(p);
+    }
+    return first;
   }
 
   std::size_t dimension_;
