@@ -20,6 +20,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <random>
@@ -231,22 +232,30 @@ class Grid_builder {
 
   // The closest kept point to cell (i, j) with squared distance below `best` (ties: the lower vertex), or
   // no_cell: the buckets ring by ring around the cell's own, until no farther ring can hold a closer one.
+  // Each ring scans the square of buckets it closes, one run of the sorted points per row (the inner
+  // rings again: the least key stays the least).
   std::uint32_t closest(int i, int j, float& best) const {
-    std::uint32_t who = no_cell;
+    // (squared distance, vertex) as one key: nonnegative floats order as their bits, so the least key is
+    // the closest point, ties to the lower vertex.
+    const auto key = [](float d2, std::uint32_t vertex) {
+      std::uint32_t bits;
+      std::memcpy(&bits, &d2, sizeof bits);
+      return std::uint64_t(bits) << 32 | vertex;
+    };
+    std::uint64_t least = key(best, no_cell);
     for (int ring = 0; ring <= 2; ++ring) {
-      if (ring > 0 && who != no_cell && best <= (ring - 0.5f) * (ring - 0.5f)) break;
-      for (int bj = j - ring; bj <= j + ring; ++bj)
-        for (int bi = i - ring; bi <= i + ring; ++bi) {
-          if (std::max(std::abs(bi - i), std::abs(bj - j)) != ring) continue;
-          const int b = (bj + reach_cells_) * buckets_ + bi + reach_cells_;
-          for (int k = start_[std::size_t(b)]; k != start_[std::size_t(b) + 1]; ++k) {
-            const Flat& f = sorted_[std::size_t(k)];
-            const float d2 = (f.x - float(i)) * (f.x - float(i)) + (f.y - float(j)) * (f.y - float(j));
-            if (d2 < best || (d2 == best && f.vertex < who)) best = d2, who = f.vertex;
-          }
+      if (ring > 0 && std::uint32_t(least) != no_cell && best <= (ring - 0.5f) * (ring - 0.5f)) break;
+      for (int bj = j - ring; bj <= j + ring; ++bj) {
+        const int row = (bj + reach_cells_) * buckets_ + reach_cells_;
+        for (int k = start_[std::size_t(row + i - ring)], end = start_[std::size_t(row + i + ring + 1)]; k != end; ++k) {
+          const Flat& f = sorted_[std::size_t(k)];
+          least = std::min(least, key((f.x - float(i)) * (f.x - float(i)) + (f.y - float(j)) * (f.y - float(j)), f.vertex));
         }
+      }
+      const std::uint32_t bits = std::uint32_t(least >> 32);
+      std::memcpy(&best, &bits, sizeof best);
     }
-    return who;
+    return std::uint32_t(least);
   }
 
   int size_, r_, reach_cells_, buckets_;
