@@ -3,6 +3,7 @@
 #include "support.h"
 
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/internal/Point_tree.h>
 
 #include <CGAL/compute_average_spacing.h>
 #include <CGAL/IO/read_points.h>
@@ -210,6 +211,54 @@ TEST_CASE("k-nearest graph: the symmetric union of brute-force k nearest neighbo
     }
   CHECK(test::neighbor_sets(graph) == expected);
   CHECK(graph.radius() == Approx(longest).epsilon(1e-12));
+}
+
+// Points that coincide: 20,000 copies of one point (as scanners write invalid returns at (0, 0, 0)) made
+// CGAL's kd-tree peel them off one at a time and overflow the stack; the tree now holds a few of each
+// position and reports the rest with them. Against brute force: the nearest (their squared distances, and
+// that all copies come first at the copies' point), counts and points in balls.
+TEST_CASE("kd-tree: 20,000 copies of one point answer as if all were in the tree", "[graph]") {
+  auto points = test::cube_samples(2000, 17);
+  const test::Point spot(0.5, 0.5, 0.5);
+  points.insert(points.end(), 20000, spot);
+  dirfield::internal::Point_array work;
+  for (const auto& p : points) work.push_back(dirfield::internal::Point(p.x(), p.y(), p.z()));
+  const dirfield::internal::Point_tree tree(work, CGAL::Parallel_if_available_tag());
+  std::size_t bad = 0;
+  std::vector<std::pair<std::uint32_t, double>> found;
+  for (const unsigned k : {10u, 20030u}) {
+    found.clear();
+    tree.nearest(work.back(), k, found);
+    REQUIRE(found.size() == k);
+    std::set<std::uint32_t> distinct;
+    for (std::size_t r = 0; r != found.size(); ++r) {
+      distinct.insert(found[r].first);
+      bad += r < 20000 && (found[r].second != 0 || found[r].first < 2000);
+    }
+    bad += distinct.size() != k;
+    // Beyond the copies, the nearest others by brute force.
+    std::vector<double> others;
+    for (std::size_t j = 0; j != 2000; ++j) others.push_back(CGAL::squared_distance(points[j], spot));
+    std::sort(others.begin(), others.end());
+    for (std::size_t r = 20000; r < found.size(); ++r) bad += found[r].second != Approx(others[r - 20000]);
+  }
+  for (std::size_t i = 0; i < 2000; i += 97) {
+    const auto nearest = brute_force_nearest(points, i, 5);  // not i itself: the tree reports it first
+    found.clear();
+    tree.nearest(work[i], 6, found);
+    REQUIRE(found.size() == 6);
+    for (std::size_t r = 0; r != 5; ++r)
+      bad += found[r + 1].second != Approx(CGAL::squared_distance(points[i], points[nearest[r]]));
+  }
+  for (const double radius : {0.01, 0.1}) {
+    std::vector<std::uint32_t> in_ball;
+    tree.points_in_ball(work.back(), radius, in_ball);
+    std::set<std::uint32_t> expected, got(in_ball.begin(), in_ball.end());
+    for (std::uint32_t j = 0; j != points.size(); ++j)
+      if (CGAL::squared_distance(points[j], spot) <= radius * radius) expected.insert(j);
+    bad += got != expected || in_ball.size() != expected.size() || tree.count_in_ball(work.back(), radius) != expected.size();
+  }
+  CHECK(bad == 0);
 }
 
 TEST_CASE("graph: symmetric, sorted, no self loops, edge lengths within the radius", "[graph]") {

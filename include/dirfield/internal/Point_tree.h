@@ -15,8 +15,12 @@
 #include <CGAL/Search_traits_adapter.h>
 #include <CGAL/property_map.h>
 
+#include <array>
 #include <cstdint>
+#include <cstring>
+#include <limits>
 #include <numeric>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -46,9 +50,8 @@ class Point_tree {
   /// Indexes `points`, which must outlive the tree and not change. Built at once, never lazily: a lazy
   /// build on the first query is not thread-safe (CGAL-NOTES.md section 3).
   template <class ConcurrencyTag>
-  Point_tree(const Point_array& points, ConcurrencyTag)
-      : map_(points.data()), ids_(points.size()) {
-    std::iota(ids_.begin(), ids_.end(), std::uint32_t(0));
+  Point_tree(const Point_array& points, ConcurrencyTag) : map_(points.data()) {
+    leave_out_copies(points);
     tree_.insert(ids_.begin(), ids_.end());
 #ifdef CGAL_LINKED_WITH_TBB
     if constexpr (is_parallel<ConcurrencyTag>()) {
@@ -64,24 +67,99 @@ class Point_tree {
   /// Appends to `out` the indices of all points within `radius` of `center` (and perhaps a few just outside:
   /// callers filter with their own exact test).
   void points_in_ball(const Point& center, double radius, std::vector<std::uint32_t>& out) const {
+    const std::size_t begin = out.size();
     tree_.search(std::back_inserter(out), Sphere(center, radius, 0., tree_.traits()));
+    for (std::size_t i = begin, end = out.size(); i != end; ++i)
+      if (const auto* copies = left_out(out[i])) out.insert(out.end(), copies->begin(), copies->end());
   }
 
   std::size_t count_in_ball(const Point& center, double radius) const {
     std::size_t count = 0;
-    tree_.search(Counter{&count}, Sphere(center, radius, 0., tree_.traits()));
+    if (copies_.empty()) {
+      tree_.search(Counter{&count}, Sphere(center, radius, 0., tree_.traits()));
+    } else {
+      std::vector<std::uint32_t> found;
+      points_in_ball(center, radius, found);
+      count = found.size();
+    }
     return count;
   }
 
   /// The k nearest points to `center` as (index, squared distance), nearest first.
   void nearest(const Point& center, unsigned k, std::vector<std::pair<std::uint32_t, double>>& out) const {
+    const std::size_t begin = out.size();
     Knn search(tree_, center, k, 0., true, Distance(map_));
-    for (const auto& r : search) out.emplace_back(r.first, r.second);
+    for (const auto& r : search) {
+      out.emplace_back(r.first, r.second);
+      if (const auto* copies = left_out(r.first))  // at the same distance
+        for (const std::uint32_t c : *copies) out.emplace_back(c, r.second);
+    }
+    if (out.size() > begin + k) out.resize(begin + k);
   }
 
  private:
+  /// At most this many points of one position go into the tree (its bucket size): CGAL's sliding midpoint
+  /// cannot split equal points and peels them off one at a time, a recursion as deep as their number, so
+  /// 10,000 copies of one point overflowed the stack (scanners write invalid returns as (0, 0, 0)). The
+  /// others are reported with the first.
+  static constexpr std::size_t max_copies = 24;
+
+  // Positions compared and hashed by their bits (NaN then equals itself).
+  static std::array<std::uint64_t, 3> bits(const Point& p) {
+    std::array<std::uint64_t, 3> out;
+    for (int a = 0; a != 3; ++a) {
+      const double c = p[a];
+      std::memcpy(&out[std::size_t(a)], &c, sizeof c);
+    }
+    return out;
+  }
+  static std::uint64_t position_hash(const Point& p) {
+    std::uint64_t h = 0;
+    for (const std::uint64_t b : bits(p)) h = (h ^ b) * 0x9e3779b97f4a7c15ull;
+    return h;
+  }
+
+  // ids_: the points of the tree, all but the copies beyond max_copies of a position (copies_).
+  void leave_out_copies(const Point_array& points) {
+    const std::size_t n = points.size();
+    ids_.resize(n);
+    std::iota(ids_.begin(), ids_.end(), std::uint32_t(0));
+    // First a cheap test: saturating counts of the positions' hashes in about n slots. No slot above
+    // max_copies, no position has more points (about 1 ms per 100,000 points); otherwise the exact count.
+    int shift = 64 - 10;
+    while (shift > 0 && (std::size_t(1) << (64 - shift)) < n) --shift;
+    std::vector<std::uint8_t> counts(std::size_t(1) << (64 - shift), 0);
+    bool crowded = false;
+    for (const Point& p : points) {
+      std::uint8_t& c = counts[std::size_t(position_hash(p) >> shift)];
+      c = std::uint8_t(c + (c != 255));
+      crowded = crowded || c > max_copies;
+    }
+    if (!crowded) return;
+    // Open addressing on the hash: each position's first point, and how many it has so far.
+    const std::size_t slots = counts.size() * 2;
+    std::vector<std::uint32_t> first(slots, std::numeric_limits<std::uint32_t>::max()), seen(slots, 0);
+    ids_.clear();
+    for (std::uint32_t i = 0; i != n; ++i) {
+      std::size_t s = std::size_t(position_hash(points[i]) >> shift) * 2;
+      while (first[s] != std::numeric_limits<std::uint32_t>::max() && bits(points[first[s]]) != bits(points[i])) s = (s + 1) & (slots - 1);
+      if (first[s] == std::numeric_limits<std::uint32_t>::max()) first[s] = i;
+      if (++seen[s] <= max_copies)
+        ids_.push_back(i);
+      else
+        copies_[first[s]].push_back(i);
+    }
+  }
+
+  const std::vector<std::uint32_t>* left_out(std::uint32_t id) const {
+    if (copies_.empty()) return nullptr;
+    const auto it = copies_.find(id);
+    return it == copies_.end() ? nullptr : &it->second;
+  }
+
   Point_pmap map_;
   Index_array ids_;
+  std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> copies_;  // per tree point: the equal ones left out
   Tree tree_{Splitter(24), Traits(map_)};  // buckets of 24: faster build and radius search than 10
 };
 
