@@ -5,6 +5,7 @@
 #ifndef DIRFIELD_INTERNAL_POINT_TREE_H
 #define DIRFIELD_INTERNAL_POINT_TREE_H
 
+#include <dirfield/internal/equal_items.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/internal/parallel.h>
 
@@ -18,7 +19,6 @@
 #include <array>
 #include <cstdint>
 #include <cstring>
-#include <limits>
 #include <numeric>
 #include <unordered_map>
 #include <utility>
@@ -104,7 +104,7 @@ class Point_tree {
   /// others are reported with the first.
   static constexpr std::size_t max_copies = 24;
 
-  // Positions compared and hashed by their bits (NaN then equals itself).
+  // A position's bits: equal positions, equal bits (and NaN equals itself).
   static std::array<std::uint64_t, 3> bits(const Point& p) {
     std::array<std::uint64_t, 3> out;
     for (int a = 0; a != 3; ++a) {
@@ -114,8 +114,8 @@ class Point_tree {
     return out;
   }
   static std::uint64_t position_hash(const Point& p) {
-    std::uint64_t h = 0;
-    for (const std::uint64_t b : bits(p)) h = (h ^ b) * 0x9e3779b97f4a7c15ull;
+    std::uint64_t h = hash_start;
+    for (const std::uint64_t b : bits(p)) h = mix_hash(h, b);
     return h;
   }
 
@@ -124,30 +124,27 @@ class Point_tree {
     const std::size_t n = points.size();
     ids_.resize(n);
     std::iota(ids_.begin(), ids_.end(), std::uint32_t(0));
-    // First a cheap test: saturating counts of the positions' hashes in about n slots. No slot above
-    // max_copies, no position has more points (about 1 ms per 100,000 points); otherwise the exact count.
-    int shift = 64 - 10;
-    while (shift > 0 && (std::size_t(1) << (64 - shift)) < n) --shift;
-    std::vector<std::uint8_t> counts(std::size_t(1) << (64 - shift), 0);
+    // First a cheap test: saturating counts of the positions' hashes in about n slots. Where no slot holds
+    // more than max_copies, no position does (about 1 ms per 100,000 points).
+    int log_slots = 10;
+    while ((std::size_t(1) << log_slots) < n) ++log_slots;
+    std::vector<std::uint8_t> counts(std::size_t(1) << log_slots, 0);
     bool crowded = false;
     for (const Point& p : points) {
-      std::uint8_t& c = counts[std::size_t(position_hash(p) >> shift)];
+      std::uint8_t& c = counts[std::size_t((position_hash(p) * 0x9e3779b97f4a7c15ull) >> (64 - log_slots))];
       c = std::uint8_t(c + (c != 255));
       crowded = crowded || c > max_copies;
     }
     if (!crowded) return;
-    // Open addressing on the hash: each position's first point, and how many it has so far.
-    const std::size_t slots = counts.size() * 2;
-    std::vector<std::uint32_t> first(slots, std::numeric_limits<std::uint32_t>::max()), seen(slots, 0);
+    const std::vector<std::uint32_t> first = first_equal_items(
+        n, [&](std::uint32_t i) { return position_hash(points[i]); }, [&](std::uint32_t a, std::uint32_t b) { return bits(points[a]) == bits(points[b]); });
+    std::vector<std::uint32_t> seen(n, 0);  // per position (its first point): its points so far
     ids_.clear();
     for (std::uint32_t i = 0; i != n; ++i) {
-      std::size_t s = std::size_t(position_hash(points[i]) >> shift) * 2;
-      while (first[s] != std::numeric_limits<std::uint32_t>::max() && bits(points[first[s]]) != bits(points[i])) s = (s + 1) & (slots - 1);
-      if (first[s] == std::numeric_limits<std::uint32_t>::max()) first[s] = i;
-      if (++seen[s] <= max_copies)
+      if (++seen[first[i]] <= max_copies)
         ids_.push_back(i);
       else
-        copies_[first[s]].push_back(i);
+        copies_[first[i]].push_back(i);
     }
   }
 

@@ -7,6 +7,7 @@
 #define DIRFIELD_INTERNAL_SIMILARITY_SETS_H
 
 #include <dirfield/internal/Exemplar_torus.h>
+#include <dirfield/internal/equal_items.h>
 #include <dirfield/internal/parallel.h>
 
 #include <CGAL/Kd_tree.h>
@@ -146,34 +147,23 @@ class Window_pca {
     return out;
   }
 
-  /// Per pixel, the first pixel with an equal window (the same column of `windows`).
+  /// Per pixel, the first pixel with an equal window (the same column of `windows`, bit for bit).
   template <class ConcurrencyTag>
   static std::vector<std::uint32_t> equal_windows(const Eigen::MatrixXf& windows) {
     const std::size_t pixels = std::size_t(windows.cols()), length = std::size_t(windows.rows());
     const auto column = [&](std::size_t p) { return windows.data() + p * length; };
     std::vector<std::uint64_t> hash(pixels);
     for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
-      std::uint64_t h = 0xcbf29ce484222325ull;  // FNV-1a over the floats' bits
+      std::uint64_t h = hash_start;
       for (std::size_t i = 0; i != length; ++i) {
         std::uint32_t bits;
         std::memcpy(&bits, column(p) + i, sizeof bits);
-        h = (h ^ bits) * 0x100000001b3ull;
+        h = mix_hash(h, bits);
       }
       hash[p] = h;
     });
-    // By hash, then pixel: within a run of one hash, each pixel joins the first before it with an equal window.
-    std::vector<std::uint32_t> by_hash(pixels), first(pixels);
-    for (std::uint32_t p = 0; p != pixels; ++p) by_hash[p] = p;
-    std::sort(by_hash.begin(), by_hash.end(), [&](std::uint32_t a, std::uint32_t b) { return hash[a] != hash[b] ? hash[a] < hash[b] : a < b; });
-    std::vector<std::uint32_t> run;  // the distinct windows of the current run, by their first pixel
-    for (std::size_t k = 0; k != pixels; ++k) {
-      const std::uint32_t p = by_hash[k];
-      if (k == 0 || hash[p] != hash[by_hash[k - 1]]) run.clear();
-      const auto same = std::find_if(run.begin(), run.end(), [&](std::uint32_t q) { return std::equal(column(p), column(p) + length, column(q)); });
-      first[p] = same != run.end() ? *same : p;
-      if (first[p] == p) run.push_back(p);
-    }
-    return first;
+    return first_equal_items(pixels, [&](std::uint32_t p) { return hash[p]; },
+                             [&](std::uint32_t a, std::uint32_t b) { return std::memcmp(column(a), column(b), length * sizeof(float)) == 0; });
   }
 
   std::size_t dimension_;
