@@ -124,14 +124,14 @@ class Point_tree {
     const std::size_t n = points.size();
     ids_.resize(n);
     std::iota(ids_.begin(), ids_.end(), std::uint32_t(0));
-    // First a cheap test: saturating counts of the positions' hashes in about n slots. Where no slot holds
-    // more than max_copies, no position does (about 1 ms per 100,000 points).
+    // First a cheap test, one pass: saturating counts of the positions' hashes in about n slots. Where no
+    // slot holds more than max_copies, no position does.
     int log_slots = 10;
     while ((std::size_t(1) << log_slots) < n) ++log_slots;
     std::vector<std::uint8_t> counts(std::size_t(1) << log_slots, 0);
     bool crowded = false;
     for (const Point& p : points) {
-      std::uint8_t& c = counts[std::size_t((position_hash(p) * 0x9e3779b97f4a7c15ull) >> (64 - log_slots))];
+      std::uint8_t& c = counts[hash_slot(position_hash(p), log_slots)];
       c = std::uint8_t(c + (c != 255));
       crowded = crowded || c > max_copies;
     }

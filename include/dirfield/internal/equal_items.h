@@ -19,6 +19,9 @@ namespace internal {
 constexpr std::uint64_t hash_start = 0xcbf29ce484222325ull;
 constexpr std::uint64_t mix_hash(std::uint64_t h, std::uint64_t word) { return (h ^ word) * 0x100000001b3ull; }
 
+/// Slot of a hash in a table of 2^bits slots: its high bits, mixed once more (FNV-1a's low bits are weak).
+inline std::size_t hash_slot(std::uint64_t h, int bits) { return std::size_t((h * 0x9e3779b97f4a7c15ull) >> (64 - bits)); }
+
 /// Per item i < n, the first item j <= i with equal(j, i); `hash(i)` must agree for equal items.
 template <class Hash, class Equal>
 std::vector<std::uint32_t> first_equal_items(std::size_t n, const Hash& hash, const Equal& equal) {
@@ -28,8 +31,7 @@ std::vector<std::uint32_t> first_equal_items(std::size_t n, const Hash& hash, co
   const std::size_t mask = (std::size_t(1) << bits) - 1;
   std::vector<std::uint32_t> slot(mask + 1, empty), first(n);
   for (std::uint32_t i = 0; i != n; ++i) {
-    // The hash's high bits, mixed once more (FNV-1a's low bits are weak).
-    std::size_t s = std::size_t((hash(i) * 0x9e3779b97f4a7c15ull) >> (64 - bits));
+    std::size_t s = hash_slot(hash(i), bits);
     while (slot[s] != empty && !equal(slot[s], i)) s = (s + 1) & mask;
     if (slot[s] == empty) slot[s] = i;
     first[i] = slot[s];
