@@ -53,13 +53,7 @@ class Point_tree {
   Point_tree(const Point_array& points, ConcurrencyTag) : map_(points.data()) {
     leave_out_copies(points);
     tree_.insert(ids_.begin(), ids_.end());
-#ifdef CGAL_LINKED_WITH_TBB
-    if constexpr (is_parallel<ConcurrencyTag>()) {
-      tree_.template build<CGAL::Parallel_tag>();
-      return;
-    }
-#endif
-    tree_.build();
+    build_kd_tree<ConcurrencyTag>(tree_);
   }
   Point_tree(const Point_tree&) = delete;
   Point_tree& operator=(const Point_tree&) = delete;

@@ -73,6 +73,19 @@ void run_beside(const A& a, const B& b) {
   b();
 }
 
+/// Builds a CGAL kd-tree now (a lazy build on the first query is not thread-safe, CGAL-NOTES.md section 3),
+/// its subtrees in parallel with a parallel tag: the same tree either way.
+template <class ConcurrencyTag, class Tree>
+void build_kd_tree(Tree& tree) {
+#ifdef CGAL_LINKED_WITH_TBB
+  if constexpr (is_parallel<ConcurrencyTag>()) {
+    tree.template build<CGAL::Parallel_tag>();
+    return;
+  }
+#endif
+  tree.build();
+}
+
 /// One T per thread that runs a loop's blocks (one in all without TBB or with `CGAL::Sequential_tag`),
 /// made by `make()`: scratch space that outlives blocks, or per-thread sums. What a T holds must not
 /// change a block's result.

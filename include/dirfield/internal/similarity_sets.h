@@ -36,16 +36,17 @@ constexpr int reduced_dimension = 16;
 constexpr double search_approximation = 1;
 constexpr double set_approximation = 2;
 
-/// A pixel's window in PCA coordinates.
+/// A pixel's window in PCA coordinates. (In float: they come from a product in float; in double the
+/// kd-tree found the same windows on wood1 and pine, with twice the memory to read.)
 struct Reduced_window {
-  std::array<double, reduced_dimension> coordinates;
+  std::array<float, reduced_dimension> coordinates;
   std::uint32_t pixel;
 };
 
 struct Reduced_window_coordinates {
-  using result_type = const double*;
-  const double* operator()(const Reduced_window& w) const { return w.coordinates.data(); }
-  const double* operator()(const Reduced_window& w, int) const { return w.coordinates.data() + reduced_dimension; }
+  using result_type = const float*;
+  const float* operator()(const Reduced_window& w) const { return w.coordinates.data(); }
+  const float* operator()(const Reduced_window& w, int) const { return w.coordinates.data() + reduced_dimension; }
 };
 
 /// At most this many pixels of a window that repeats exactly (stripes, flat areas) go into the kd-tree:
@@ -65,7 +66,10 @@ class Window_pca {
     const auto rows = Eigen::Index(dimension_), columns = Eigen::Index(pixels);
     Eigen::MatrixXf windows(rows, columns);
     for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) { exemplar.window(std::uint32_t(p), radius, windows.col(Eigen::Index(p)).data()); });
-    mean_ = windows.cast<double>().rowwise().mean();
+    // Column by column, contiguous (a rowwise mean strides across the columns), in the same order.
+    Eigen::VectorXd sum = Eigen::VectorXd::Zero(rows);
+    for (Eigen::Index p = 0; p != columns; ++p) sum += windows.col(p).cast<double>();
+    mean_ = sum / double(columns);
     windows.colwise() -= mean_.cast<float>();
     // The covariance from at most 20,000 windows, spread evenly: plenty for the leading directions. (In
     // float, as whole-matrix products: colors in [0, 1], centered, lose nothing the leading directions need.)
@@ -89,7 +93,7 @@ class Window_pca {
     std::vector<std::uint32_t> copies(pixels, 0);
     for (std::size_t p = 0; p != pixels; ++p)
       if (++copies[window_of[p]] <= max_repeats_in_tree) tree_.insert(reduced_[p]);
-    tree_.build();  // before the parallel queries: CGAL builds lazily otherwise
+    build_kd_tree<ConcurrencyTag>(tree_);  // before the parallel queries
   }
 
   std::size_t pixels() const { return reduced_.size(); }
@@ -133,7 +137,7 @@ class Window_pca {
   }
 
  private:
-  using Traits = CGAL::Search_traits<double, Reduced_window, const double*, Reduced_window_coordinates,
+  using Traits = CGAL::Search_traits<float, Reduced_window, const float*, Reduced_window_coordinates,
                                      CGAL::Dimension_tag<reduced_dimension>>;
   using Search = CGAL::Orthogonal_k_neighbor_search<Traits>;
 
@@ -142,7 +146,7 @@ class Window_pca {
   static Reduced_window reduced(const Coordinates& coordinates, std::uint32_t pixel) {
     Reduced_window out;
     out.coordinates.fill(0);
-    for (Eigen::Index d = 0; d != coordinates.size(); ++d) out.coordinates[std::size_t(d)] = double(coordinates[d]);
+    for (Eigen::Index d = 0; d != coordinates.size(); ++d) out.coordinates[std::size_t(d)] = float(coordinates[d]);
     out.pixel = pixel;
     return out;
   }
