@@ -108,9 +108,8 @@ class Point_tree {
     return out;
   }
   static std::uint64_t position_hash(const Point& p) {
-    std::uint64_t h = hash_start;
-    for (const std::uint64_t b : bits(p)) h = mix_hash(h, b);
-    return h;
+    const auto b = bits(p);
+    return hash_words<std::uint64_t>(b.data(), b.size());
   }
 
   // ids_: the points of the tree, all but the copies beyond max_copies of a position (copies_).

@@ -8,16 +8,26 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <limits>
 #include <vector>
 
 namespace dirfield {
 namespace internal {
 
-/// A 64-bit hash step (FNV-1a's, on whole words): h = mix_hash(h, word) over an item's words, from
-/// `hash_start`.
-constexpr std::uint64_t hash_start = 0xcbf29ce484222325ull;
-constexpr std::uint64_t mix_hash(std::uint64_t h, std::uint64_t word) { return (h ^ word) * 0x100000001b3ull; }
+/// A 64-bit hash (FNV-1a's, on whole words) of the `n` words of type `Word` (unsigned, 4 or 8 bytes) that
+/// `data` holds, read by their bits: equal bits, equal hash.
+template <class Word>
+std::uint64_t hash_words(const void* data, std::size_t n) {
+  const auto* bytes = static_cast<const unsigned char*>(data);
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (std::size_t i = 0; i != n; ++i) {
+    Word word;
+    std::memcpy(&word, bytes + i * sizeof word, sizeof word);
+    h = (h ^ std::uint64_t(word)) * 0x100000001b3ull;
+  }
+  return h;
+}
 
 /// Slot of a hash in a table of 2^bits slots: its high bits, mixed once more (FNV-1a's low bits are weak).
 inline std::size_t hash_slot(std::uint64_t h, int bits) { return std::size_t((h * 0x9e3779b97f4a7c15ull) >> (64 - bits)); }

@@ -157,15 +157,7 @@ class Window_pca {
     const std::size_t pixels = std::size_t(windows.cols()), length = std::size_t(windows.rows());
     const auto column = [&](std::size_t p) { return windows.data() + p * length; };
     std::vector<std::uint64_t> hash(pixels);
-    for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) {
-      std::uint64_t h = hash_start;
-      for (std::size_t i = 0; i != length; ++i) {
-        std::uint32_t bits;
-        std::memcpy(&bits, column(p) + i, sizeof bits);
-        h = mix_hash(h, bits);
-      }
-      hash[p] = h;
-    });
+    for_each_index<ConcurrencyTag>(pixels, [&](std::size_t p) { hash[p] = hash_words<std::uint32_t>(column(p), length); });
     return first_equal_items(pixels, [&](std::uint32_t p) { return hash[p]; },
                              [&](std::uint32_t a, std::uint32_t b) { return std::memcmp(column(a), column(b), length * sizeof(float)) == 0; });
   }
