@@ -1,20 +1,21 @@
 // Benchmark: texture synthesis (synthesize_texture.h) on the bunny's 37,706 points, a 64 x 64 exemplar
 // (GIMP's wood1.pat, cropped) and a 7 x 7 neighborhood: the accelerated search (k-coherence, a PCA search
-// where it finds no fit, two refinement passes) against the paper's exhaustive one, in time (whole call,
-// and its setup and search parts; the exhaustive line gives the ratios: accelerated_speedup, of the whole
-// calls, and accelerated_search_speedup, of the searches alone: the exhaustive pass against the accelerated
-// passes with their exemplar analysis, analysis_seconds) and in mean matching error
+// where it finds no fit), with its default two refinement passes and in one pass as the paper's, against
+// the paper's exhaustive one, in time (whole call, and its setup and search parts; the exhaustive line gives
+// the ratios of each accelerated search: accelerated_* and one_pass_*: _speedup, of the whole calls,
+// _search_speedup, of the searches alone: the exhaustive pass against the accelerated passes with their
+// exemplar analysis, analysis_seconds; _error_ratio, of the errors) and in mean matching error
 // (texture_matching_error: each point's whole grid against its best exemplar window).
 //
 //   texture [--quick | --patterns | --seeds | --repeats]
 //     one JSON object per search, the medians of its runs (accelerated 7, exhaustive 3; --quick: the
-//     accelerated search only; --patterns: both searches over the data script's GIMP patterns, eight cropped
+//     accelerated searches only; --patterns: all three over the data script's GIMP patterns, eight cropped
 //     to at most 64 x 64, and uncut: wood1 (96 x 96), walnut (128 x 128), stone33 (156 x 156); accelerated
-//     3 runs, exhaustive 1); --seeds: per exemplar (wood1 64 x 64, pine 64 x 56),
-//     the mean matching error of both searches at random seeds 0 to 11 (where the synthesis starts, and
-//     its draws): the least, mean and largest, and at how many seeds the accelerated one is within 15% of
-//     the exhaustive one at the same seed (test_texture checks seed 0 only); --repeats: the accelerated
-//     search with 2-pixel stripes of 64 x 64, 256 x 256 and 1024 x 1024, whose windows repeat exactly.
+//     3 runs, exhaustive 1); --seeds: per exemplar (wood1 64 x 64, pine 64 x 56), the mean matching
+//     error of the three at random seeds 0 to 11 (where the synthesis starts, and its draws): the least,
+//     mean and largest, and at how many seeds each accelerated one is within 15% of the exhaustive one at
+//     the same seed (test_texture checks seed 0 only); --repeats: the accelerated search with 2-pixel
+//     stripes of 64 x 64, 256 x 256 and 1024 x 1024, whose windows repeat exactly.
 #include "bench_common.h"
 
 #include <dirfield/IO/read_exemplar.h>
@@ -47,27 +48,49 @@ double median(std::vector<double> values) {
   return values[values.size() / 2];
 }
 
-/// Both searches (or the accelerated one alone) on the bunny with one exemplar, the accelerated one
+/// The searches compared: the accelerated one with its default refinement passes and in one pass (as the
+/// exhaustive one, `refinement_passes(0)`), and the exhaustive one.
+struct Configuration {
+  const char* name;  // the JSON lines' "search"
+  const char* key;   // the prefix of its fields in others' lines
+  dirfield::Texture_search search;
+  int refinement_passes;  // -1: the default
+};
+constexpr std::array<Configuration, 3> configurations{{{"accelerated", "accelerated", dirfield::Texture_search::accelerated, -1},
+                                                       {"accelerated, one pass", "one_pass", dirfield::Texture_search::accelerated, 0},
+                                                       {"exhaustive", "exhaustive", dirfield::Texture_search::exhaustive, -1}}};
+
+dirfield::Texture_result synthesize(const dirfield::Direction_field_result& field, const dirfield::IO::Image& exemplar,
+                                    const Configuration& c, unsigned seed = 0) {
+  const auto np = dirfield::parameters::texture_search(c.search).random_seed(seed);
+  return c.refinement_passes < 0 ? dirfield::synthesize_texture(field.graph, field.field, exemplar, np)
+                                 : dirfield::synthesize_texture(field.graph, field.field, exemplar, np.refinement_passes(c.refinement_passes));
+}
+
+/// The searches (or the accelerated ones alone) on the bunny with one exemplar, the accelerated ones
 /// `accelerated_runs` times and the exhaustive one `exhaustive_runs` times: one JSON line each, with the
-/// medians of the runs' times (this machine's timings vary by 10% from run to run).
+/// medians of the runs' times (this machine's timings vary by 10% from run to run). The exhaustive line
+/// gives the ratios of both accelerated ones (the whole call, and the searches) and of their errors.
 void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
              int accelerated_runs, int exhaustive_runs) {
-  double accelerated_seconds = 0, accelerated_search_seconds = 0;  // for the exhaustive line's ratios
-  for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
-    if (quick && search == dirfield::Texture_search::exhaustive) break;
+  std::array<double, 2> accelerated_seconds{}, accelerated_search_seconds{}, accelerated_error{};  // for the exhaustive line
+  for (std::size_t k = 0; k != configurations.size(); ++k) {
+    const Configuration& c = configurations[k];
+    const bool exhaustive = c.search == dirfield::Texture_search::exhaustive;
+    if (quick && exhaustive) break;
     dirfield::Texture_result texture;
     std::array<std::vector<double>, 3> parts;  // per run: setup, analysis, search seconds
-    const auto time = bench::measure(search == dirfield::Texture_search::accelerated ? accelerated_runs : exhaustive_runs, [&] {
-      texture = dirfield::synthesize_texture(field.graph, field.field, exemplar, dirfield::parameters::texture_search(search));
-      for (const auto& [k, seconds] : {std::pair{0, texture.setup_seconds}, {1, texture.analysis_seconds}, {2, texture.search_seconds}})
-        parts[std::size_t(k)].push_back(seconds);
+    const auto time = bench::measure(exhaustive ? exhaustive_runs : accelerated_runs, [&] {
+      texture = synthesize(field, exemplar, c);
+      for (const auto& [part, seconds] : {std::pair{0, texture.setup_seconds}, {1, texture.analysis_seconds}, {2, texture.search_seconds}})
+        parts[std::size_t(part)].push_back(seconds);
     });
     const double setup = median(parts[0]), analysis = median(parts[1]), passes = median(parts[2]);
-    const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
+    const double error = mean(dirfield::texture_matching_error(field.graph, field.field, exemplar, texture));
     bench::Json json;
     json.field("benchmark", "texture")
         .field("machine", bench::machine())
-        .field("search", search == dirfield::Texture_search::accelerated ? "accelerated" : "exhaustive")
+        .field("search", c.name)
         .field("points", double(field.graph.number_of_vertices()))
         .field("exemplar", name + ", " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height))
         .field("neighborhood", double(texture.neighborhood))
@@ -79,41 +102,45 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
         .field("search_seconds", passes)
         .field("windows_compared", double(texture.windows_compared))
         .field("searched", double(texture.searched))
-        .field("mean_matching_error", mean(matching))
+        .field("mean_matching_error", error)
         .field("peak_rise_bytes", time.peak_rise_bytes);
-    if (search == dirfield::Texture_search::accelerated) {
-      accelerated_seconds = time.seconds, accelerated_search_seconds = analysis + passes;
-    } else {  // how many times faster the accelerated search was: the whole call, and the search (passes and analysis)
-      json.field("accelerated_speedup", time.seconds / accelerated_seconds)
-          .field("accelerated_search_speedup", passes / accelerated_search_seconds);
+    if (!exhaustive) {
+      accelerated_seconds[k] = time.seconds, accelerated_search_seconds[k] = analysis + passes, accelerated_error[k] = error;
+    } else {  // how many times faster each accelerated search was: the whole call, and the search (passes and analysis)
+      for (const std::size_t a : {0, 1}) {
+        const std::string prefix = configurations[a].key;
+        json.field(prefix + "_speedup", time.seconds / accelerated_seconds[a])
+            .field(prefix + "_search_speedup", passes / accelerated_search_seconds[a])
+            .field(prefix + "_error_ratio", accelerated_error[a] / error);
+      }
     }
     std::cout << json.str() << std::endl;
   }
 }
 
-/// The matching error of both searches over random seeds: one JSON line.
+/// The matching error of the searches over random seeds: one JSON line.
 void compare_seeds(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar) {
   constexpr int seeds = 12;
-  std::array<std::vector<double>, 2> error;  // accelerated, exhaustive
+  std::array<std::vector<double>, configurations.size()> error;  // per configuration, per seed
   for (int seed = 0; seed != seeds; ++seed)
-    for (const auto search : {dirfield::Texture_search::accelerated, dirfield::Texture_search::exhaustive}) {
-      const auto texture = dirfield::synthesize_texture(field.graph, field.field, exemplar,
-                                                        dirfield::parameters::texture_search(search).random_seed(unsigned(seed)));
-      const auto matching = dirfield::texture_matching_error(field.graph, field.field, exemplar, texture);
-      error[search == dirfield::Texture_search::exhaustive].push_back(mean(matching));
-    }
-  int within = 0;
-  for (int seed = 0; seed != seeds; ++seed) within += error[0][std::size_t(seed)] <= 1.15 * error[1][std::size_t(seed)];
+    for (std::size_t k = 0; k != configurations.size(); ++k)
+      error[k].push_back(mean(dirfield::texture_matching_error(field.graph, field.field, exemplar,
+                                                               synthesize(field, exemplar, configurations[k], unsigned(seed)))));
   bench::Json json;
   json.field("benchmark", "texture seeds").field("machine", bench::machine()).field("exemplar", name + ", " +
       std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height)).field("seeds", double(seeds));
-  for (const int k : {0, 1}) {
-    const std::string search = k == 0 ? "accelerated" : "exhaustive";
-    json.field(search + "_least", *std::min_element(error[k].begin(), error[k].end()))
-        .field(search + "_mean", mean(error[k]))
-        .field(search + "_largest", *std::max_element(error[k].begin(), error[k].end()));
+  const std::vector<double>& exhaustive = error.back();
+  for (std::size_t k = 0; k != configurations.size(); ++k) {
+    const std::string key = configurations[k].key;
+    json.field(key + "_least", *std::min_element(error[k].begin(), error[k].end()))
+        .field(key + "_mean", mean(error[k]))
+        .field(key + "_largest", *std::max_element(error[k].begin(), error[k].end()));
+    if (configurations[k].search == dirfield::Texture_search::exhaustive) continue;
+    int within = 0;  // seeds at which it is within 15% of the exhaustive search at the same seed
+    for (int seed = 0; seed != seeds; ++seed) within += error[k][std::size_t(seed)] <= 1.15 * exhaustive[std::size_t(seed)];
+    json.field(key + "_seeds_within_15_percent", double(within));
   }
-  std::cout << json.field("seeds_within_15_percent", double(within)).str() << std::endl;
+  std::cout << json.str() << std::endl;
 }
 
 /// The accelerated search with exemplars whose windows repeat exactly, 2-pixel stripes (as GIMP's

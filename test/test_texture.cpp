@@ -401,8 +401,9 @@ TEST_CASE("texture: windows that repeat exactly keep the kd-tree small and the s
 // Matching error: per vertex, the smallest mean squared RGB difference between its whole final grid and any
 // window of the exemplar (texture_matching_error), averaged over the vertices. The exemplar is the
 // benchmark's (wood1.pat cropped to 64 x 64) and pine.pat (64 x 56), where k-coherence alone came out 36%
-// above (the search of the whole exemplar where no candidate fits brought it below). Times are in the
-// benchmark.
+// above (the search of the whole exemplar where no candidate fits brought it below). The accelerated search
+// with its default refinement passes, and in one pass as the exhaustive search (refinement_passes(0)), the
+// configuration benchmark/texture times against it. Times are in the benchmark.
 TEST_CASE("texture: on the bunny the accelerated search matches within 15% of the exhaustive one", "[texture][data]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
   DIRFIELD_REQUIRE_DATA("patterns/wood1.pat");
@@ -410,25 +411,33 @@ TEST_CASE("texture: on the bunny the accelerated search matches within 15% of th
   auto bunny = test::bunny_with_estimated_normals();
   const auto result = dirfield::compute_direction_field(
       bunny, params::point_map(test::pm).normal_map(test::nm).discontinuities(test::bunny_head_to_feet).guidance(dirfield::Guidance::harmonic));
-  // Accelerated, exhaustive, and how many vertices the accelerated search searched the whole exemplar for.
+  struct Errors {
+    double accelerated, one_pass, exhaustive;
+    std::size_t searched;  // vertices for which the accelerated search searched the whole exemplar
+  };
   const auto errors = [&](const dirfield::IO::Image& exemplar) {
-    std::array<double, 3> error{};
-    for (const auto search : {Texture_search::accelerated, Texture_search::exhaustive}) {
-      const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar, params::texture_search(search));
-      if (search == Texture_search::accelerated) error[2] = double(texture.searched);
+    Errors out{};
+    for (double* error : {&out.accelerated, &out.one_pass, &out.exhaustive}) {
+      const auto np = error == &out.exhaustive ? params::texture_search(Texture_search::exhaustive)
+                                               : params::texture_search(Texture_search::accelerated);
+      const auto texture = error == &out.one_pass ? dirfield::synthesize_texture(result.graph, result.field, exemplar, np.refinement_passes(0))
+                                                  : dirfield::synthesize_texture(result.graph, result.field, exemplar, np);
+      if (error == &out.accelerated) out.searched = texture.searched;
       const auto matching = dirfield::texture_matching_error(result.graph, result.field, exemplar, texture);
-      error[search == Texture_search::exhaustive] = std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size());
+      *error = std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size());
       CHECK(in_exemplar(exemplar, texture.color));
     }
-    return error;
+    return out;
   };
-  const auto wood = errors(dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64));
-  const auto pine = errors(dirfield::IO::read_exemplar(dirfield_data::file("patterns/pine.pat")));
-  WARN("bunny, 7 x 7, mean matching error accelerated / exhaustive: wood1.pat 64 x 64 " << wood[0] << " / " << wood[1]
-       << " (searched at " << wood[2] << " vertices); pine.pat 64 x 56 " << pine[0] << " / " << pine[1] << " (searched at "
-       << pine[2] << ")");
-  CHECK(wood[0] <= 1.15 * wood[1]);
-  CHECK(pine[0] <= 1.15 * pine[1]);
+  const Errors wood = errors(dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64));
+  const Errors pine = errors(dirfield::IO::read_exemplar(dirfield_data::file("patterns/pine.pat")));
+  WARN("bunny, 7 x 7, mean matching error accelerated / in one pass / exhaustive: wood1.pat 64 x 64 " << wood.accelerated << " / "
+       << wood.one_pass << " / " << wood.exhaustive << " (searched at " << wood.searched << " vertices); pine.pat 64 x 56 "
+       << pine.accelerated << " / " << pine.one_pass << " / " << pine.exhaustive << " (searched at " << pine.searched << ")");
+  for (const Errors& e : {wood, pine}) {
+    CHECK(e.accelerated <= 1.15 * e.exhaustive);
+    CHECK(e.one_pass <= 1.15 * e.exhaustive);
+  }
 }
 
 // The grids are built from the neighbors within a reach that holds every cell's closest one nearly always,
