@@ -91,7 +91,9 @@ inline Measure measure(int repeats, const std::function<void()>& f) {
 /// A flat JSON object written field by field.
 class Json {
  public:
+  /// A non-finite value (a ratio of two zeros, say) as null: JSON has no NaN.
   Json& field(const std::string& name, double value) {
+    if (!std::isfinite(value)) return raw(name, "null");
     std::ostringstream s;
     s << std::setprecision(6) << value;
     return raw(name, s.str());

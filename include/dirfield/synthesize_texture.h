@@ -34,7 +34,10 @@
 //    none of those fits (see `search_threshold_factor`), also the `pca_candidates` windows nearest the
 //    grid in that tree (Wei and Levoy's search of the whole exemplar, approximate); then
 //    `refinement_passes` (default 2) passes after Wei and Levoy's multi-pass method, in which every vertex
-//    chooses again with all its neighbors colored by the previous pass (in parallel).
+//    chooses again with all its neighbors colored by the previous pass (in parallel). With
+//    `refinement_passes(0)` it makes one pass, as the exhaustive search: on the bunny with wood1.pat cut
+//    to 64 x 64 (benchmark/texture) its exemplar analysis and pass took a 21st of the exhaustive pass, at
+//    0.75 of its matching error (the default: a 12th, at 0.66).
 // `texture_matching_error` measures a result independently of how it was made: per vertex, the best match,
 // over every exemplar window, of its whole grid.
 //
