@@ -59,6 +59,7 @@ struct Configuration {
 constexpr std::array<Configuration, 3> configurations{{{"accelerated", "accelerated", dirfield::Texture_search::accelerated, -1},
                                                        {"accelerated, one pass", "one_pass", dirfield::Texture_search::accelerated, 0},
                                                        {"exhaustive", "exhaustive", dirfield::Texture_search::exhaustive, -1}}};
+static_assert(configurations.back().search == dirfield::Texture_search::exhaustive, "last: its line has the others' ratios");
 
 dirfield::Texture_result synthesize(const dirfield::Direction_field_result& field, const dirfield::IO::Image& exemplar,
                                     const Configuration& c, unsigned seed = 0) {

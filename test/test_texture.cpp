@@ -411,23 +411,24 @@ TEST_CASE("texture: on the bunny the accelerated search matches within 15% of th
   auto bunny = test::bunny_with_estimated_normals();
   const auto result = dirfield::compute_direction_field(
       bunny, params::point_map(test::pm).normal_map(test::nm).discontinuities(test::bunny_head_to_feet).guidance(dirfield::Guidance::harmonic));
+  // The mean matching error of one synthesis, whose colors must all come from the exemplar.
+  const auto mean_error = [&](const dirfield::IO::Image& exemplar, const auto& np, std::size_t* searched = nullptr) {
+    const auto texture = dirfield::synthesize_texture(result.graph, result.field, exemplar, np);
+    CHECK(in_exemplar(exemplar, texture.color));
+    if (searched) *searched = texture.searched;
+    const auto matching = dirfield::texture_matching_error(result.graph, result.field, exemplar, texture);
+    return std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size());
+  };
   struct Errors {
     double accelerated, one_pass, exhaustive;
     std::size_t searched;  // vertices for which the accelerated search searched the whole exemplar
   };
   const auto errors = [&](const dirfield::IO::Image& exemplar) {
-    Errors out{};
-    for (double* error : {&out.accelerated, &out.one_pass, &out.exhaustive}) {
-      const auto np = error == &out.exhaustive ? params::texture_search(Texture_search::exhaustive)
-                                               : params::texture_search(Texture_search::accelerated);
-      const auto texture = error == &out.one_pass ? dirfield::synthesize_texture(result.graph, result.field, exemplar, np.refinement_passes(0))
-                                                  : dirfield::synthesize_texture(result.graph, result.field, exemplar, np);
-      if (error == &out.accelerated) out.searched = texture.searched;
-      const auto matching = dirfield::texture_matching_error(result.graph, result.field, exemplar, texture);
-      *error = std::accumulate(matching.begin(), matching.end(), 0.) / double(matching.size());
-      CHECK(in_exemplar(exemplar, texture.color));
-    }
-    return out;
+    Errors e{};
+    e.accelerated = mean_error(exemplar, params::texture_search(Texture_search::accelerated), &e.searched);
+    e.one_pass = mean_error(exemplar, params::texture_search(Texture_search::accelerated).refinement_passes(0));
+    e.exhaustive = mean_error(exemplar, params::texture_search(Texture_search::exhaustive));
+    return e;
   };
   const Errors wood = errors(dirfield::IO::crop(dirfield::IO::read_exemplar(dirfield_data::file("patterns/wood1.pat")), 0, 0, 64, 64));
   const Errors pine = errors(dirfield::IO::read_exemplar(dirfield_data::file("patterns/pine.pat")));
