@@ -74,7 +74,8 @@ dirfield::Texture_result synthesize(const dirfield::Direction_field_result& fiel
 /// gives the ratios of both accelerated ones (the whole call, and the searches) and of their errors.
 void compare(const dirfield::Direction_field_result& field, const std::string& name, const dirfield::IO::Image& exemplar, bool quick,
              int accelerated_runs, int exhaustive_runs) {
-  std::array<double, 2> accelerated_seconds{}, accelerated_search_seconds{}, accelerated_error{};  // for the exhaustive line
+  // Per configuration, for the exhaustive line's ratios.
+  std::array<double, configurations.size()> accelerated_seconds{}, accelerated_search_seconds{}, accelerated_error{};
   for (std::size_t k = 0; k != configurations.size(); ++k) {
     const Configuration& c = configurations[k];
     const bool exhaustive = c.search == dirfield::Texture_search::exhaustive;
@@ -108,7 +109,7 @@ void compare(const dirfield::Direction_field_result& field, const std::string& n
     if (!exhaustive) {
       accelerated_seconds[k] = time.seconds, accelerated_search_seconds[k] = analysis + passes, accelerated_error[k] = error;
     } else {  // how many times faster each accelerated search was: the whole call, and the search (passes and analysis)
-      for (const std::size_t a : {0, 1}) {
+      for (std::size_t a = 0; a != k; ++a) {
         const std::string prefix = configurations[a].key;
         json.field(prefix + "_speedup", time.seconds / accelerated_seconds[a])
             .field(prefix + "_search_speedup", passes / accelerated_search_seconds[a])
