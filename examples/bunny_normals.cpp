@@ -31,8 +31,8 @@ int main(int argc, char** argv) {
     // The point set's own maps are used directly; a normal map is added for the estimate.
     if (!points.has_normal_map()) points.add_normal_map();
     const auto normals = dirfield::estimate_normals(points, points.parameters());
-    std::cout << "normals: " << normals.oriented_by_mst << " oriented by the spanning tree, "
-              << normals.extra_components << " further components\n";
+    std::cout << "normals: " << normals.estimated << " estimated, " << normals.components << " part(s), "
+              << normals.closed_components << " closed\n";
 
     // Built once, used by every later stage: neighbors within 4 average spacings.
     const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(points, points.parameters());

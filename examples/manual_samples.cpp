@@ -78,7 +78,7 @@ void normals_sample(std::vector<Point_with_normal>& points) {
   //! [normals]
   const dirfield::Normal_estimation_result result = dirfield::estimate_normals(points, np);
   std::cout << result.estimated << " normals, " << result.fallbacks << " fallbacks, "
-            << result.extra_components << " components oriented on their own\n";
+            << result.components << " components oriented on their own\n";
   //! [normals]
 }
 

@@ -546,8 +546,8 @@ TEST_CASE("cli: each kind of bad input gets a clear error or a reported fallback
   };
   const std::vector<Case> cases = {
       {"one point", "field " + in + "one.xyz " + out, 1, "one point has no neighbors"},
-      {"collinear points: the fallback normal +z, reported", "field " + in + "line.xyz " + out, 0,
-       "200 of 200 points got the normal +z"},
+      {"collinear points: no tangent plane anywhere, refused", "field " + in + "line.xyz " + out, 1,
+       "no point has a tangent plane: the 200 points are all equal or on one line"},
       {"coplanar points", "field " + in + "plane.xyz " + out + " --normals estimate", 0, ""},
       {"duplicate points", "field " + in + "duplicated.xyz " + out + " --source 0.5,0.5,0,0.2", 0, ""},
       {"an infinite coordinate", "field " + in + "inf.xyz " + out, 1, "malformed"},

@@ -4,6 +4,12 @@
 
 #include <dirfield/estimate_normals.h>
 
+#include <corpus.h>
+
+#ifdef CGAL_LINKED_WITH_TBB
+#include <tbb/global_control.h>
+#endif
+
 #include <CGAL/IO/OFF.h>
 #include <CGAL/IO/read_points.h>
 #include <CGAL/property_map.h>
@@ -43,7 +49,8 @@ TEST_CASE("normals: an analytic sphere gets its exact outward normals", "[normal
   }
   const auto result = dirfield::estimate_normals(points, params::point_map(pm).normal_map(nm));
   CHECK(result.estimated == points.size());
-  CHECK(result.extra_components == 0);
+  CHECK(result.components == 1);
+  CHECK(result.closed_components == 1);
   const auto error = angles(points, exact);
   INFO("median " << test::quantile(error, 0.5) << " deg, max " << test::quantile(error, 1.));
   CHECK(test::quantile(error, 1.) < 1.0);
@@ -107,6 +114,75 @@ TEST_CASE("normals: the bunny's vertices all point outward", "[normals][data]") 
   for (std::size_t i = 0; i != points.size(); ++i) REQUIRE(points[i].first == with_mesh_normals[i].first);
 }
 
+namespace {
+
+/// The normals estimated for `points`, and how many oppose `truth`.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag>
+std::size_t flipped_against(const std::vector<dirfield_programs::Corpus_mesh::Point>& points,
+                            const std::vector<dirfield_programs::Corpus_mesh::Vector>& truth,
+                            dirfield::Normal_orientation orientation, std::vector<test::Vector>* normals = nullptr) {
+  std::vector<Point_with_normal> work;
+  for (const auto& p : points) work.emplace_back(test::Point(p.x(), p.y(), p.z()), test::Vector(0, 0, 0));
+  dirfield::estimate_normals<ConcurrencyTag>(work, params::point_map(pm).normal_map(nm).normal_orientation(orientation));
+  std::size_t flipped = 0;
+  for (std::size_t i = 0; i != work.size(); ++i)
+    flipped += work[i].second.x() * truth[i].x() + work[i].second.y() * truth[i].y() + work[i].second.z() * truth[i].z() < 0;
+  if (normals)
+    for (const auto& p : work) normals->push_back(p.second);
+  return flipped;
+}
+
+}  // namespace
+
+// Closed meshes of CGAL's demo data with thin parts, as point clouds: the mesh vertices (the truth: their
+// area-weighted outward normals) and 30,000 area-uniform samples with noise of 0.05% of the diagonal along
+// the normal (the truth: the interpolated vertex normals). The anchor's flukes and shank and the two
+// interlinked thin tori of knot2 are parts whose two sides lie within the fitting neighborhoods; CGAL's
+// spanning tree flips some of them (benchmark/corpus runs every closed mesh of the archive).
+TEST_CASE("normals: thin parts of closed meshes all point outward", "[normals][data]") {
+  for (const std::string name : {"anchor_dense.off", "knot2.off"}) {
+    DIRFIELD_REQUIRE_DATA("meshes/" + name);
+    const auto mesh = dirfield_programs::read_closed_mesh(dirfield_data::file("meshes/" + name), 1000);
+    REQUIRE(mesh);
+    const auto samples = dirfield_programs::resample(*mesh, 30000, 0.0005 * mesh->diagonal, 1);
+    const std::size_t on_vertices = flipped_against(mesh->vertices, mesh->outward_normals, dirfield::Normal_orientation::global);
+    const std::size_t on_samples = flipped_against(samples.points, samples.normals, dirfield::Normal_orientation::global);
+    const std::size_t mst = flipped_against(mesh->vertices, mesh->outward_normals, dirfield::Normal_orientation::mst);
+    INFO(name << ": flipped " << on_vertices << " of " << mesh->vertices.size() << " vertices, " << on_samples
+              << " of 30000 samples (spanning tree on the vertices: " << mst << ")");
+    CHECK(on_vertices == 0);
+    CHECK(on_samples == 0);
+  }
+  // The spanning tree is no match on the anchor's vertices: the test tells the two apart.
+  DIRFIELD_REQUIRE_DATA("meshes/anchor_dense.off");
+  const auto anchor = dirfield_programs::read_closed_mesh(dirfield_data::file("meshes/anchor_dense.off"), 1000);
+  CHECK(flipped_against(anchor->vertices, anchor->outward_normals, dirfield::Normal_orientation::mst) > 0);
+}
+
+TEST_CASE("normals: the global orientation is the same at 1 and 2 threads", "[normals][data]") {
+  DIRFIELD_REQUIRE_DATA("meshes/anchor_dense.off");
+  const auto mesh = dirfield_programs::read_closed_mesh(dirfield_data::file("meshes/anchor_dense.off"), 1000);
+  REQUIRE(mesh);
+  const auto samples = dirfield_programs::resample(*mesh, 30000, 0.0005 * mesh->diagonal, 2);
+  std::vector<test::Vector> sequential;
+  flipped_against<CGAL::Sequential_tag>(samples.points, samples.normals, dirfield::Normal_orientation::global,
+                                        &sequential);
+#ifdef CGAL_LINKED_WITH_TBB
+  for (int threads : {1, 2}) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, std::size_t(threads));
+    std::vector<test::Vector> parallel;
+    flipped_against<CGAL::Parallel_tag>(samples.points, samples.normals, dirfield::Normal_orientation::global, &parallel);
+    REQUIRE(parallel.size() == sequential.size());
+    std::size_t different = 0;
+    for (std::size_t i = 0; i != parallel.size(); ++i) different += !(parallel[i] == sequential[i]);
+    INFO("threads: " << threads);
+    CHECK(different == 0);
+  }
+#else
+  WARN("built without TBB: only the sequential orientation was run");
+#endif
+}
+
 TEST_CASE("normals: every component is oriented, outward", "[normals]") {
   // Two far spheres and a small far blob: the spanning tree from the highest point reaches one of them only.
   std::vector<Point_with_normal> points = test::sphere_samples(3000, 1);
@@ -117,14 +193,19 @@ TEST_CASE("normals: every component is oriented, outward", "[normals]") {
   std::vector<test::Point> centers;
   for (std::size_t i = 0; i != points.size(); ++i)
     centers.push_back(i < 3000 ? test::Point(0, 0, 0) : i < 5000 ? test::Point(20, 0, 0) : test::Point(0, 30, 0));
-  for (auto& p : points) p.second = test::Vector(0, 0, 0);
-  const auto result = dirfield::estimate_normals(points, params::point_map(pm).normal_map(nm));
-  CHECK(result.extra_components >= 2);
-  CHECK(result.oriented_by_mst + result.points_in_extra_components == points.size());
-  std::size_t inward = 0;
-  for (std::size_t i = 0; i != points.size(); ++i)
-    if (points[i].second * (points[i].first - centers[i]) <= 0) ++inward;
-  CHECK(inward == 0);
+  for (const auto orientation : {dirfield::Normal_orientation::global, dirfield::Normal_orientation::mst}) {
+    for (auto& p : points) p.second = test::Vector(0, 0, 0);
+    const auto result = dirfield::estimate_normals(points, params::point_map(pm).normal_map(nm).normal_orientation(orientation));
+    CHECK(result.components == 3);
+    if (orientation == dirfield::Normal_orientation::mst)
+      CHECK(result.oriented_by_mst + result.points_in_extra_components == points.size());
+    else  // the two spheres; the 40-point blob is too small for the winding-number test to call it closed
+      CHECK(result.closed_components >= 2);
+    std::size_t inward = 0;
+    for (std::size_t i = 0; i != points.size(); ++i)
+      if (points[i].second * (points[i].first - centers[i]) <= 0) ++inward;
+    CHECK(inward == 0);
+  }
 }
 
 TEST_CASE("normals: the input policy (use, estimate, repair)", "[normals]") {
@@ -168,13 +249,20 @@ TEST_CASE("normals: tiny and degenerate inputs give finite normals or a clear er
   std::vector<Point_with_normal> line, same;
   for (int i = 0; i != 30; ++i) line.push_back({test::Point(i, 2 * i, 0), {}});
   for (int i = 0; i != 30; ++i) same.push_back({test::Point(1, 1, 1), {}});
-  // No tangent plane to fit (CGAL's jet fitting divided by zero on the equal points): the fallback +z.
-  for (auto* points : {&line, &same}) {
-    const auto result = dirfield::estimate_normals(*points, params::point_map(pm).normal_map(nm));
-    CHECK(result.fallbacks == 30);
-    for (const auto& p : *points) {
-      REQUIRE(std::isfinite(p.second.squared_length()));
-      REQUIRE(p.second.squared_length() == Approx(1));
-    }
+  // No tangent plane anywhere (CGAL's jet fitting divided by zero on the equal points): refused.
+  for (auto* points : {&line, &same})
+    CHECK_THROWS_WITH(dirfield::estimate_normals(*points, params::point_map(pm).normal_map(nm)),
+                      Catch::Matchers::Contains("no point has a tangent plane"));
+
+  // Some points without one (a line far from a plane): the fallback +z there, counted.
+  std::vector<Point_with_normal> plane_and_line;
+  for (int i = 0; i != 30; ++i)
+    for (int j = 0; j != 30; ++j) plane_and_line.push_back({test::Point(i, j, 0), {}});
+  for (int i = 0; i != 30; ++i) plane_and_line.push_back({test::Point(1000 + i, 0, 0), {}});
+  const auto result = dirfield::estimate_normals(plane_and_line, params::point_map(pm).normal_map(nm));
+  CHECK(result.fallbacks == 30);
+  for (const auto& p : plane_and_line) {
+    REQUIRE(std::isfinite(p.second.squared_length()));
+    REQUIRE(p.second.squared_length() == Approx(1));
   }
 }

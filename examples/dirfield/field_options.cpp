@@ -23,6 +23,7 @@ std::vector<Option> field_options() {
        "the paper's wavefront then relaxation (default); multiresolution relaxation from the initial\n"
        "directions (fast on large clouds); or the exact smoothest field (the energy's optimum)"},
       {"normals", "estimate|input", "estimate normals, or use the input's (default: input if it has them)"},
+      orientation_option(),
       {"symmetry", "1|2|4", "a vector field (1, default), a line field (2) or a cross field (4)"},
       {"guide", "none|curvature|harmonic",
        "follow principal curvature directions, or the gradient of the harmonic potential from the sources\n"
@@ -103,6 +104,17 @@ void read_directions(const std::string& file, std::size_t points, Field_setup& s
 
 }  // namespace
 
+Option orientation_option() {
+  return {"orientation", "global|mst",
+          "how estimated normals are oriented: all at once, outward on closed surfaces (default), or by\n"
+          "CGAL's spanning tree from the highest point"};
+}
+
+dirfield::Normal_orientation normal_orientation(const Arguments& args) {
+  using Orientation = dirfield::Normal_orientation;
+  return choice<Orientation>(args, "orientation", {{"global", Orientation::global}, {"mst", Orientation::mst}});
+}
+
 Field_setup parse_field_options(const Arguments& args, std::size_t points, const std::string& prefix) {
   Field_setup setup;
   using Kind = dirfield::Discontinuity::Kind;
@@ -115,6 +127,7 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
   if (!normals.empty() && normals != "estimate" && normals != "input")
     throw Usage_error("--normals: expected estimate or input, got '" + normals + "'");
   setup.estimate_normals = normals == "estimate";
+  setup.orientation = normal_orientation(args);
   setup.symmetry = int(args.integer("symmetry", 1, 1, 4));
   if (setup.symmetry == 3) throw Usage_error("--symmetry: expected 1, 2 or 4, got 3");
   using Guide = Field_setup::Guide;
@@ -138,9 +151,9 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
   return about_input(cloud, [&] {
     report.stage("normals");
     if (setup.estimate_normals || !cloud.has_normals) {
-      const auto result = dirfield::estimate_normals(cloud.indices, np);
+      const auto result = dirfield::estimate_normals(cloud.indices, np.normal_orientation(setup.orientation));
       report.count("normals_estimated", double(result.estimated));
-      report.count("normal_components_oriented_separately", double(result.extra_components));
+      report.count("normal_components_oriented_separately", double(result.components));
       report.count("normal_fallbacks", double(result.fallbacks));
       if (result.fallbacks > 0)
         warn(std::to_string(result.fallbacks) + " of " + std::to_string(cloud.points.size()) +

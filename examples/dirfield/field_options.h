@@ -22,6 +22,7 @@
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
 #include <dirfield/compute_direction_field.h>
+#include <dirfield/estimate_normals.h>
 #include <dirfield/smoothest_field.h>
 #include <dirfield/trace_streamline.h>
 
@@ -29,6 +30,10 @@ namespace cli {
 
 /// The options, to append to a command's own.
 std::vector<Option> field_options();
+
+/// The --orientation option of every command that estimates normals, and its value.
+Option orientation_option();
+dirfield::Normal_orientation normal_orientation(const Arguments& args);
 
 /// What the field options ask for.
 struct Field_setup {
@@ -39,6 +44,7 @@ struct Field_setup {
   double radius = 0;  ///< 0: the default
   long passes = 10;
   bool estimate_normals = false;
+  dirfield::Normal_orientation orientation = dirfield::Normal_orientation::global;
   int symmetry = 1;
   enum class Guide { none, curvature, harmonic } guide = Guide::none;
   double guide_weight = dirfield::default_guide_weight;

@@ -2,17 +2,17 @@
 //
 // `estimate_normals` computes a unit normal per point with CGAL's jet fitting (`CGAL::Monge_via_jet_fitting`
 // over each point and its k nearest neighbors, as `CGAL::jet_estimate_normals` does, but giving +z where
-// they do not span a plane: internal/jet_fit.h) and orients them with CGAL's minimum spanning tree
-// propagation (`CGAL::mst_orient_normals`). The points the spanning tree cannot reach (another connected
-// component of its k-nearest graph) are not dropped: each such component is oriented in turn by the same
-// method, seeded at its highest point, whose normal is made to point up (+z). On a closed surface that
-// makes every normal point outward.
+// they do not span a plane: internal/jet_fit.h), or CGAL's PCA, and orients them all at once
+// (internal/orient_normals.h): a consistency energy over all neighbor pairs, whose kernel tells the two
+// facing sides of a thin part from one sheet, maximized by a hierarchy of clusters; each connected part
+// outward by the volume it encloses; and regions of closed parts that their winding number shows inside
+// out turned. CGAL's spanning-tree propagation (`CGAL::mst_orient_normals`) stays available.
 //
 // `prepare_normals` applies the `input_normals` policy: use the normals the input has (an error names the
 // first zero or non-finite one), estimate them all, or re-estimate only the bad ones.
 //
-// Both work on index ranges over private copies in spatial order: the user's range is never reordered
-// (`mst_orient_normals` reorders the range it is given; CGAL-NOTES.md section 4).
+// Both work on private copies in spatial order: the user's range is never reordered (CGAL's
+// `mst_orient_normals` reorders the range it is given, so it gets an index range).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_ESTIMATE_NORMALS_H
@@ -22,6 +22,7 @@
 #include <dirfield/internal/Point_tree.h>
 #include <dirfield/internal/jet_fit.h>
 #include <dirfield/internal/kernel.h>
+#include <dirfield/internal/orient_normals.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/internal/spatial_order.h>
 #include <dirfield/parameters.h>
@@ -50,13 +51,26 @@ enum class Normal_estimator {
   pca   ///< CGAL's principal component analysis (`pca_estimate_normals`): a plane fit
 };
 
+/// How normals are oriented (named parameter `normal_orientation`).
+enum class Normal_orientation {
+  /// All signs at once: a consistency energy over all neighbor pairs (the dipole kernel of the winding
+  /// number) maximized by a hierarchy of clusters, each part outward by the volume it encloses, and
+  /// inside-out regions of closed parts turned by their winding number. The default.
+  global,
+  /// CGAL's minimum spanning tree propagation (`mst_orient_normals`) from the highest point, its normal up;
+  /// each part the tree does not reach from its own highest point.
+  mst
+};
+
 /// What normal estimation did.
 struct Normal_estimation_result {
   std::size_t estimated = 0;           ///< normals computed by fitting
   std::size_t fallbacks = 0;           ///< degenerate neighborhoods (equal or collinear points) given +z
-  std::size_t oriented_by_mst = 0;     ///< oriented by the spanning tree from the highest point
-  std::size_t extra_components = 0;    ///< further components, each oriented from its own highest point
-  std::size_t points_in_extra_components = 0;  ///< the points in those further components
+  std::size_t components = 0;          ///< parts of the k-nearest graph, each oriented on its own
+  std::size_t closed_components = 0;   ///< `global`: the parts found closed (their winding number near 1/2)
+  std::size_t turned_inside_out = 0;   ///< `global`: regions of closed parts turned by their winding number
+  std::size_t oriented_by_mst = 0;     ///< `mst`: oriented by the spanning tree from the highest point
+  std::size_t points_in_extra_components = 0;  ///< `mst`: the points in the parts it did not reach
   std::size_t repaired = 0;            ///< with `Input_normals::repair`: given normals that were replaced
 };
 
@@ -69,13 +83,15 @@ struct Normal_options {
   Normal_estimator estimator = Normal_estimator::jet;
   unsigned neighbors = default_normal_neighbors;
   int degree = 2;
+  Normal_orientation orientation = Normal_orientation::global;
 
   template <class NP>
   static Normal_options from(const NP& np) {
     using parameters::value_or;
     return {value_or(np, internal_np::normal_estimator, Normal_estimator::jet),
             unsigned(value_or(np, internal_np::normal_neighbors, default_normal_neighbors)),
-            int(value_or(np, CGAL::internal_np::degree_fitting, 2))};
+            int(value_or(np, CGAL::internal_np::degree_fitting, 2)),
+            value_or(np, internal_np::normal_orientation, Normal_orientation::global)};
   }
 };
 
@@ -85,24 +101,119 @@ using Index_point_map = boost::iterator_property_map<const Point*, boost::typed_
 using Index_vector_map = boost::iterator_property_map<Vector*, boost::typed_identity_property_map<std::uint32_t>,
                                                       Vector, Vector&>;
 
-/// The normal of the jet of `degree` fitted to each point and its k nearest neighbors (zero where they do
-/// not span a plane), visiting the points in the spatial order `ids` for locality.
+/// The k nearest other points of each of `points` (stored in spatial order, for locality), and the mean
+/// distance to them.
 template <class ConcurrencyTag>
-void jet_normals(const Point_array& points, const Index_array& ids, unsigned k, unsigned degree, Vector_array& normals) {
+void nearest_neighbors(const Point_array& points, unsigned k, Neighbor_table& table, std::vector<double>& spacing) {
   const Point_tree tree(points, ConcurrencyTag());
-  for_each_block<ConcurrencyTag>(ids.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+  table.k = k;
+  table.ids.assign(points.size() * k, 0);
+  spacing.assign(points.size(), 0);
+  for_each_block<ConcurrencyTag>(points.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::pair<std::uint32_t, double>> near;
-    std::vector<Point> patch;
-    for (std::size_t position = begin; position != end; ++position) {
-      const std::uint32_t i = ids[position];
+    for (std::size_t i = begin; i != end; ++i) {
       near.clear();
       tree.nearest(points[i], k + 1, near);
-      patch.assign(1, points[i]);  // first: the fit's origin
+      std::uint32_t* row = table.ids.data() + i * k;
+      unsigned filled = 0;
+      double sum = 0;
       for (const auto& neighbor : near)
-        if (neighbor.first != i) patch.push_back(points[neighbor.first]);
-      if (const auto form = fit_jet(patch, degree, 1)) normals[i] = form->normal_direction();
+        if (neighbor.first != i && filled < k) {
+          row[filled++] = neighbor.first;
+          sum += std::sqrt(neighbor.second);
+        }
+      std::fill(row + filled, row + k, std::uint32_t(i));  // fewer found (repeated points): the point itself
+      spacing[i] = filled ? sum / filled : 0;
     }
   });
+}
+
+/// The normal of the jet of `degree` fitted to each point and its neighbors in `table`, nearest first
+/// (zero where they do not span a plane), and the point projected onto its jet in `surface` (the point
+/// itself where there is no jet).
+template <class ConcurrencyTag>
+void jet_normals(const Point_array& points, const Neighbor_table& table, unsigned degree, Vector_array& normals,
+                 Point_array& surface) {
+  surface = points;
+  for_each_block<ConcurrencyTag>(points.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    std::vector<Point> patch;
+    for (std::size_t i = begin; i != end; ++i) {
+      patch.assign(1, points[i]);  // first: the fit's origin
+      for (const std::uint32_t* j = table.begin(i); j != table.end(i); ++j)
+        if (*j != i) patch.push_back(points[*j]);
+      if (const auto form = fit_jet(patch, degree, 1)) {
+        normals[i] = form->normal_direction();
+        surface[i] = form->origin();
+      }
+    }
+  });
+}
+
+/// Each point projected along its normal onto the plane through the centroid of its neighbors in `table`.
+template <class ConcurrencyTag>
+void plane_projections(const Point_array& points, const Neighbor_table& table, const Vector_array& normals,
+                       Point_array& surface) {
+  surface.resize(points.size());
+  for_each_index<ConcurrencyTag>(points.size(), [&](std::size_t i) {
+    Vector centroid = points[i] - CGAL::ORIGIN;
+    for (const std::uint32_t* j = table.begin(i); j != table.end(i); ++j) centroid = centroid + (points[*j] - CGAL::ORIGIN);
+    centroid = centroid / double(table.k + 1);
+    const Vector& n = normals[i];
+    const double length2 = n.squared_length();
+    surface[i] = length2 > 0 ? points[i] - ((points[i] - CGAL::ORIGIN - centroid) * n / length2) * n : points[i];
+  });
+}
+
+/// Whether the scan's noise along the normals reaches half its spacing: the median distance of the points
+/// to their fitted surfaces (`surface`: the points projected onto them) against the median spacing.
+inline bool noisier_than_spacing(const Point_array& points, const Point_array& surface, const std::vector<double>& spacing) {
+  std::vector<double> offset(points.size()), gaps = spacing;
+  for (std::size_t i = 0; i != points.size(); ++i) offset[i] = std::sqrt((surface[i] - points[i]).squared_length());
+  const auto median = [](std::vector<double>& v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  return median(offset) > 0.1 * median(gaps);
+}
+
+/// Makes `normals` unit, the fallback +z where a fit gave none; returns the fallbacks. Throws
+/// `Invalid_input` when no point had a tangent plane.
+inline std::size_t unit_normals(Vector_array& normals) {
+  std::size_t fallbacks = 0;
+  for (Vector& normal : normals) {
+    const double length2 = normal.squared_length();
+    if (!(length2 > 0) || !std::isfinite(length2)) {
+      normal = Vector(0, 0, 1);
+      ++fallbacks;
+    } else {
+      normal = normal / std::sqrt(length2);
+    }
+  }
+  if (fallbacks == normals.size())
+    throw Invalid_input("no point has a tangent plane: the " + std::to_string(normals.size()) +
+                        " points are all equal or on one line");
+  return fallbacks;
+}
+
+/// CGAL's spanning-tree orientation from the highest point, then from the highest point of each part it
+/// did not reach; `points` and `normals` in spatial order.
+inline void orient_by_mst(const Point_array& points, unsigned k, Vector_array& normals, Normal_estimation_result& result) {
+  Index_array ids(points.size());
+  std::iota(ids.begin(), ids.end(), std::uint32_t(0));
+  const Index_point_map point_map(points.data());
+  const Index_vector_map normal_map(normals.data());
+  const auto np = CGAL::parameters::point_map(point_map).normal_map(normal_map).geom_traits(Work_kernel());
+  auto first_unoriented = CGAL::mst_orient_normals(ids, k, np);
+  result.oriented_by_mst = std::size_t(first_unoriented - ids.begin());
+  result.components = 1;
+  // Each call orients at least its range's highest point, so this loop ends.
+  Index_array rest(first_unoriented, ids.end());
+  while (!rest.empty()) {
+    const std::size_t before = rest.size();
+    rest.erase(rest.begin(), CGAL::mst_orient_normals(rest, std::min<unsigned>(k, unsigned(before)), np));
+    ++result.components;
+    result.points_in_extra_components += before - rest.size();
+  }
 }
 
 /// Estimates and orients normals for `points` (working copies, user order) into `normals`.
@@ -117,35 +228,40 @@ Normal_estimation_result estimate_normals(const Point_array& points, const Norma
   k = std::max(2u, std::min<unsigned>(k, unsigned(std::min<std::size_t>(n - 1, 1u << 20))));
   if ((degree + 1) * (degree + 2) / 2 > int(k) + 1) degree = 1;
 
-  Normal_estimation_result result;
-  normals.assign(n, Vector(0, 0, 0));
-  Index_array ids = hilbert_order<ConcurrencyTag>(points);
-  const Index_point_map point_map(points.data());
-  const Index_vector_map normal_map(normals.data());
-  const auto np = CGAL::parameters::point_map(point_map).normal_map(normal_map).geom_traits(Work_kernel());
-  if (options.estimator == Normal_estimator::pca) CGAL::pca_estimate_normals<ConcurrencyTag>(ids, k, np);
-  else jet_normals<ConcurrencyTag>(points, ids, k, unsigned(degree), normals);
-  result.estimated = n;
-  for (Vector& normal : normals) {
-    const double length2 = normal.squared_length();
-    if (!(length2 > 0) || !std::isfinite(length2)) {
-      normal = Vector(0, 0, 1);
-      ++result.fallbacks;
-    } else {
-      normal = normal / std::sqrt(length2);
-    }
+  // Everything in spatial order, for locality; written back in the user's order at the end.
+  Point_array sorted;
+  const Index_array ids = hilbert_order<ConcurrencyTag>(points, &sorted);
+  Vector_array work(n, Vector(0, 0, 0));
+  Neighbor_table table;
+  std::vector<double> spacing;
+  nearest_neighbors<ConcurrencyTag>(sorted, k, table, spacing);
+  Point_array surface;  // the points moved onto their fitted surfaces: noise off the pairs' displacements
+  if (options.estimator == Normal_estimator::pca) {
+    Index_array all(n);
+    std::iota(all.begin(), all.end(), std::uint32_t(0));
+    const auto np = CGAL::parameters::point_map(Index_point_map(sorted.data()))
+                        .normal_map(Index_vector_map(work.data())).geom_traits(Work_kernel());
+    CGAL::pca_estimate_normals<ConcurrencyTag>(all, k, np);
+    plane_projections<ConcurrencyTag>(sorted, table, work, surface);
+  } else {
+    jet_normals<ConcurrencyTag>(sorted, table, unsigned(degree), work, surface);
   }
+  const bool noisy = noisier_than_spacing(sorted, surface, spacing);
 
-  auto first_unoriented = CGAL::mst_orient_normals(ids, k, np);
-  result.oriented_by_mst = std::size_t(first_unoriented - ids.begin());
-  // Each call orients at least its range's highest point, so this loop ends.
-  Index_array rest(first_unoriented, ids.end());
-  while (!rest.empty()) {
-    const std::size_t before = rest.size();
-    rest.erase(rest.begin(), CGAL::mst_orient_normals(rest, std::min<unsigned>(k, unsigned(before)), np));
-    ++result.extra_components;
-    result.points_in_extra_components += before - rest.size();
+  Normal_estimation_result result;
+  result.estimated = n;
+  result.fallbacks = unit_normals(work);
+
+  if (options.orientation == Normal_orientation::mst) {
+    orient_by_mst(sorted, k, work, result);
+  } else {
+    const Orientation_report report = orient_globally<ConcurrencyTag>(sorted, table, spacing, noisy, work);
+    result.components = report.parts;
+    result.closed_components = report.closed_parts;
+    result.turned_inside_out = report.inside_out;
   }
+  normals.resize(n);
+  for (std::size_t s = 0; s != n; ++s) normals[ids[s]] = work[s];
   return result;
 }
 
@@ -213,9 +329,12 @@ Vector_array read_normals(const PointRange& points, const NP& np) {
 ///     \cgalParamNEnd
 ///   \cgalParamNBegin{normal_neighbors} k for fitting and orientation; default: 18 \cgalParamNEnd
 ///   \cgalParamNBegin{degree_fitting} the jet's degree; default: 2 (1 below 6 points) \cgalParamNEnd
+///   \cgalParamNBegin{normal_orientation} `Normal_orientation::global` or `Normal_orientation::mst`;
+///     default: global \cgalParamNEnd
 /// \cgalNamedParamsEnd
 ///
-/// Throws `Invalid_input` for fewer than 3 points or a non-finite coordinate.
+/// Throws `Invalid_input` for fewer than 3 points, a non-finite coordinate, or points of which none has a
+/// tangent plane (all equal, or all on one line).
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Normal_estimation_result estimate_normals(PointRange& points, const NamedParameters& np = parameters::default_values()) {

@@ -12,6 +12,7 @@ DIRFIELD_add_named_parameter(maximum_graph_bytes_t, maximum_graph_bytes, maximum
 DIRFIELD_add_named_parameter(normal_estimator_t, normal_estimator, normal_estimator)
 DIRFIELD_add_named_parameter(normal_neighbors_t, normal_neighbors, normal_neighbors)
 DIRFIELD_add_named_parameter(input_normals_t, input_normals, input_normals)
+DIRFIELD_add_named_parameter(normal_orientation_t, normal_orientation, normal_orientation)
 
 // direction fields
 DIRFIELD_add_named_parameter(symmetry_order_t, symmetry_order, symmetry_order)
