@@ -70,6 +70,13 @@ TEST_CASE("cli: info and normals on real data, with reports", "[cli][data]") {
   CHECK_THAT(slurp(dir + "/normals.json"),
              Catch::Matchers::Contains("\"stages_seconds\"") && Catch::Matchers::Contains("\"points\": 5210"));
 
+  // CGAL's spanning tree on request: every point oriented by it or from a further part's highest point.
+  Run mst = run("normals " + dirfield_data::file("points_3/kitten.xyz") + " " + dir + "/kitten_mst.ply "
+                "--orientation mst --report " + dir + "/mst.json", dir);
+  CHECK(mst.exit_code == 0);
+  CHECK_THAT(slurp(dir + "/mst.json"), Catch::Matchers::Contains("\"oriented_by_mst\": 5210"));
+  CHECK_THAT(slurp(dir + "/normals.json"), Catch::Matchers::Contains("\"closed_components\": 1"));
+
   for (const char* command : {"--help", "info --help", "normals --help"}) {
     INFO(command);
     CHECK(run(command, dir).exit_code == 0);
@@ -126,7 +133,8 @@ TEST_CASE("cli: usage errors give exit code 2 and one line", "[cli][errors]") {
         "normals " + in + " " + out + " --k 2", "normals " + in + " " + out + " --k 1.5",
         "normals " + in + " " + out + " --frobnicate", "normals " + in + " " + out + " --threads -1",
         "normals " + in + " " + out + " --k 5 --k 6", "info " + in + " --spacing-factor nan",
-        "normals " + in + " " + out + " --ascii=yes"}) {
+        "normals " + in + " " + out + " --ascii=yes", "normals " + in + " " + out + " --orientation sideways",
+        "field " + in + " " + out + " --orientation"}) {
     INFO(arguments);
     const Run r = run(arguments, dir);
     CHECK(r.exit_code == 2);
