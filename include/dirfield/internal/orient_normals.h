@@ -124,7 +124,7 @@ std::vector<char> closed_parts(const Point_array& points, const Vector_array& no
 
 /// The winding-number test on the clusters of the coarse levels of a closed part: its principal-value
 /// winding number is 1/2 at every sample with outward normals and -1/2 with inward ones, so a cluster
-/// whose samples average below -1/4 is inside out (a limb flipped by the local energy, which near-contact
+/// whose samples average below 0 is inside out (a limb flipped by the local energy, which near-contact
 /// sheets can mislead). Levels from the coarsest down to clusters of `min_points` points on average, each
 /// cluster judged on at most `samples_per_cluster` samples with the flips of the coarser levels made.
 /// Flips `normals` in place; returns the clusters flipped.
@@ -143,7 +143,7 @@ std::size_t winding_number_flips(const std::vector<Orientation_level>& levels, c
     const std::vector<double> w = mean_winding_numbers<ConcurrencyTag>(points, normals, area, softening, cluster,
                                                                        clusters, samples_per_cluster);
     std::vector<char> flip(clusters, 0);
-    for (std::size_t i = 0; i != n; ++i) flip[cluster[i]] = closed[part[i]] && w[cluster[i]] < -0.25;
+    for (std::size_t i = 0; i != n; ++i) flip[cluster[i]] = closed[part[i]] && w[cluster[i]] < 0;
     for (std::size_t i = 0; i != n; ++i)
       if (flip[cluster[i]]) normals[i] = -normals[i];
     flips += std::size_t(std::count(flip.begin(), flip.end(), 1));
