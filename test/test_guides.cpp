@@ -189,6 +189,67 @@ TEST_CASE("guides: the hand, from the wrist to a fingertip", "[guides][data]") {
   CHECK(at_sink(all.after) == 0);
 }
 
+TEST_CASE("guides: harmonic guidance follows the gradient to the end of a dead end", "[guides][dead end]") {
+  // A tube of radius r = 0.05 and length 2 along z, closed by hemispheres, the source and the sink on
+  // opposite sides of its base (at angles 0 and pi). Up the tube u = 1/2 - A cos(theta) exp(-z / r) plus
+  // faster-decaying modes, so its gradient runs at 45 degrees to the axis, along cos(theta) z + sin(theta)
+  // theta-hat, all the way up: at z = 1.8 the variation is exp(-36), below a double's resolution of u.
+  const double r = 0.05, length = 2;
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  std::vector<Point_with_normal> tube;
+  const double side = 2 * M_PI * r * length, cap = 2 * M_PI * r * r;
+  for (int i = 0; i != 9000; ++i) {
+    const double t = 2 * M_PI * uniform(rng), pick = uniform(rng) * (side + 2 * cap);
+    test::Vector normal;
+    double z;
+    if (pick < side) {
+      normal = test::Vector(std::cos(t), std::sin(t), 0);
+      z = length * uniform(rng);
+    } else {  // a hemisphere, uniform by area: its height is uniform
+      const double h = uniform(rng), ring = std::sqrt(1 - h * h);
+      const bool top = pick < side + cap;
+      normal = test::Vector(ring * std::cos(t), ring * std::sin(t), top ? h : -h);
+      z = top ? length : 0;
+    }
+    tube.emplace_back(test::Point(r * normal.x(), r * normal.y(), z + r * normal.z()), normal);
+  }
+  const std::vector<dirfield::Discontinuity> ds = {dirfield::Discontinuity::source(test::Point(r, 0, 0.1), 0.02),
+                                                   dirfield::Discontinuity::sink(test::Point(-r, 0, 0.1), 0.02)};
+  const auto graph = dirfield::build_neighborhood_graph(tube, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(tube, graph, params::point_map(pm).normal_map(nm));
+  const auto harmonic = dirfield::harmonic_guidance(graph, field, params::discontinuities(ds));
+  CHECK(harmonic.components_without_boundary == 0);
+  CHECK(harmonic.residual < 1e-20);
+  std::size_t counted = 0, off = 0, missing = 0;
+  double worst = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const auto& p = graph.point(v);
+    if (p.z() < 0.4 || p.z() > length - 0.2) continue;
+    ++counted;
+    const double theta = std::atan2(p.y(), p.x());
+    const test::Vector truth = std::cos(theta) * test::Vector(0, 0, 1) + std::sin(theta) * test::Vector(-std::sin(theta), std::cos(theta), 0);
+    const auto& g = harmonic.guide.direction[v];
+    if (g == CGAL::NULL_VECTOR) {
+      ++missing;
+      continue;
+    }
+    const double degrees = std::acos(std::clamp(g * truth / std::sqrt(truth.squared_length()), -1., 1.)) * 180 / M_PI;
+    worst = std::max(worst, degrees);
+    off += degrees > 10;
+  }
+  WARN("dead-end tube: " << counted << " points between z = 0.4 and 1.8, the guide " << worst
+       << " degrees from the analytic gradient at worst, " << off << " more than 10 degrees off");
+  CHECK(counted > 5500);
+  CHECK(missing == 0);
+  CHECK(off == 0);
+  CHECK(dirfield::count_spurious(dirfield::find_singularities(graph, [&] {
+    auto guided = field;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v) guided.set_direction(v, harmonic.guide.direction[v]);
+    return guided;
+  }()), ds, graph.radius()) == 0);
+}
+
 TEST_CASE("guides: principal curvatures of a cylinder", "[guides][curvature]") {
   // Radius 0.5 around the z axis, 1 long, uniform samples with exact outward normals.
   std::mt19937_64 rng(5);

@@ -3,27 +3,29 @@
 //
 // `harmonic_guidance(graph, field, np)` solves for the potential u that is harmonic, L u = 0, outside the
 // sources and sinks, 0 on the sources' rims and 1 on the sinks', and returns u with its normalized tangential
-// gradient as a `Guide`. The Laplacian is built for point clouds: each point's umbrella (the Delaunay
-// triangulation of its graph neighbors projected onto its tangent plane) gives cotangent weights; an edge
-// takes the smaller of its two ends' weights, clamped at 0, so every weight is nonnegative and the discrete
-// maximum principle holds: u has no interior extremum. (Where a sampling gap brings an umbrella to the edge
-// of its neighborhood, one end can see a sliver triangle the other does not: on 30k sphere samples one edge
-// had 6.7 from one end and 0.67 from the other, and the mean of the two left a bump of 0.004 in u.)
+// gradient as a `Guide`. L is the umbrellas' cotangent Laplacian with nonnegative weights
+// (internal/umbrella_laplacian.h), so the discrete maximum principle holds: u has no interior extremum.
+//
+// In a limb far from every source and sink (a leg, an arm, an ear) u is exponentially flat: its variation
+// across the limb's tip falls below a double's resolution of u itself, the solve's rounding becomes its
+// gradient, and singularities appear where the continuous gradient has none. The solution is therefore
+// refined in double-double arithmetic (internal/Double_double.h): the residual is computed in 32 digits and
+// the correction solved with the same factorization until it stops changing u, and the gradient is taken
+// from differences of those values. A harmonic function on a sphere with one source and one sink (an
+// annulus) has no critical point at all, so what the rounding hid is all there is.
 //
 // Inside a discontinuity u is not constant but continues as the logarithm of the distance to the center,
 // u = u_rim + (flux / 2 pi) log(distance / radius), the flux through the rim measured from the previous solve
 // (two more solves with the same factorization). A constant over the points that happen to fall inside
-// would put the source's effective center and radius where the sampling left them (off the center by a sixth
-// of a spacing on 20k sphere samples, which turned the streamlines by half a degree on their way to the
-// equator); the logarithm is what a point source at the true center gives.
+// would put the source's effective center and radius where the sampling left them, which turns the
+// streamlines on their way; the logarithm is what a point source at the true center gives.
 //
-// The gradient is a weighted least-squares quadratic fit of u over the point and its neighbors, in its
-// tangent plane; where that fit is ill-conditioned, or points more than 90 degrees away from the umbrella's
-// area-weighted mean of piecewise-linear gradients, the latter. Both fields therefore deform into each other
-// without vanishing, and have the same singularities: on a closed genus-0 cloud with one source and one sink
-// none but those two, whatever protrusions the shape has. (The quadratic fit is second-order accurate: on
-// 20k sphere samples 0.24 degrees from the meridians near the poles, against 1.2 for the piecewise-linear
-// gradient.)
+// The gradient is a weighted least-squares quadratic fit of u over the point and its neighbors on its own
+// sheet (`internal::same_sheet`), in its tangent plane; where that fit is ill-conditioned, or points more
+// than 90 degrees away from the umbrella's area-weighted mean of piecewise-linear gradients, the latter. The
+// quadratic fit is second-order accurate, the piecewise-linear one first-order. Where neighborhoods mix two
+// sheets that face alike (a tail against a rump) the estimate can still turn: doc/design.md says how far the
+// guarantee above carries on point clouds.
 //
 // Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 4,000,000 free
 // points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10).
@@ -38,10 +40,12 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/internal/Double_double.h>
 #include <dirfield/internal/Edge_weights.h>
 #include <dirfield/internal/Quadratic_fit.h>
 #include <dirfield/internal/local_triangulation.h>
 #include <dirfield/internal/parallel.h>
+#include <dirfield/internal/umbrella_laplacian.h>
 #include <dirfield/parameters.h>
 
 #include <Eigen/IterativeLinearSolvers>
@@ -74,58 +78,229 @@ struct Harmonic_guidance {
 
 namespace internal {
 
-/// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas: the smaller of
-/// the two ends' weights (their mean around a point left with no edge), clamped at 0.
-template <class ConcurrencyTag>
-Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Direction_field& field, double min_cos,
-                                      std::size_t& open_umbrellas) {
+/// The points inside the discontinuities: their values (the rim's at first), and which one they lie in.
+struct Harmonic_boundary {
+  std::vector<double> fixed;        ///< per vertex: its value, NaN for a free point
+  std::vector<std::size_t> inside;  ///< per fixed vertex: the discontinuity it lies in (the nearest center)
+  std::size_t sources = 0, sinks = 0;  ///< points inside sources and inside sinks
+
+  bool is_fixed(Neighborhood_graph::Vertex v) const { return !std::isnan(fixed[v]); }
+};
+
+inline Harmonic_boundary harmonic_boundary(const Neighborhood_graph& graph,
+                                           const std::vector<Discontinuity>& discontinuities) {
+  const std::size_t n = graph.number_of_vertices();
+  Harmonic_boundary b;
+  b.fixed.assign(n, std::numeric_limits<double>::quiet_NaN());
+  b.inside.assign(n, 0);
+  for (Neighborhood_graph::Vertex v = 0; v != n; ++v) {
+    double nearest = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k != discontinuities.size(); ++k) {
+      const Discontinuity& d = discontinuities[k];
+      const double d2 = CGAL::squared_distance(graph.point(v), d.center);
+      if (d2 <= d.radius * d.radius && d2 < nearest) {
+        nearest = d2;
+        b.fixed[v] = d.kind == Discontinuity::Kind::source ? 0. : 1.;
+        b.inside[v] = k;
+      }
+    }
+    if (b.is_fixed(v)) (b.fixed[v] == 0 ? b.sources : b.sinks)++;
+  }
+  return b;
+}
+
+/// The Laplace system L_ff u_f = -L_fb u_b over the free points of the components that have fixed ones.
+struct Laplace_system {
+  std::vector<std::int64_t> row;       ///< per vertex: its unknown, or -1
+  std::size_t unknowns = 0;
+  Eigen::SparseMatrix<double> matrix;  ///< the lower triangle of L_ff
+};
+
+inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                     const Harmonic_boundary& boundary, const std::vector<std::uint8_t>& solved) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
-  Large_vector<double> local(graph.number_of_edges(), 0.);
-  std::vector<std::uint8_t> open(n, 0);
-  auto edge = [&](Vertex v, Vertex w) {  // the index of edge (v, w): neighbor lists are sorted
-    const auto list = graph.neighbors(v);
-    return graph.first_edge(v) + std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
-  };
+  Laplace_system system;
+  system.row.assign(n, -1);
+  for (Vertex v = 0; v != n; ++v)
+    if (!boundary.is_fixed(v) && solved[v]) system.row[v] = std::int64_t(system.unknowns++);
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(graph.number_of_edges() / 2 + system.unknowns);
+  for (Vertex v = 0; v != n; ++v) {
+    const std::int64_t r = system.row[v];
+    if (r < 0) continue;
+    double diagonal = 0;
+    std::size_t e = graph.first_edge(v);
+    for (const Vertex w : graph.neighbors(v)) {
+      const double wvw = weight[e++];
+      diagonal += wvw;
+      if (wvw != 0 && system.row[w] >= 0 && system.row[w] < r) entries.emplace_back(r, system.row[w], -wvw);
+    }
+    entries.emplace_back(r, r, diagonal);
+  }
+  system.matrix.resize(Eigen::Index(system.unknowns), Eigen::Index(system.unknowns));
+  system.matrix.setFromTriplets(entries.begin(), entries.end());
+  return system;
+}
+
+/// The sparse Cholesky factorization of a Laplace system, or conjugate gradients preconditioned by an
+/// incomplete one.
+class Laplace_solver {
+ public:
+  Laplace_solver(const Eigen::SparseMatrix<double>& matrix, bool direct) : direct_(direct) {
+    if (direct_) {
+      cholesky_.compute(matrix);
+      if (cholesky_.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
+    } else {
+      gradients_.setTolerance(1e-10);
+      gradients_.setMaxIterations(20000);
+      gradients_.compute(matrix);
+    }
+  }
+
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess) {
+    if (direct_) return cholesky_.solve(rhs);
+    Eigen::VectorXd x = gradients_.solveWithGuess(rhs, guess);
+    iterations += std::size_t(gradients_.iterations());
+    return x;
+  }
+
+  std::size_t iterations = 0;  ///< conjugate-gradient iterations so far
+
+ private:
+  bool direct_;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> cholesky_;
+  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> gradients_;
+};
+
+/// -L_fb u_b: the right-hand side from the fixed values.
+inline Eigen::VectorXd boundary_terms(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                      const Laplace_system& system, const Harmonic_boundary& boundary) {
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    if (system.row[v] < 0) continue;
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      const double wvw = weight[e++];
+      if (boundary.is_fixed(w)) rhs[system.row[v]] += wvw * boundary.fixed[w];
+    }
+  }
+  return rhs;
+}
+
+/// Inside each discontinuity, the values continued as the logarithm of the distance to its center with the
+/// flux through its rim (the net weighted difference from its points to their free neighbors).
+inline void continue_logarithmically(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                     const Laplace_system& system, const std::vector<Discontinuity>& discontinuities,
+                                     const Eigen::VectorXd& u, Harmonic_boundary& boundary) {
+  using Vertex = Neighborhood_graph::Vertex;
+  std::vector<double> flux(discontinuities.size(), 0.);
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    if (!boundary.is_fixed(v)) continue;
+    std::size_t e = graph.first_edge(v);
+    for (const Vertex w : graph.neighbors(v)) {
+      const double wvw = weight[e++];
+      if (system.row[w] >= 0) flux[boundary.inside[v]] += wvw * (u[system.row[w]] - boundary.fixed[v]);
+    }
+  }
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    if (!boundary.is_fixed(v)) continue;
+    const Discontinuity& d = discontinuities[boundary.inside[v]];
+    const double r = std::max(std::sqrt(CGAL::squared_distance(graph.point(v), d.center)), d.radius / 100);
+    const double rim = d.kind == Discontinuity::Kind::source ? 0. : 1.;
+    boundary.fixed[v] = rim + flux[boundary.inside[v]] / (2 * M_PI) * std::log(r / d.radius);
+  }
+}
+
+/// The residual -L u at the free points, summed in double-double and rounded: sum_w w (u_w - u_v).
+template <class ConcurrencyTag>
+Eigen::VectorXd double_double_residual(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                       const Laplace_system& system, const std::vector<Double_double>& u) {
+  Eigen::VectorXd residual(Eigen::Index(system.unknowns));
+  for_each_index<ConcurrencyTag>(graph.number_of_vertices(), [&](std::size_t i) {
+    const auto v = Neighborhood_graph::Vertex(i);
+    if (system.row[v] < 0) return;
+    Double_double sum;
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      const double wvw = weight[e++];
+      if (wvw != 0) sum = sum + (u[w] - u[v]) * wvw;
+    }
+    residual[system.row[v]] = sum.value();
+  });
+  return residual;
+}
+
+/// Refines the free values of `u` (a solution of `system` in double precision) by corrections solved with
+/// `solver` from double-double residuals, until a correction no longer changes them (below 1e-30, about a
+/// double-double's resolution of values of order 1) or no longer shrinks. Returns the last residual's norm.
+template <class ConcurrencyTag>
+double refine_in_double_double(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                               const Laplace_system& system, Laplace_solver& solver, std::vector<Double_double>& u) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+  double previous = std::numeric_limits<double>::infinity();
+  for (int round = 0; round != 8; ++round) {
+    const Eigen::VectorXd residual = double_double_residual<ConcurrencyTag>(graph, weight, system, u);
+    const Eigen::VectorXd correction = solver.solve(residual, zero);
+    const double change = correction.lpNorm<Eigen::Infinity>();
+    if (!(change < 0.5 * previous)) return residual.norm();  // no longer converging (or not finite): keep u
+    for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
+      if (system.row[v] >= 0) u[v] = u[v] + correction[system.row[v]];
+    if (change <= 1e-30) break;
+    previous = change;
+  }
+  return double_double_residual<ConcurrencyTag>(graph, weight, system, u).norm();
+}
+
+/// The potential's normalized tangential gradient at every solved free point (zero elsewhere): the quadratic
+/// fit's where it is well determined and within 90 degrees of the umbrella's piecewise-linear one, else the
+/// latter. Differences of `u` are taken in double-double.
+template <class ConcurrencyTag>
+Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction_field& field,
+                                const Laplace_system& system, const std::vector<Double_double>& u, double min_cos) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  Vector_array direction(n, Vector(0, 0, 0));
+  const double h = graph.radius();
+  const auto difference = [&](Vertex a, Vertex v) { return (u[a] - u[v]).value(); };
   for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     Umbrella_builder builder(min_cos);
     for (std::size_t i = begin; i != end; ++i) {
       const auto v = Vertex(i);
+      if (system.row[v] < 0) continue;
       bool closed;
+      Planar sum;
+      double total = 0;
       for (const Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
-        const Planar origin{0, 0};
-        local[edge(v, t.a)] += 0.5 * cotangent(origin, t.pa, t.pb);  // angle at b, opposite edge (v, a)
-        local[edge(v, t.b)] += 0.5 * cotangent(origin, t.pb, t.pa);  // angle at a, opposite edge (v, b)
+        const double da = difference(t.a, v), db = difference(t.b, v);
+        const double det = t.pa.x * t.pb.y - t.pa.y * t.pb.x;  // twice the area
+        if (!(det > 0)) continue;
+        // The triangle's gradient times twice its area: area-weighted, the areas cancel.
+        sum += Planar{t.pb.y * da - t.pa.y * db, -t.pb.x * da + t.pa.x * db};
+        total += det;
       }
-      open[v] = !closed;
+      if (!(total > 0) || !(sum.squared_length() > 0)) continue;
+      const Frame frame(field.normal(v));
+      Quadratic_fit fit;  // offsets in units of h
+      fit.add({0, 0}, 0, 1);
+      for (const Vertex w : graph.neighbors(v)) {
+        const Vector d = graph.point(w) - graph.point(v);
+        if (!same_sheet(field.normal(v), field.normal(w), d, min_cos)) continue;
+        fit.add(frame.coordinates(d) * (1 / h), difference(w, v), std::exp(-d.squared_length() / (h * h)));
+      }
+      Planar gradient = sum;
+      if (fit.samples() >= Quadratic_fit::quadratic_samples)
+        if (const auto c = fit.coefficients()) {
+          const Planar quadratic{(*c)(1), (*c)(2)};
+          if (quadratic.x * sum.x + quadratic.y * sum.y > 0) gradient = quadratic;
+        }
+      // Normalized first: in a limb far from every source and sink the gradient is far below any length
+      // tolerance of the tangent projection, its direction no less meaningful.
+      const double length = std::sqrt(gradient.squared_length());
+      if (length > 0) direction[v] = tangent_unit(frame.vector(gradient * (1 / length)), field.normal(v));
     }
   });
-  open_umbrellas = std::size_t(std::count(open.begin(), open.end(), std::uint8_t(1)));
-  Large_vector<double> symmetric(local.size(), 0.);
-  std::vector<std::uint8_t> isolated(n, 0);
-  for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
-    const auto v = Vertex(i);
-    std::size_t e = graph.first_edge(v);
-    bool connected = false;
-    for (const auto w : graph.neighbors(v)) {
-      symmetric[e] = std::max(0., std::min(local[e], local[edge(w, v)]));
-      connected |= symmetric[e] > 0;
-      ++e;
-    }
-    isolated[v] = !connected;
-  });
-  // A point that no neighbor's umbrella contains (say, one that almost coincides with another) would be cut
-  // off by the smaller weights: its edges take the mean of the two ends' instead.
-  for (Vertex v = 0; v != n; ++v) {
-    if (!isolated[v]) continue;
-    std::size_t e = graph.first_edge(v);
-    for (const auto w : graph.neighbors(v)) {
-      const std::size_t back = edge(w, v);
-      symmetric[e] = symmetric[back] = std::max(0., 0.5 * (local[e] + local[back]));
-      ++e;
-    }
-  }
-  return symmetric;
+  return direction;
 }
 
 }  // namespace internal
@@ -141,195 +316,54 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
 Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direction_field& field,
                                     const NamedParameters& np = parameters::default_values()) {
   using Vertex = Neighborhood_graph::Vertex;
-  using internal::Planar;
   const std::size_t n = graph.number_of_vertices();
   if (field.size() != n) throw Invalid_input("harmonic_guidance: the graph and the field differ in size");
   const std::vector<Discontinuity> discontinuities =
       parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
   const double min_cos = internal::normal_agreement_cos(np);
   Harmonic_guidance result;
-
-  // Boundary values, first the rims' everywhere inside: 0 in a source, 1 in a sink (the nearest center wins
-  // where they overlap).
-  const double none = std::numeric_limits<double>::quiet_NaN();
-  std::vector<double> fixed(n, none);
-  std::vector<std::size_t> inside(n);  // the discontinuity a boundary point lies in
-  std::size_t sources = 0, sinks = 0;
-  for (Vertex v = 0; v != n; ++v) {
-    double nearest = std::numeric_limits<double>::infinity();
-    for (std::size_t k = 0; k != discontinuities.size(); ++k) {
-      const Discontinuity& d = discontinuities[k];
-      const double d2 = CGAL::squared_distance(graph.point(v), d.center);
-      if (d2 <= d.radius * d.radius && d2 < nearest) {
-        nearest = d2;
-        fixed[v] = d.kind == Discontinuity::Kind::source ? 0. : 1.;
-        inside[v] = k;
-      }
-    }
-    if (!std::isnan(fixed[v])) {
-      ++result.boundary_points;
-      (fixed[v] == 0 ? sources : sinks)++;
-    }
-  }
-  if (sources == 0 || sinks == 0)
+  internal::Harmonic_boundary boundary = internal::harmonic_boundary(graph, discontinuities);
+  if (boundary.sources == 0 || boundary.sinks == 0)
     throw Invalid_input("harmonic guidance needs points inside at least one source and one sink (found " +
-                        std::to_string(sources) + " in sources, " + std::to_string(sinks) + " in sinks)");
-
+                        std::to_string(boundary.sources) + " in sources, " + std::to_string(boundary.sinks) +
+                        " in sinks)");
+  result.boundary_points = boundary.sources + boundary.sinks;
   const internal::Large_vector<double> weight =
       internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, result.open_umbrellas);
 
   // Components of the Laplacian (edges of positive weight) with no boundary point keep u = 0.5.
-  std::vector<std::uint32_t> component(n, std::numeric_limits<std::uint32_t>::max());
-  std::vector<std::uint8_t> component_has_boundary;
-  std::vector<Vertex> queue;
-  for (Vertex seed = 0; seed != n; ++seed) {
-    if (component[seed] != std::numeric_limits<std::uint32_t>::max()) continue;
-    const auto id = std::uint32_t(component_has_boundary.size());
-    bool boundary = false;
-    queue.assign(1, seed);
-    component[seed] = id;
-    for (std::size_t head = 0; head != queue.size(); ++head) {
-      const Vertex u = queue[head];
-      boundary |= !std::isnan(fixed[u]);
-      std::size_t e = graph.first_edge(u);
-      for (const Vertex w : graph.neighbors(u))
-        if (weight[e++] > 0 && component[w] == std::numeric_limits<std::uint32_t>::max()) {
-          component[w] = id;
-          queue.push_back(w);
-        }
-    }
-    component_has_boundary.push_back(boundary);
-    result.components_without_boundary += !boundary;
-  }
-
-  // The system for the free points (the unknowns): L_ff u_f = -L_fb u_b.
-  std::vector<std::int64_t> row(n, -1);
-  std::size_t unknowns = 0;
-  for (Vertex v = 0; v != n; ++v)
-    if (std::isnan(fixed[v]) && component_has_boundary[component[v]]) row[v] = std::int64_t(unknowns++);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(graph.number_of_edges() / 2 + unknowns);
-  for (Vertex v = 0; v != n; ++v) {
-    if (row[v] < 0) continue;
-    double diagonal = 0;
-    std::size_t e = graph.first_edge(v);
-    for (const Vertex w : graph.neighbors(v)) {
-      const double wvw = weight[e++];
-      diagonal += wvw;
-      if (wvw != 0 && row[w] >= 0 && row[w] < row[v]) entries.emplace_back(row[v], row[w], -wvw);  // the lower triangle
-    }
-    entries.emplace_back(row[v], row[v], diagonal);
-  }
-  Eigen::SparseMatrix<double> matrix{Eigen::Index(unknowns), Eigen::Index(unknowns)};
-  matrix.setFromTriplets(entries.begin(), entries.end());
-  entries = {};
-  const auto boundary_terms = [&] {  // -L_fb u_b
-    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(Eigen::Index(unknowns));
-    for (Vertex v = 0; v != n; ++v) {
-      if (row[v] < 0) continue;
-      std::size_t e = graph.first_edge(v);
-      for (const Vertex w : graph.neighbors(v)) {
-        const double wvw = weight[e++];
-        if (row[w] < 0 && !std::isnan(fixed[w])) rhs[row[v]] += wvw * fixed[w];
-      }
-    }
-    return rhs;
-  };
+  const std::vector<std::uint32_t> component = internal::positive_components(graph, weight);
+  std::vector<std::uint8_t> has_boundary(n, 0), solved(n, 0);
+  for (Vertex v = 0; v != n; ++v) has_boundary[component[v]] |= boundary.is_fixed(v);
+  const std::uint32_t components = n == 0 ? 0 : *std::max_element(component.begin(), component.end()) + 1;
+  result.components_without_boundary = std::size_t(std::count(has_boundary.begin(), has_boundary.begin() + components, 0));
+  for (Vertex v = 0; v != n; ++v) solved[v] = has_boundary[component[v]];
+  const internal::Laplace_system system = internal::laplace_system(graph, weight, boundary, solved);
 
   const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
-  result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 4000000);
-  Eigen::VectorXd u = Eigen::VectorXd::Zero(Eigen::Index(unknowns));
-  if (unknowns > 0) {
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> direct;
-    Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> iterative;
-    if (result.direct) {
-      direct.compute(matrix);
-      if (direct.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
-    } else {
-      iterative.setTolerance(1e-10);
-      iterative.setMaxIterations(20000);
-      iterative.compute(matrix);
-    }
-    Eigen::VectorXd rhs;
-    const auto solve = [&] {
-      rhs = boundary_terms();
-      if (result.direct) {
-        u = direct.solve(rhs);
-      } else {
-        u = iterative.solveWithGuess(rhs, u);
-        result.iterations += std::size_t(iterative.iterations());
-      }
-    };
-    solve();
-    // Inside each discontinuity, the logarithm with the flux through its rim (the net weighted difference from
-    // its points to their free neighbors), then the free points again; the flux settles in two rounds (within
-    // 0.2% of the continuous one on 20k sphere samples).
+  result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && system.unknowns <= 4000000);
+  std::vector<internal::Double_double> u(n, 0.5);
+  if (system.unknowns > 0) {
+    internal::Laplace_solver solver(system.matrix, result.direct);
+    Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+    free = solver.solve(internal::boundary_terms(graph, weight, system, boundary), free);
+    // The logarithm inside the discontinuities, then the free points again: the flux settles in two rounds.
     for (int round = 0; round != 2; ++round) {
-      std::vector<double> flux(discontinuities.size(), 0.);
-      for (Vertex v = 0; v != n; ++v) {
-        if (std::isnan(fixed[v])) continue;
-        std::size_t e = graph.first_edge(v);
-        for (const Vertex w : graph.neighbors(v)) {
-          const double wvw = weight[e++];
-          if (row[w] >= 0) flux[inside[v]] += wvw * (u[row[w]] - fixed[v]);
-        }
-      }
-      for (Vertex v = 0; v != n; ++v) {
-        if (std::isnan(fixed[v])) continue;
-        const Discontinuity& d = discontinuities[inside[v]];
-        const double r = std::max(std::sqrt(CGAL::squared_distance(graph.point(v), d.center)), d.radius / 100);
-        const double rim = d.kind == Discontinuity::Kind::source ? 0. : 1.;
-        fixed[v] = rim + flux[inside[v]] / (2 * M_PI) * std::log(r / d.radius);
-      }
-      solve();
+      internal::continue_logarithmically(graph, weight, system, discontinuities, free, boundary);
+      free = solver.solve(internal::boundary_terms(graph, weight, system, boundary), free);
     }
-    const Eigen::VectorXd full = matrix.selfadjointView<Eigen::Lower>() * u;
-    result.residual = rhs.norm() > 0 ? (full - rhs).norm() / rhs.norm() : 0;
+    for (Vertex v = 0; v != n; ++v)
+      if (system.row[v] >= 0) u[v] = free[system.row[v]];
+      else if (boundary.is_fixed(v)) u[v] = boundary.fixed[v];
+    const double rhs = internal::boundary_terms(graph, weight, system, boundary).norm();
+    const double residual = internal::refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, u);
+    result.residual = rhs > 0 ? residual / rhs : 0;
+    result.iterations = solver.iterations;
   }
   result.potential.resize(n);
-  for (Vertex v = 0; v != n; ++v)
-    result.potential[v] = row[v] >= 0 ? u[row[v]] : !std::isnan(fixed[v]) ? fixed[v] : 0.5;
-
-  // The gradient at every free point; none inside the discontinuities.
-  result.guide.direction.assign(n, internal::Vector(0, 0, 0));
+  for (Vertex v = 0; v != n; ++v) result.potential[v] = u[v].value();
+  result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, system, u, min_cos);
   result.guide.symmetry = 1;
-  const auto& potential = result.potential;
-  const double h = graph.radius();
-  internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
-    internal::Umbrella_builder builder(min_cos);
-    for (std::size_t i = begin; i != end; ++i) {
-      const auto v = Vertex(i);
-      if (row[v] < 0) continue;
-      bool closed;
-      Planar sum;
-      double total = 0;
-      for (const internal::Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
-        const double da = potential[t.a] - potential[v], db = potential[t.b] - potential[v];
-        const double det = t.pa.x * t.pb.y - t.pa.y * t.pb.x;  // twice the area
-        if (!(det > 0)) continue;
-        // The triangle's gradient times twice its area: area-weighted, the areas cancel.
-        sum += Planar{t.pb.y * da - t.pa.y * db, -t.pb.x * da + t.pa.x * db};
-        total += det;
-      }
-      if (!(total > 0) || !(sum.squared_length() > 0)) continue;
-      // The quadratic fit's gradient where it is well determined and within 90 degrees of the umbrella's.
-      const internal::Frame frame(field.normal(v));
-      internal::Quadratic_fit fit;  // offsets in units of h
-      fit.add({0, 0}, 0, 1);
-      for (const Vertex w : graph.neighbors(v)) {
-        if (field.normal(v) * field.normal(w) < min_cos) continue;
-        const internal::Vector d = graph.point(w) - graph.point(v);
-        fit.add(frame.coordinates(d) * (1 / h), potential[w] - potential[v], std::exp(-d.squared_length() / (h * h)));
-      }
-      Planar gradient = sum;
-      if (fit.samples() >= internal::Quadratic_fit::quadratic_samples)
-        if (const auto c = fit.coefficients()) {
-          const Planar quadratic{(*c)(1), (*c)(2)};
-          if (quadratic.x * sum.x + quadratic.y * sum.y > 0) gradient = quadratic;
-        }
-      result.guide.direction[v] = internal::tangent_unit(frame.vector(gradient), field.normal(v));
-    }
-  });
   return result;
 }
 

@@ -29,6 +29,21 @@ struct Umbrella_triangle {
   Planar pa, pb;
 };
 
+/// Whether neighbor w (at offset d from v) lies on v's sheet of the surface: their normals agree
+/// (cos >= min_cos) and d rises out of v's tangent plane by at most the angle between the normals plus 30
+/// degrees. Along an arc whose normal turns by a, the chord rises by about a / 2 (exactly, on a circle); a
+/// point that projects near v but lies far above or below it is on another sheet with the same facing (the
+/// top of the lower lip under the top of the upper one), and would enter the projected triangulation as
+/// v's nearest neighbor.
+inline bool same_sheet(const Vector& nv, const Vector& nw, const Vector& d, double min_cos) {
+  const double c = nv * nw;
+  if (c < min_cos) return false;
+  const double length = std::sqrt(d.squared_length());
+  if (!(length > 0)) return true;
+  const double rise = std::asin(std::min(1., std::abs(nv * d) / length));
+  return rise <= std::acos(std::clamp(c, -1., 1.)) + M_PI / 6;
+}
+
 /// Builds umbrellas, reusing its triangulation between calls (one builder per thread).
 class Umbrella_builder {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
@@ -37,7 +52,7 @@ class Umbrella_builder {
   using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
 
  public:
-  /// Umbrellas over the graph neighbors whose normals agree with the point's (cos >= min_normal_cos).
+  /// Umbrellas over the graph neighbors on the point's sheet (`same_sheet` with min_normal_cos).
   explicit Umbrella_builder(double min_normal_cos) : min_cos_(min_normal_cos) {}
 
   /// v's umbrella; `closed` is false when v lies on the border of its projected neighborhood (an open
@@ -51,8 +66,9 @@ class Umbrella_builder {
     const auto center = dt_.insert(K::Point_2(0, 0));
     center->info() = v;
     for (const auto w : graph.neighbors(v)) {  // in the graph's order: deterministic
-      if (field.normal(v) * field.normal(w) < min_cos_) continue;
-      const Planar x = frame.coordinates(graph.point(w) - graph.point(v));
+      const Vector d = graph.point(w) - graph.point(v);
+      if (!same_sheet(field.normal(v), field.normal(w), d, min_cos_)) continue;
+      const Planar x = frame.coordinates(d);
       const auto handle = dt_.insert(K::Point_2(x.x, x.y));
       if (handle != center) handle->info() = w;  // a point projected onto v itself is dropped
     }

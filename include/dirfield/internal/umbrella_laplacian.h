@@ -1,0 +1,124 @@
+// Internal: the cotangent Laplacian of a point cloud, from its points' umbrellas (the Delaunay triangulation of
+// each point's neighbors projected onto its tangent plane, internal/local_triangulation.h). An edge takes the
+// smaller of its two ends' weights, clamped at 0: every weight is nonnegative, so the discrete maximum
+// principle holds (a harmonic function has no interior extremum). Where a sampling gap brings an umbrella to
+// the edge of its neighborhood, one end can see a sliver triangle the other does not; the mean of the two
+// would let such an edge dominate its row and leave a bump in the solution, the smaller does not. Where the
+// smaller would cut the cloud apart, the mean joins the pieces (see `umbrella_weights`).
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_INTERNAL_UMBRELLA_LAPLACIAN_H
+#define DIRFIELD_INTERNAL_UMBRELLA_LAPLACIAN_H
+
+#include <dirfield/Direction_field.h>
+#include <dirfield/Neighborhood_graph.h>
+#include <dirfield/internal/local_triangulation.h>
+#include <dirfield/internal/parallel.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace dirfield {
+namespace internal {
+
+/// The components of the graph's edges of positive weight (CSR order): a label per vertex, in 0, 1, ...
+inline std::vector<std::uint32_t> positive_components(const Neighborhood_graph& graph, const Large_vector<double>& weight) {
+  using Vertex = Neighborhood_graph::Vertex;
+  constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> label(graph.number_of_vertices(), unset);
+  std::vector<Vertex> queue;
+  std::uint32_t next = 0;
+  for (Vertex seed = 0; seed != label.size(); ++seed) {
+    if (label[seed] != unset) continue;
+    queue.assign(1, seed);
+    label[seed] = next;
+    for (std::size_t head = 0; head != queue.size(); ++head) {
+      std::size_t e = graph.first_edge(queue[head]);
+      for (const Vertex w : graph.neighbors(queue[head]))
+        if (weight[e++] > 0 && label[w] == unset) {
+          label[w] = next;
+          queue.push_back(w);
+        }
+    }
+    ++next;
+  }
+  return label;
+}
+
+/// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas: the smaller of
+/// the two ends' weights (their mean between pieces the smaller would cut apart), clamped at 0.
+template <class ConcurrencyTag>
+Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Direction_field& field, double min_cos,
+                                      std::size_t& open_umbrellas) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  Large_vector<double> local(graph.number_of_edges(), 0.);
+  std::vector<std::uint8_t> open(n, 0);
+  auto edge = [&](Vertex v, Vertex w) {  // the index of edge (v, w): neighbor lists are sorted
+    const auto list = graph.neighbors(v);
+    return graph.first_edge(v) + std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
+  };
+  for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    Umbrella_builder builder(min_cos);
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto v = Vertex(i);
+      bool closed;
+      for (const Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
+        const Planar origin{0, 0};
+        local[edge(v, t.a)] += 0.5 * cotangent(origin, t.pa, t.pb);  // angle at b, opposite edge (v, a)
+        local[edge(v, t.b)] += 0.5 * cotangent(origin, t.pb, t.pa);  // angle at a, opposite edge (v, b)
+      }
+      open[v] = !closed;
+    }
+  });
+  open_umbrellas = std::size_t(std::count(open.begin(), open.end(), std::uint8_t(1)));
+  Large_vector<double> symmetric(local.size(), 0.);
+  for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
+    const auto v = Vertex(i);
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      symmetric[e] = std::max(0., std::min(local[e], local[edge(w, v)]));
+      ++e;
+    }
+  });
+  // Where the sampling's density jumps, the points on one side may see none of the other's in their
+  // umbrellas, and the smaller weights would cut a cluster off the rest (or a point that almost coincides
+  // with another off everything). Every edge between two such pieces takes the mean of its two ends'
+  // weights instead, so the Laplacian is as connected as the umbrellas are.
+  const std::vector<std::uint32_t> piece = positive_components(graph, symmetric);
+  for (Vertex v = 0; v != n; ++v) {
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      if (w > v && piece[v] != piece[w]) {
+        const std::size_t back = edge(w, v);
+        symmetric[e] = symmetric[back] = std::max(0., 0.5 * (local[e] + local[back]));
+      }
+      ++e;
+    }
+  }
+  // A piece still apart (no umbrella around it has positive weight toward it: points on a crease sampled
+  // by rings, duplicates) joins its neighbors whose normals agree by a fixed weight, small against the
+  // cotangent weights of a regular umbrella (about 0.5 to 1).
+  if (n == 0) return symmetric;
+  const std::vector<std::uint32_t> still = positive_components(graph, symmetric);
+  std::vector<std::size_t> piece_size(n, 0);
+  for (const auto p : still) ++piece_size[p];
+  const std::size_t largest = *std::max_element(piece_size.begin(), piece_size.end());
+  for (Vertex v = 0; v != n; ++v) {
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      if (still[v] != still[w] && (piece_size[still[v]] < largest || piece_size[still[w]] < largest) &&
+          field.normal(v) * field.normal(w) >= min_cos)
+        symmetric[e] = symmetric[edge(w, v)] = 0.1;
+      ++e;
+    }
+  }
+  return symmetric;
+}
+
+}  // namespace internal
+}  // namespace dirfield
+
+#endif  // DIRFIELD_INTERNAL_UMBRELLA_LAPLACIAN_H
