@@ -6,7 +6,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash scripts/install-deps.sh --bench
-bash scripts/build.sh graph_build field polar map texture scaling corpus
+bash scripts/build.sh graph_build field polar map texture scaling corpus corpus_fields
 mkdir -p build/bench doc/images
 : > build/bench/results.jsonl
 for b in graph_build field polar map texture; do
@@ -15,5 +15,7 @@ done
 # Normals on every closed mesh of the demo data, against CGAL's spanning tree, and their speed.
 build/release/benchmark/corpus --orientation all | tee -a build/bench/results.jsonl
 build/release/benchmark/corpus --speed | tee -a build/bench/results.jsonl
+# Harmonically guided fields on every closed genus-0 mesh, from 10 random placements each.
+build/release/benchmark/corpus_fields | tee -a build/bench/results.jsonl
 build/release/benchmark/scaling "$@" --table build/bench/scaling.tsv | tee -a build/bench/results.jsonl
 bash scripts/plot-scaling.sh build/bench/scaling.tsv doc/images/scaling.png

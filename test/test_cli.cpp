@@ -463,6 +463,39 @@ TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 13
   CHECK(files == 3);
 }
 
+TEST_CASE("cli: SIGTERM stops a map inside its streamline fan within a second, exit 130, no output file",
+          "[cli][interrupt][data]") {
+  DIRFIELD_REQUIRE_DATA("meshes/camel.off");
+  // The camel's fan, harmonically guided from its head to a hind foot, refines for minutes: the signal
+  // arrives while it traces.
+  const std::string dir = test::scratch_folder("cli_map_interrupt");
+  write_sphere_xyz(dir + "/sphere.xyz", 25000, 5);
+  const std::string map = std::string(DIRFIELD_CLI) + " map " + dirfield_data::file("meshes/camel.off") + " " + dir +
+                          "/sphere.xyz " + dir + "/out.ply --a-source -0.0008,0.441,0.479,0.036 --a-sink " +
+                          "-0.0573,-0.484,-0.448,0.036 --b-source 0,0,1,0.1 --b-sink 0,0,-1,0.1";
+  const pid_t child = fork();
+  REQUIRE(child >= 0);
+  if (child == 0) {
+    std::freopen((dir + "/stderr").c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    execl("/bin/sh", "sh", "-c", ("exec " + map).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  REQUIRE(catches_interrupts(child));
+  std::this_thread::sleep_for(std::chrono::seconds(12));
+  const auto sent = std::chrono::steady_clock::now();
+  kill(child, SIGTERM);
+  int status = 0;
+  waitpid(child, &status, 0);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - sent).count();
+  WARN("map stopped " << seconds << " s after SIGTERM");
+  REQUIRE(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 130);
+  CHECK_THAT(slurp(dir + "/stderr"), Catch::Matchers::EndsWith("dirfield map: interrupted\n"));
+  CHECK(seconds < 1);
+  CHECK_FALSE(std::filesystem::exists(dir + "/out.ply"));
+}
+
 namespace {
 
 /// Whether every float and double of a binary little-endian PLY's vertices is finite (uchar, int too).

@@ -44,7 +44,7 @@ struct Side {
     about_input(cloud, [&] {
       sample = std::make_unique<dirfield::Field_sampler>(run.graph, run.field);
       project = std::make_unique<dirfield::MLS_projection>(run.graph, run.field.normals());
-      const auto np = dirfield::parameters::discontinuities(setup.discontinuities);
+      const auto np = dirfield::parameters::discontinuities(setup.discontinuities).callback(report.progress());
       if (run.harmonic) {  // progress along the streamlines by the area-balanced potential, as prepare_map_surface
         progress = dirfield::area_balanced_potential(run.graph, run.field, run.harmonic->potential);
         progress_sampler = std::make_unique<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>>(
@@ -68,15 +68,21 @@ int run_map_command(const Arguments& args) {
   a.compute(report);
   report.stage("second surface");
   b.compute(report);
+  for (const Side* side : {&a, &b})
+    if (!side->fan->complete() && !side->fan->cancelled())
+      std::cerr << "map: warning: " << side->cloud.filename << ": the streamline fan stopped refining at "
+                << dirfield::default_maximum_fan_lines << " streamlines (the field bends them apart); points between "
+                << "its streamlines are interpolated coarsely\n";
   report.stage("map");
   const dirfield::Surface_map a_to_b(*a.fan, *b.fan);
   for (const std::size_t s : a_to_b.unmatched_sources())
     std::cerr << "map: warning: source " << s << " reaches its sinks in another order on the second surface; its points are unmapped\n";
-  const auto m = dirfield::map_points(a_to_b, a.cloud.indices, dirfield::parameters::point_map(a.cloud.point_map()));
+  const auto m = dirfield::map_points(a_to_b, a.cloud.indices,
+                                     dirfield::parameters::point_map(a.cloud.point_map()).callback(report.progress()));
   report.count("fan_streamlines", double(a.fan->number_of_lines() + b.fan->number_of_lines()));
   report.count("unmapped_points", double(m.unmapped));
 
-  report.stage("write");
+  report.stage("write");  // throws Interrupted if the map was stopped
   const std::size_t n = a.cloud.points.size();
   std::vector<Vector> image(n);
   std::vector<float> theta(n), t(n);

@@ -27,7 +27,9 @@
 // Where two neighbors end at different sinks (or one at none), or their points at equal progress lie
 // farther apart than `fan_spacing` (default a quarter of the sampler's radius), a streamline is added at
 // the middle start angle, until neighbors are less than 1e-5 radians apart; `maximum_fan_lines` (default
-// 100,000) bounds the total, and `complete()` says whether refinement finished within it. A source's
+// `default_maximum_fan_lines`, 20,000, an order of magnitude above what smooth fields need) bounds the total, and `complete()` says whether refinement finished within it. CGAL's `callback`
+// is called after every few dozen streamlines with the share of that bound traced; when it returns false
+// the refinement stops there (`cancelled()`). A source's
 // `sectors` are its runs of streamlines that reach one sink; one narrower than 1e-3 rad (streamlines that
 // passed a saddle within the tracing's noise) is shared by its neighbors.
 //
@@ -62,6 +64,9 @@
 #include <vector>
 
 namespace dirfield {
+
+/// The default of `maximum_fan_lines`: how many streamlines a fan traces at most, over all its sources.
+constexpr std::size_t default_maximum_fan_lines = 20000;
 
 /// Where a point lies: inside a source's sphere, on the way from a source to a sink, inside a sink's
 /// sphere, or nowhere the fan reaches.
@@ -157,7 +162,7 @@ class Streamline_fan {
   static constexpr double reading_radii = 3;
 
   /// Traces the fans of the sources among the named parameter `discontinuities` (with `fan_angles`,
-  /// `fan_spacing`, `maximum_fan_lines`, `line_progress` and trace_streamline's named parameters). The
+  /// `fan_spacing`, `maximum_fan_lines`, `line_progress`, `callback` and trace_streamline's named parameters). The
   /// sampler, the projection and the progress scalar must outlive the fan.
   template <class NamedParameters = parameters::Default_named_parameters>
   Streamline_fan(const FieldSampler& sample, const SurfaceProjection& project,
@@ -169,7 +174,7 @@ class Streamline_fan {
     if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::line_progress_t>::value)
       progress_ = parameters::get_parameter(np, internal_np::line_progress);
     const std::size_t initial = parameters::value_or(np, internal_np::fan_angles, std::size_t(64));
-    const std::size_t budget = parameters::value_or(np, internal_np::maximum_fan_lines, std::size_t(100000));
+    const std::size_t budget = parameters::value_or(np, internal_np::maximum_fan_lines, default_maximum_fan_lines);
     if (!(spacing_ > 0) || !std::isfinite(spacing_)) throw Invalid_input("Streamline_fan: fan_spacing must be positive");
     if (initial < 3) throw Invalid_input("Streamline_fan: fan_angles must be at least 3");
     for (Discontinuity& d : discontinuities_) {
@@ -187,19 +192,29 @@ class Streamline_fan {
     for (std::size_t i = 0; i != discontinuities_.size(); ++i)
       if (is_source(i))
         for (std::size_t m = 0; m != initial; ++m) wanted.emplace_back(i, 2 * M_PI * double(m) / double(initial));
+    const std::function<bool(double)> callback = parameters::progress_callback(np);
     std::size_t total = 0;
     while (!wanted.empty()) {
       if (total + wanted.size() > budget) {
         wanted.resize(budget - std::min(budget, total));
         complete_ = false;
       }
-      std::vector<Fan_line> traced(wanted.size());
-      internal::for_each_block<CGAL::Parallel_if_available_tag>(
-          wanted.size(), 1, [&](std::size_t, std::size_t begin, std::size_t end) {
-            for (std::size_t k = begin; k != end; ++k) traced[k] = trace(wanted[k].first, wanted[k].second, trace_np);
-          });
-      total += traced.size();
-      for (std::size_t k = 0; k != traced.size(); ++k) lines_[wanted[k].first].push_back(std::move(traced[k]));
+      // In chunks, the callback asked between them (on this thread): a chunk of a few dozen streamlines
+      // takes a fraction of a second even on one core, and the lines do not depend on the chunking.
+      constexpr std::size_t chunk = 32;
+      for (std::size_t first = 0; first < wanted.size() && !cancelled_; first += chunk) {
+        const std::size_t last = std::min(wanted.size(), first + chunk);
+        std::vector<Fan_line> traced(last - first);
+        internal::for_each_block<CGAL::Parallel_if_available_tag>(
+            traced.size(), 1, [&](std::size_t, std::size_t begin, std::size_t end) {
+              for (std::size_t k = begin; k != end; ++k)
+                traced[k] = trace(wanted[first + k].first, wanted[first + k].second, trace_np);
+            });
+        total += traced.size();
+        for (std::size_t k = 0; k != traced.size(); ++k) lines_[wanted[first + k].first].push_back(std::move(traced[k]));
+        cancelled_ = callback && !callback(std::min(1., double(total) / double(budget)));
+      }
+      complete_ = complete_ && !cancelled_;
       wanted.clear();
       for (auto& lines : lines_)
         std::sort(lines.begin(), lines.end(), [](const Fan_line& a, const Fan_line& b) { return a.start_angle < b.start_angle; });
@@ -247,6 +262,8 @@ class Streamline_fan {
   }
   /// Whether refinement finished within `maximum_fan_lines`.
   bool complete() const { return complete_; }
+  /// Whether the `callback` stopped the refinement (the fan is then not complete either).
+  bool cancelled() const { return cancelled_; }
   /// Whether some source's angles had to be read on its rim (its streamlines' readings were inconsistent).
   bool angles_read_at_rim() const { return angles_at_rim_; }
   /// The `fan_spacing`: neighbors farther apart than this at equal progress got a streamline between them.
@@ -716,7 +733,7 @@ class Streamline_fan {
   std::vector<Discontinuity> discontinuities_;
   std::vector<internal::Polar_frame> frames_;
   double spacing_ = 0, reading_margin_ = 0;
-  bool complete_ = true, angles_at_rim_ = false;
+  bool complete_ = true, cancelled_ = false, angles_at_rim_ = false;
   std::vector<std::size_t> theta_offset_;  ///< per source: its line with the smallest theta
   std::vector<std::vector<Fan_line>> lines_;  ///< per discontinuity (sources only), in angle order
   std::vector<std::vector<Entry>> sinks_;     ///< per discontinuity (sinks only)

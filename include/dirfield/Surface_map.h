@@ -47,6 +47,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
@@ -305,10 +306,12 @@ struct Mapped_points {
   std::vector<std::uint8_t> mapped;  ///< whether the point has an image
   std::vector<Fan_coordinates> coordinates;  ///< on the first surface
   std::size_t unmapped = 0;  ///< the number of points without an image
+  bool cancelled = false;    ///< the callback stopped it (the points not reached are unmapped)
 };
 
 /// Maps every point of `points` (any kernel, through `point_map` in `np`), in parallel; the same at any
-/// thread count.
+/// thread count. CGAL's `callback` in `np` is called with the share of the points mapped, every few
+/// thousand points; when it returns false the rest stay unmapped (`cancelled`).
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FanA, class FanB, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Mapped_points map_points(const Surface_map<FanA, FanB>& map, const PointRange& points,
@@ -319,16 +322,22 @@ Mapped_points map_points(const Surface_map<FanA, FanB>& map, const PointRange& p
   out.normal.assign(p.size(), internal::Vector(0, 0, 0));
   out.mapped.assign(p.size(), 0);
   out.coordinates.resize(p.size());
-  internal::for_each_block<ConcurrencyTag>(p.size(), 64, [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i != end; ++i) {
-      const Map_image m = map(p[i]);
-      out.coordinates[i] = m.coordinates;
-      if (!m.image) continue;
-      out.image[i] = m.image->point;
-      out.normal[i] = m.image->normal;
-      out.mapped[i] = 1;
-    }
-  });
+  const std::function<bool(double)> callback = parameters::progress_callback(np);
+  constexpr std::size_t chunk = 4096;  // the callback is asked between chunks, on this thread
+  for (std::size_t first = 0; first < p.size() && !out.cancelled; first += chunk) {
+    const std::size_t last = std::min(p.size(), first + chunk);
+    internal::for_each_block<ConcurrencyTag>(last - first, 64, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t i = first + begin; i != first + end; ++i) {
+        const Map_image m = map(p[i]);
+        out.coordinates[i] = m.coordinates;
+        if (!m.image) continue;
+        out.image[i] = m.image->point;
+        out.normal[i] = m.image->normal;
+        out.mapped[i] = 1;
+      }
+    });
+    out.cancelled = callback && !callback(double(last) / double(p.size()));
+  }
   for (const auto mapped : out.mapped) out.unmapped += !mapped;
   return out;
 }
