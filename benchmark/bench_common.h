@@ -64,6 +64,20 @@ inline void reset_peak() {
   std::ofstream("/proc/self/clear_refs") << "5";
 }
 
+/// Reads a benchmark's options: calls `handle(option, next)` for each, where `next()` returns the option's
+/// value (the following argument); `handle` returns false for an option it does not know.
+inline void parse_options(int argc, char** argv,
+                          const std::function<bool(const std::string&, const std::function<std::string()>&)>& handle) {
+  for (int a = 1; a < argc; ++a) {
+    const std::string arg = argv[a];
+    const std::function<std::string()> next = [&]() -> std::string {
+      if (a + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
+      return argv[++a];
+    };
+    if (!handle(arg, next)) throw std::invalid_argument("unknown option " + arg);
+  }
+}
+
 /// Runs `f` `repeats` times; returns the median time in seconds and the largest rise of peak memory (and
 /// that peak itself, the process's resident size).
 struct Measure {

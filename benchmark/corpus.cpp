@@ -137,12 +137,7 @@ void speed(const std::string& name, const std::vector<Point>& points) {
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    auto next = [&]() -> std::string {
-      if (a + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++a];
-    };
+  bench::parse_options(argc, argv, [&](const std::string& arg, const std::function<std::string()>& next) {
     if (arg == "--folder") o.folder = next();
     else if (arg == "--min-vertices") o.min_vertices = std::stoul(next());
     else if (arg == "--samples") o.samples = std::stoul(next());
@@ -152,8 +147,9 @@ Options parse(int argc, char** argv) {
     else if (arg == "--orientation") o.orientation = next();
     else if (arg == "--speed") o.speed = true;
     else if (arg == "--sphere") o.sphere = std::stoul(next());
-    else throw std::invalid_argument("unknown option " + arg);
-  }
+    else return false;
+    return true;
+  });
   return o;
 }
 

@@ -76,20 +76,16 @@ void run(const Corpus_mesh& mesh, const std::string& placement_name, const dirfi
 
 Options parse(int argc, char** argv) {
   Options o;
-  for (int a = 1; a < argc; ++a) {
-    const std::string arg = argv[a];
-    auto next = [&]() -> std::string {
-      if (a + 1 >= argc) throw std::invalid_argument(arg + " needs a value");
-      return argv[++a];
-    };
+  bench::parse_options(argc, argv, [&](const std::string& arg, const std::function<std::string()>& next) {
     if (arg == "--folder") o.folder = next();
     else if (arg == "--min-vertices") o.min_vertices = std::stoul(next());
     else if (arg == "--placements") o.placements = std::stoul(next());
     else if (arg == "--seed") o.seed = unsigned(std::stoul(next()));
     else if (arg == "--only") o.only = next();
     else if (arg == "--normals") o.normals = next();
-    else throw std::invalid_argument("unknown option " + arg);
-  }
+    else return false;
+    return true;
+  });
   if (o.normals != "mesh" && o.normals != "estimated" && o.normals != "both")
     throw std::invalid_argument("--normals takes mesh, estimated or both");
   return o;

@@ -418,6 +418,18 @@ bool catches_interrupts(pid_t pid) {
   return false;
 }
 
+/// Starts `command` through sh in a child process, its stderr to `stderr_file` and its stdout discarded.
+pid_t spawn(const std::string& command, const std::string& stderr_file) {
+  const pid_t child = fork();
+  if (child == 0) {
+    std::freopen(stderr_file.c_str(), "w", stderr);
+    std::freopen("/dev/null", "w", stdout);
+    execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return child;
+}
+
 }  // namespace
 
 TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 130 and no output file", "[cli][interrupt]") {
@@ -440,14 +452,8 @@ TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 13
   // the program is ready to catch it.
   for (const int delay_ms : {200, 1500}) {
     INFO("SIGINT after " << delay_ms << " ms");
-    const pid_t child = fork();
+    const pid_t child = spawn(field, dir + "/stderr");
     REQUIRE(child >= 0);
-    if (child == 0) {
-      std::freopen((dir + "/stderr").c_str(), "w", stderr);
-      std::freopen("/dev/null", "w", stdout);
-      execl("/bin/sh", "sh", "-c", ("exec " + field).c_str(), static_cast<char*>(nullptr));
-      _exit(127);
-    }
     REQUIRE(catches_interrupts(child));
     std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     kill(child, SIGINT);
@@ -473,14 +479,8 @@ TEST_CASE("cli: SIGTERM stops a map inside its streamline fan within a second, e
   const std::string map = std::string(DIRFIELD_CLI) + " map " + dirfield_data::file("meshes/camel.off") + " " + dir +
                           "/sphere.xyz " + dir + "/out.ply --a-source -0.0008,0.441,0.479,0.036 --a-sink " +
                           "-0.0573,-0.484,-0.448,0.036 --b-source 0,0,1,0.1 --b-sink 0,0,-1,0.1";
-  const pid_t child = fork();
+  const pid_t child = spawn(map, dir + "/stderr");
   REQUIRE(child >= 0);
-  if (child == 0) {
-    std::freopen((dir + "/stderr").c_str(), "w", stderr);
-    std::freopen("/dev/null", "w", stdout);
-    execl("/bin/sh", "sh", "-c", ("exec " + map).c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
   REQUIRE(catches_interrupts(child));
   std::this_thread::sleep_for(std::chrono::seconds(12));
   const auto sent = std::chrono::steady_clock::now();

@@ -28,7 +28,8 @@
 // guarantee above carries on point clouds.
 //
 // Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 4,000,000 free
-// points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10).
+// points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10), and also
+// where the factorization fails (`Harmonic_guidance::direct` then says false).
 // Components of the Laplacian with no source and no sink get u = 0.5 and no direction (the result counts them);
 // at least one source and one sink are required.
 //
@@ -147,16 +148,22 @@ inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Larg
 /// incomplete one.
 class Laplace_solver {
  public:
+  /// Factors `matrix` if `direct`; where that fails (a pivot lost to rounding), conjugate gradients instead
+  /// (`direct()` then says false).
   Laplace_solver(const Eigen::SparseMatrix<double>& matrix, bool direct) : direct_(direct) {
     if (direct_) {
       cholesky_.compute(matrix);
-      if (cholesky_.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
-    } else {
+      direct_ = cholesky_.info() == Eigen::Success;
+    }
+    if (!direct_) {
       gradients_.setTolerance(1e-10);
       gradients_.setMaxIterations(20000);
       gradients_.compute(matrix);
+      if (gradients_.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
     }
   }
+
+  bool direct() const { return direct_; }
 
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess) {
     if (direct_) return cholesky_.solve(rhs);
@@ -345,6 +352,7 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
   std::vector<internal::Double_double> u(n, 0.5);
   if (system.unknowns > 0) {
     internal::Laplace_solver solver(system.matrix, result.direct);
+    result.direct = solver.direct();
     Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
     free = solver.solve(internal::boundary_terms(graph, weight, system, boundary), free);
     // The logarithm inside the discontinuities, then the free points again: the flux settles in two rounds.

@@ -47,6 +47,9 @@ inline std::vector<std::uint32_t> positive_components(const Neighborhood_graph& 
   return label;
 }
 
+/// The largest cotangent an umbrella angle contributes (that of about half a degree).
+constexpr double maximum_cotangent = 100;
+
 /// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas: the smaller of
 /// the two ends' weights (their mean between pieces the smaller would cut apart), clamped at 0.
 template <class ConcurrencyTag>
@@ -67,8 +70,10 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
       bool closed;
       for (const Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
         const Planar origin{0, 0};
-        local[edge(v, t.a)] += 0.5 * cotangent(origin, t.pa, t.pb);  // angle at b, opposite edge (v, a)
-        local[edge(v, t.b)] += 0.5 * cotangent(origin, t.pb, t.pa);  // angle at a, opposite edge (v, b)
+        // Capped: an angle under half a degree comes from collinear samples (a ring, a straight crease),
+        // and its cotangent would swamp the row and the factorization's precision.
+        local[edge(v, t.a)] += 0.5 * std::min(cotangent(origin, t.pa, t.pb), maximum_cotangent);  // angle at b
+        local[edge(v, t.b)] += 0.5 * std::min(cotangent(origin, t.pb, t.pa), maximum_cotangent);  // angle at a
       }
       open[v] = !closed;
     }
