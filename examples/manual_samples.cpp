@@ -15,7 +15,9 @@
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_angle.h>
 #include <dirfield/harmonic_guidance.h>
+#include <dirfield/harmonic_map.h>
 #include <dirfield/initial_directions.h>
 #include <dirfield/iso_contours.h>
 #include <dirfield/polar_parameterization.h>
@@ -159,6 +161,12 @@ void travel_samples(std::vector<Point_with_normal>& points) {
   std::cout << "vertex 0: r " << polar.r[0] << ", theta " << polar.theta[0] << "; " << polar.without_sink
             << " points reach no sink; " << contours.contours.size() << " iso-contours\n";
   //! [polar]
+
+  //! [harmonic angle]
+  const auto harmonic = dirfield::harmonic_guidance(graph, field, params::discontinuities(poles));
+  const auto angle = dirfield::harmonic_angle(graph, field, params::discontinuities(poles));
+  std::cout << "vertex 0: u " << harmonic.potential[0] << ", theta " << angle.theta[0] << "\n";
+  //! [harmonic angle]
 }
 
 void map_sample(std::vector<Point_with_normal>& a_points, std::vector<Point_with_normal>& b_points) {
@@ -175,6 +183,16 @@ void map_sample(std::vector<Point_with_normal>& a_points, std::vector<Point_with
   std::cout << m.unmapped << " unmapped; " << a.spurious.size() + b.spurious.size() << " spurious singularities\n";
   //! [map]
   std::cout << "map: point 0 at height " << a_points[0].first.z() << " gets " << height_on_a[0] << "\n";
+
+  //! [harmonic map]
+  const auto chart = [&](std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds) {
+    const auto f = dirfield::compute_direction_field(points, np.discontinuities(ds).guidance(dirfield::Guidance::harmonic));
+    return dirfield::harmonic_chart(f.graph, f.field, *f.harmonic, params::discontinuities(ds));
+  };
+  const dirfield::Harmonic_chart chart_a = chart(a_points, poles), chart_b = chart(b_points, b_poles);
+  const dirfield::Mapped_points h = dirfield::map_points(chart_a, chart_b, a_points, np);
+  std::cout << "harmonic map: " << h.unmapped << " unmapped, point 0 onto " << h.image[0] << "\n";
+  //! [harmonic map]
 }
 
 void texture_sample(std::vector<Point_with_normal>& points, const std::string& out) {

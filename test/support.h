@@ -4,6 +4,7 @@
 
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield_data.h>
+#include <sphere_samples.h>
 
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/property_map.h>
@@ -47,17 +48,7 @@ inline std::vector<std::set<std::size_t>> neighbor_sets(const dirfield::Neighbor
 /// n points uniformly distributed on the sphere of radius r around c (seeded), with exact outward normals.
 inline std::vector<Point_with_normal> sphere_samples(std::size_t n, unsigned seed, double r = 1,
                                                      Point c = Point(0, 0, 0)) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> gauss;
-  std::vector<Point_with_normal> out;
-  out.reserve(n);
-  while (out.size() < n) {
-    const Vector d(gauss(rng), gauss(rng), gauss(rng));
-    const double len = std::sqrt(d.squared_length());
-    if (len < 1e-9) continue;
-    out.emplace_back(c + d * (r / len), d / len);
-  }
-  return out;
+  return dirfield_programs::sphere_samples<Point, Vector>(n, seed, r, c);
 }
 
 /// n points uniform in the cube [0, side]^3 (seeded).

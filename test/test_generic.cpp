@@ -7,6 +7,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/estimate_normals.h>
+#include <dirfield/harmonic_map.h>
 #include <dirfield/synthesize_texture.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -30,6 +31,9 @@ struct Outcome {
   std::vector<double> potential;
   std::vector<std::array<std::uint8_t, 3>> colors;  ///< a texture synthesized on that field
   std::vector<test::Vector> exact, multiresolution;  ///< the other field methods' directions
+  std::vector<double> theta;                          ///< the harmonic chart's angle
+  double self_map = 0;                                ///< the farthest a sample moves, mapped by its chart onto itself
+  std::size_t unmapped = 0;
   std::size_t read_back = 0;
 };
 
@@ -54,6 +58,14 @@ void guided_field(PointRange& points, const NP& np, Outcome& out) {
       directions[other.graph.input_index(v)] = test::Vector(d.x(), d.y(), d.z());
     }
   }
+  // The harmonic chart, and the map of the points (through the user's property map) by it onto itself.
+  const auto chart = dirfield::harmonic_chart(result.graph, result.field, *result.harmonic, np.discontinuities(test::poles(0.2)));
+  const auto self = dirfield::map_points(chart, chart, points, np);
+  out.unmapped = self.unmapped;
+  const auto input = dirfield::internal::copy_points(points, np);
+  for (std::size_t i = 0; i != points.size(); ++i)
+    out.self_map = std::max(out.self_map, std::sqrt(CGAL::squared_distance(self.image[i], input[i])));
+  out.theta.resize(points.size());
   out.directions.resize(points.size());
   out.potential.resize(points.size());
   out.colors.resize(points.size());
@@ -61,6 +73,7 @@ void guided_field(PointRange& points, const NP& np, Outcome& out) {
     const auto& d = result.field.direction(v);
     out.directions[result.graph.input_index(v)] = test::Vector(d.x(), d.y(), d.z());
     out.potential[result.graph.input_index(v)] = result.harmonic->potential[v];
+    out.theta[result.graph.input_index(v)] = chart.theta(v);
     out.colors[result.graph.input_index(v)] = texture.color[v];
   }
 }
@@ -105,8 +118,14 @@ void check_same_field(const Outcome& a, const Outcome& reference, double toleran
     worst = std::max(worst, test::angle_degrees(a.multiresolution[i], reference.multiresolution[i]));
     potential = std::max(potential, std::abs(a.potential[i] - reference.potential[i]));
   }
+  double theta = 0;
+  for (std::size_t i = 0; i != a.theta.size(); ++i)
+    theta = std::max(theta, std::abs(std::remainder(a.theta[i] - reference.theta[i], 2 * M_PI)) * 180 / M_PI);
   CHECK(worst < tolerance_degrees);
   CHECK(potential < tolerance_degrees / 100);
+  CHECK(theta < tolerance_degrees);
+  CHECK(a.unmapped == 0);
+  CHECK(a.self_map < 1e-9);
   // The texture: the same where the fields agree to rounding; otherwise (float input) only valid.
   const bool from_exemplar = std::all_of(a.colors.begin(), a.colors.end(), [](const auto& c) {
     return c[0] % 16 == 0 && c[1] % 16 == 0 && c[2] == 255;

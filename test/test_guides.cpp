@@ -5,6 +5,7 @@
 
 #include <dirfield/estimate_normals.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_angle.h>
 #include <dirfield/harmonic_guidance.h>
 #include <dirfield/initial_directions.h>
 #include <dirfield/principal_curvatures.h>
@@ -12,6 +13,8 @@
 #include <dirfield/relax_directions.h>
 
 #include <CGAL/property_map.h>
+
+#include <complex>
 
 using test::Point_with_normal;
 using Vertex = dirfield::Neighborhood_graph::Vertex;
@@ -65,6 +68,31 @@ std::string describe(const std::vector<dirfield::Singularity>& singularities, co
     out << " [" << s.position << " index " << s.index << (s.measured_on_loop ? "" : ", one ring only")
         << (dirfield::at_discontinuity(s, ds, margin) ? ", at a discontinuity" : "") << "]";
   return out.str();
+}
+
+/// A tube of radius r and the given length along z, closed by hemispheres, sampled uniformly by area (seeded),
+/// with exact normals.
+std::vector<Point_with_normal> dead_end_tube(double r, double length, int count) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> uniform(0, 1);
+  std::vector<Point_with_normal> tube;
+  const double side = 2 * M_PI * r * length, cap = 2 * M_PI * r * r;
+  for (int i = 0; i != count; ++i) {
+    const double t = 2 * M_PI * uniform(rng), pick = uniform(rng) * (side + 2 * cap);
+    test::Vector normal;
+    double z;
+    if (pick < side) {
+      normal = test::Vector(std::cos(t), std::sin(t), 0);
+      z = length * uniform(rng);
+    } else {  // a hemisphere, uniform by area: its height is uniform
+      const double h = uniform(rng), ring = std::sqrt(1 - h * h);
+      const bool top = pick < side + cap;
+      normal = test::Vector(ring * std::cos(t), ring * std::sin(t), top ? h : -h);
+      z = top ? length : 0;
+    }
+    tube.emplace_back(test::Point(r * normal.x(), r * normal.y(), z + r * normal.z()), normal);
+  }
+  return tube;
 }
 
 }  // namespace
@@ -195,25 +223,7 @@ TEST_CASE("guides: harmonic guidance follows the gradient to the end of a dead e
   // faster-decaying modes, so its gradient runs at 45 degrees to the axis, along cos(theta) z + sin(theta)
   // theta-hat, all the way up: at z = 1.8 the variation is exp(-36), below a double's resolution of u.
   const double r = 0.05, length = 2;
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> uniform(0, 1);
-  std::vector<Point_with_normal> tube;
-  const double side = 2 * M_PI * r * length, cap = 2 * M_PI * r * r;
-  for (int i = 0; i != 9000; ++i) {
-    const double t = 2 * M_PI * uniform(rng), pick = uniform(rng) * (side + 2 * cap);
-    test::Vector normal;
-    double z;
-    if (pick < side) {
-      normal = test::Vector(std::cos(t), std::sin(t), 0);
-      z = length * uniform(rng);
-    } else {  // a hemisphere, uniform by area: its height is uniform
-      const double h = uniform(rng), ring = std::sqrt(1 - h * h);
-      const bool top = pick < side + cap;
-      normal = test::Vector(ring * std::cos(t), ring * std::sin(t), top ? h : -h);
-      z = top ? length : 0;
-    }
-    tube.emplace_back(test::Point(r * normal.x(), r * normal.y(), z + r * normal.z()), normal);
-  }
+  const std::vector<Point_with_normal> tube = dead_end_tube(r, length, 9000);
   const std::vector<dirfield::Discontinuity> ds = {dirfield::Discontinuity::source(test::Point(r, 0, 0.1), 0.02),
                                                    dirfield::Discontinuity::sink(test::Point(-r, 0, 0.1), 0.02)};
   const auto graph = dirfield::build_neighborhood_graph(tube, params::point_map(pm));
@@ -248,6 +258,93 @@ TEST_CASE("guides: harmonic guidance follows the gradient to the end of a dead e
     for (Vertex v = 0; v != graph.number_of_vertices(); ++v) guided.set_direction(v, harmonic.guide.direction[v]);
     return guided;
   }()), ds, graph.radius()) == 0);
+}
+
+TEST_CASE("guides: the harmonic angle on the sphere is the potential's conjugate", "[guides][angle]") {
+  // A point source at a and a point sink at the north pole b: by conformal invariance the potential is
+  // log |s(x) - s(a)| and its conjugate arg(s(x) - s(a)), s the stereographic projection from b (which turns
+  // the orientation about the outward normal over: the angle counter-clockwise about it is -arg).
+  const auto samples = test::sphere_samples(20000, 21);
+  const test::Point a(0.48, -0.36, -0.8), b(0, 0, 1);
+  const std::vector<dirfield::Discontinuity> ds = {dirfield::Discontinuity::source(a, 0.05),
+                                                   dirfield::Discontinuity::sink(b, 0.05)};
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+  const dirfield::Harmonic_angle angle = dirfield::harmonic_angle(graph, field, params::discontinuities(ds));
+  CHECK(angle.direct);
+  CHECK(angle.residual < 1e-20);
+  CHECK(std::count(angle.solved.begin(), angle.solved.end(), 1) == std::ptrdiff_t(samples.size()));
+  const auto stereographic = [](const test::Point& p) { return std::complex<double>(p.x(), p.y()) / (1 - p.z()); };
+  std::vector<double> difference;  // theta minus the analytic angle, away from the discs
+  double c = 0, s = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const auto& p = graph.point(v);
+    CHECK((angle.theta[v] >= 0 && angle.theta[v] < 2 * M_PI));
+    if (CGAL::squared_distance(p, a) < 0.3 * 0.3 || CGAL::squared_distance(p, b) < 0.3 * 0.3) continue;
+    difference.push_back(angle.theta[v] + std::arg(stereographic(p) - stereographic(a)));
+    c += std::cos(difference.back());
+    s += std::sin(difference.back());
+  }
+  const double offset = std::atan2(s, c);
+  std::vector<double> error;
+  for (const double d : difference) error.push_back(std::abs(std::remainder(d - offset, 2 * M_PI)) * 180 / M_PI);
+  WARN("harmonic angle, sphere 20k, source at (0.48, -0.36, -0.8), sink at the north pole: "
+       << test::mean(error) << " degrees from the analytic conjugate on average, "
+       << *std::max_element(error.begin(), error.end()) << " at worst (beyond 0.3 of the centers); cut of "
+       << angle.cut.size() << " vertices, " << angle.crossing_edges << " edges across it; h = " << graph.radius());
+  // The angle's singular points sit within a graph radius h of the centers (the cut ends between samples), which
+  // turns the angle at distance 0.3 by at most atan(h / 0.3).
+  CHECK(test::mean(error) <= 1);
+  CHECK(*std::max_element(error.begin(), error.end()) <= std::atan2(graph.radius(), 0.3) * 180 / M_PI);
+  const std::vector<dirfield::Discontinuity> source_only = {ds[0]};
+  CHECK_THROWS_AS(dirfield::harmonic_angle(graph, field, params::discontinuities(source_only)), dirfield::Invalid_input);
+}
+
+TEST_CASE("guides: the harmonic angle and the potential keep a dead end's orientation to its tip", "[guides][dead end]") {
+  // The capped tube of the test above, 60 radii long, the source and the sink at its base: up it the
+  // potential and its conjugate vary as exp(-z / r) (at z = 2.6, exp(-52)), far below a double's resolution of
+  // their values. Their local Jacobian with respect to (arc length around, height), fitted by least squares
+  // over each point's neighbors from double-double differences, must keep the orientation everywhere: the
+  // map (u, theta) stays one to one up the whole dead end.
+  const double r = 0.05, length = 3;
+  const std::vector<Point_with_normal> tube = dead_end_tube(r, length, 13500);
+  const std::vector<dirfield::Discontinuity> ds = {dirfield::Discontinuity::source(test::Point(r, 0, 0.1), 0.02),
+                                                   dirfield::Discontinuity::sink(test::Point(-r, 0, 0.1), 0.02)};
+  const auto graph = dirfield::build_neighborhood_graph(tube, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(tube, graph, params::point_map(pm).normal_map(nm));
+  const auto harmonic = dirfield::harmonic_guidance(graph, field, params::discontinuities(ds));
+  const auto angle = dirfield::harmonic_angle(graph, field, params::discontinuities(ds));
+  const auto jacobian_sign = [&](Vertex v, bool split) {
+    const auto& p = graph.point(v);
+    const double phi = std::atan2(p.y(), p.x());
+    double b00 = 0, b01 = 0, b10 = 0, b11 = 0;  // sum of (ds, dz) (du, dtheta)^T: its determinant's sign is J's
+    for (const Vertex w : graph.neighbors(v)) {
+      const auto& q = graph.point(w);
+      const double arc = r * std::remainder(std::atan2(q.y(), q.x()) - phi, 2 * M_PI), dz = q.z() - p.z();
+      double du = harmonic.potential[w] - harmonic.potential[v], dt = angle.theta[w] - angle.theta[v];
+      if (split) {
+        du += harmonic.potential_low[w] - harmonic.potential_low[v];
+        dt += angle.theta_low[w] - angle.theta_low[v];
+      }
+      dt = std::remainder(dt, 2 * M_PI);
+      b00 += arc * du, b01 += arc * dt, b10 += dz * du, b11 += dz * dt;
+    }
+    const double det = b00 * b11 - b01 * b10;
+    return det > 0 ? 1 : det < 0 ? -1 : 0;
+  };
+  std::size_t counted = 0, kept = 0, rounded_undecided = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    if (graph.point(v).z() < 0.4 || graph.point(v).z() > length - 0.4) continue;
+    ++counted;
+    kept += jacobian_sign(v, true) > 0;
+    rounded_undecided += jacobian_sign(v, false) == 0;
+  }
+  WARN("harmonic angle, dead-end tube of 60 radii: " << kept << " of " << counted
+       << " points between z = 0.4 and 2.6 keep the orientation of (u, theta); from the values rounded to doubles "
+       << rounded_undecided << " have a zero Jacobian");
+  CHECK(counted > 9000);
+  CHECK(kept == counted);
+  CHECK(rounded_undecided > counted / 4);  // what the double-double low parts resolve
 }
 
 TEST_CASE("guides: principal curvatures of a cylinder", "[guides][curvature]") {

@@ -5,6 +5,8 @@
 
 #include <dirfield/Surface_map.h>
 #include <dirfield/area_balanced_potential.h>
+#include <dirfield/compute_direction_field.h>
+#include <dirfield/harmonic_map.h>
 #include <dirfield/prepare_map_surface.h>
 
 #include <bunny_and_sphere.h>
@@ -209,6 +211,68 @@ TEST_CASE("map: the Stanford bunny onto the unit sphere", "[map][data]") {
   const double close = dirfield_programs::round_trip_share(vertices, m, back, 0.01 * data.diagonal());
   WARN("round trip within 1% of the diagonal: " << 100 * close << "% of the points");
   CHECK(close >= 0.999);
+}
+
+TEST_CASE("map: the harmonic map takes the bunny onto spheres and placements its fan map folded on", "[map][data][harmonic]") {
+  DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
+  DIRFIELD_REQUIRE_DATA("points_3/sphere_20k_normal.xyz");  // read by the shared setup
+  static dirfield_programs::Bunny_and_sphere<test::K> data;  // read once for all sections
+  auto& bunny = data.bunny;
+  std::vector<dirfield::Discontinuity> on_bunny = data.on_bunny(1);
+  double radius = 3;
+  std::size_t samples = 25000;
+  SECTION("the test's source and sink, onto a sphere of radius 3 with 25,000 random samples") {}
+  SECTION("the source on the highest point (an ear's tip), onto the same sphere") {
+    std::size_t top = 0;
+    for (std::size_t i = 0; i != data.vertices.size(); ++i)
+      if (data.vertices[i].y() > data.vertices[top].y()) top = i;
+    on_bunny[0] = dirfield::Discontinuity::source(data.vertices[top], 0.05).with_reference(test::Vector(0, 0, 1));
+  }
+  SECTION("the test's source and sink, onto a sphere of radius 0.5 with 100,000 random samples") {
+    radius = 0.5;
+    samples = 100000;
+  }
+  auto sphere = test::sphere_samples(samples, 7, radius);
+  const std::vector<dirfield::Discontinuity> on_sphere = {
+      dirfield::Discontinuity::source(test::Point(0, radius, 0), 0.1 * radius).with_reference(test::Vector(0, 0, 1)),
+      dirfield::Discontinuity::sink(test::Point(0, -radius, 0), 0.1 * radius)};
+  const auto chart = [](std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds) {
+    const auto f = dirfield::compute_direction_field(points, params::point_map(pm).normal_map(nm).discontinuities(ds).guidance(dirfield::Guidance::harmonic));
+    return dirfield::harmonic_chart(f.graph, f.field, *f.harmonic, params::discontinuities(ds));
+  };
+  const dirfield::Harmonic_chart a = chart(bunny, on_bunny), b = chart(sphere, on_sphere);
+  const auto m = dirfield::map_points(a, b, bunny, params::point_map(pm));
+  const auto cover = dirfield_programs::sphere_cover(data.vertices, data.faces, m, on_bunny);
+  std::vector<test::Point> images;
+  for (const auto& q : m.image) images.emplace_back(q.x(), q.y(), q.z());
+  const auto back = dirfield::map_points(b, a, images);
+  const double close = dirfield_programs::round_trip_share(data.vertices, m, back, 0.01 * data.diagonal());
+  WARN("harmonic map, bunny onto the sphere of radius " << radius << " (" << samples << " samples): " << m.unmapped
+       << " unmapped, " << cover.flipped << " of " << cover.triangles << " triangles flipped, " << cover.flipped_outside
+       << " outside the discs; areas / 4 pi: signed " << cover.signed_area << ", unsigned " << cover.unsigned_area
+       << "; round trip within 1% of the diagonal: " << 100 * close << "%");
+  CHECK(m.unmapped == 0);
+  CHECK(double(cover.flipped) <= 0.001 * double(cover.triangles));
+  CHECK(cover.flipped_outside == 0);
+  CHECK(std::abs(cover.signed_area - 1) <= 0.01);
+  CHECK(std::abs(cover.unsigned_area - 1) <= 0.02);
+  CHECK(close >= 0.999);
+}
+
+TEST_CASE("map: a harmonic chart whose coordinates collapse maps nothing and says so", "[map][harmonic][errors]") {
+  // Every sample at the same canonical point (no coordinates to tell them apart): no triangulation, every
+  // point reported unmapped, no crash; coordinates that are not finite are refused.
+  auto samples = test::sphere_samples(500, 3);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+  const dirfield::internal::Large_vector<double> half(samples.size(), 0.5), zero(samples.size(), 0.);
+  const dirfield::Harmonic_chart flat(graph, field, half, zero);
+  CHECK(flat.faces().empty());
+  const auto m = dirfield::map_points(flat, flat, samples, params::point_map(pm));
+  CHECK(m.unmapped == samples.size());
+  dirfield::internal::Large_vector<double> bad = half;
+  bad[7] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(dirfield::Harmonic_chart(graph, field, bad, zero), dirfield::Invalid_input);
 }
 
 TEST_CASE("map: the area-balanced potential keeps the level sets and labels them by the area below", "[map][balance]") {

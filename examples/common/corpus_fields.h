@@ -106,20 +106,23 @@ inline Placement longest_axis_placement(const Corpus_mesh& mesh) {
   return p;
 }
 
+/// Whether vertex v of `mesh` lies within `margin` of a discontinuity's disc.
+inline bool near_discontinuity(const Corpus_mesh& mesh, std::uint32_t v,
+                               const std::vector<dirfield::Discontinuity>& discontinuities, double margin) {
+  const auto& p = mesh.vertices[v];
+  for (const auto& d : discontinuities) {
+    const double reach = d.radius + margin;
+    if (CGAL::squared_distance(dirfield::internal::Point(p.x(), p.y(), p.z()), d.center) <= reach * reach) return true;
+  }
+  return false;
+}
+
 /// The triangles of `mesh` around which the vector field `direction` (per vertex, tangent) turns, none of
 /// whose corners lies within `margin` of a discontinuity's disc.
 template <class VectorArray>
 std::size_t mesh_singularities(const Corpus_mesh& mesh, const VectorArray& direction,
                                const std::vector<dirfield::Discontinuity>& discontinuities, double margin) {
-  const auto near_disc = [&](std::uint32_t v) {
-    const auto& p = mesh.vertices[v];
-    for (const auto& d : discontinuities) {
-      const double reach = d.radius + margin;
-      if (CGAL::squared_distance(dirfield::internal::Point(p.x(), p.y(), p.z()), d.center) <= reach * reach)
-        return true;
-    }
-    return false;
-  };
+  const auto near_disc = [&](std::uint32_t v) { return near_discontinuity(mesh, v, discontinuities, margin); };
   const auto wrap = [](double a) { return a - 2 * M_PI * std::round(a / (2 * M_PI)); };
   std::size_t count = 0;
   for (std::size_t t = 0; t != mesh.triangles.size(); ++t) {
@@ -144,6 +147,38 @@ std::size_t mesh_singularities(const Corpus_mesh& mesh, const VectorArray& direc
     count += std::abs(turn) > M_PI;
   }
   return count;
+}
+
+/// A coordinate per mesh vertex in double-double: value + low part.
+struct Split_values {
+  std::vector<double> value, low;
+  double difference(std::uint32_t from, std::uint32_t to) const { return (value[to] - value[from]) + (low[to] - low[from]); }
+};
+
+/// How the mesh's triangles fare under polar coordinates (t, theta): turned over (their image, with theta's
+/// differences taken across the cut the short way, is clockwise where the mesh winds counter-clockwise about
+/// the outward normal), of zero area (the coordinates do not tell their corners apart), and judged (no corner
+/// within `margin` of a discontinuity's disc).
+struct Coordinate_flips {
+  std::size_t flipped = 0, degenerate = 0, judged = 0;
+};
+
+inline Coordinate_flips coordinate_flips(const Corpus_mesh& mesh, const Split_values& t, const Split_values& theta,
+                                         const std::vector<dirfield::Discontinuity>& discontinuities, double margin) {
+  const auto wrap = [](double a) { return a - 2 * M_PI * std::round(a / (2 * M_PI)); };
+  Coordinate_flips out;
+  for (const auto& f : mesh.triangles) {
+    if (near_discontinuity(mesh, f[0], discontinuities, margin) || near_discontinuity(mesh, f[1], discontinuities, margin) ||
+        near_discontinuity(mesh, f[2], discontinuities, margin))
+      continue;
+    ++out.judged;
+    const double t1 = t.difference(f[0], f[1]), t2 = t.difference(f[0], f[2]);
+    const double a1 = wrap(theta.difference(f[0], f[1])), a2 = wrap(theta.difference(f[0], f[2]));
+    const double area = t1 * a2 - t2 * a1;
+    out.flipped += area < 0;
+    out.degenerate += area == 0;
+  }
+  return out;
 }
 
 }  // namespace dirfield_programs

@@ -309,6 +309,34 @@ struct Mapped_points {
   bool cancelled = false;    ///< the callback stopped it (the points not reached are unmapped)
 };
 
+namespace internal {
+
+/// The points of `points` (through `point_map` in `np`) mapped by `map_one(p, out, i)`, which fills entry i of
+/// `out` for point p, in parallel; the same at any thread count. CGAL's `callback` in `np` is called with the
+/// share of the points mapped, every few thousand points; when it returns false the rest stay unmapped.
+template <class ConcurrencyTag, class PointRange, class NamedParameters, class MapOne>
+Mapped_points map_in_chunks(const PointRange& points, const NamedParameters& np, const MapOne& map_one) {
+  const Point_array p = copy_points(points, np);
+  Mapped_points out;
+  out.image = p;
+  out.normal.assign(p.size(), Vector(0, 0, 0));
+  out.mapped.assign(p.size(), 0);
+  out.coordinates.resize(p.size());
+  const std::function<bool(double)> callback = parameters::progress_callback(np);
+  constexpr std::size_t chunk = 4096;  // the callback is asked between chunks, on this thread
+  for (std::size_t first = 0; first < p.size() && !out.cancelled; first += chunk) {
+    const std::size_t last = std::min(p.size(), first + chunk);
+    for_each_block<ConcurrencyTag>(last - first, 64, [&](std::size_t, std::size_t begin, std::size_t end) {
+      for (std::size_t i = first + begin; i != first + end; ++i) map_one(p[i], out, i);
+    });
+    out.cancelled = callback && !callback(double(last) / double(p.size()));
+  }
+  for (const auto mapped : out.mapped) out.unmapped += !mapped;
+  return out;
+}
+
+}  // namespace internal
+
 /// Maps every point of `points` (any kernel, through `point_map` in `np`), in parallel; the same at any
 /// thread count. CGAL's `callback` in `np` is called with the share of the points mapped, every few
 /// thousand points; when it returns false the rest stay unmapped (`cancelled`).
@@ -316,30 +344,14 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FanA, cl
           class NamedParameters = parameters::Default_named_parameters>
 Mapped_points map_points(const Surface_map<FanA, FanB>& map, const PointRange& points,
                          const NamedParameters& np = parameters::default_values()) {
-  const internal::Point_array p = internal::copy_points(points, np);
-  Mapped_points out;
-  out.image = p;
-  out.normal.assign(p.size(), internal::Vector(0, 0, 0));
-  out.mapped.assign(p.size(), 0);
-  out.coordinates.resize(p.size());
-  const std::function<bool(double)> callback = parameters::progress_callback(np);
-  constexpr std::size_t chunk = 4096;  // the callback is asked between chunks, on this thread
-  for (std::size_t first = 0; first < p.size() && !out.cancelled; first += chunk) {
-    const std::size_t last = std::min(p.size(), first + chunk);
-    internal::for_each_block<ConcurrencyTag>(last - first, 64, [&](std::size_t, std::size_t begin, std::size_t end) {
-      for (std::size_t i = first + begin; i != first + end; ++i) {
-        const Map_image m = map(p[i]);
-        out.coordinates[i] = m.coordinates;
-        if (!m.image) continue;
-        out.image[i] = m.image->point;
-        out.normal[i] = m.image->normal;
-        out.mapped[i] = 1;
-      }
-    });
-    out.cancelled = callback && !callback(double(last) / double(p.size()));
-  }
-  for (const auto mapped : out.mapped) out.unmapped += !mapped;
-  return out;
+  return internal::map_in_chunks<ConcurrencyTag>(points, np, [&](const internal::Point& p, Mapped_points& out, std::size_t i) {
+    const Map_image m = map(p);
+    out.coordinates[i] = m.coordinates;
+    if (!m.image) return;
+    out.image[i] = m.image->point;
+    out.normal[i] = m.image->normal;
+    out.mapped[i] = 1;
+  });
 }
 
 namespace internal {

@@ -68,6 +68,9 @@ enum class Harmonic_solver { automatic, direct, iterative };
 struct Harmonic_guidance {
   /// per vertex: 0 on the sources' rims, 1 on the sinks', the logarithm of the distance inside them
   internal::Large_vector<double> potential;
+  /// per vertex: what `potential` rounded off, the potential being `potential + potential_low` in double-double
+  /// (in a limb far from every source and sink it varies below a double's resolution)
+  internal::Large_vector<double> potential_low;
   Guide guide;                               ///< the potential's normalized tangential gradient (symmetry 1)
   std::size_t boundary_points = 0;           ///< points inside a source or a sink
   std::size_t components_without_boundary = 0;  ///< components with no source and no sink (u = 0.5, no direction)
@@ -180,6 +183,13 @@ class Laplace_solver {
   Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> gradients_;
 };
 
+/// Whether `harmonic_solver` in np asks for the sparse Cholesky factorization for this many unknowns.
+template <class NamedParameters>
+bool direct_solve(const NamedParameters& np, std::size_t unknowns) {
+  const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
+  return choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 4000000);
+}
+
 /// -L_fb u_b: the right-hand side from the fixed values.
 inline Eigen::VectorXd boundary_terms(const Neighborhood_graph& graph, const Large_vector<double>& weight,
                                       const Laplace_system& system, const Harmonic_boundary& boundary) {
@@ -219,10 +229,12 @@ inline void continue_logarithmically(const Neighborhood_graph& graph, const Larg
   }
 }
 
-/// The residual -L u at the free points, summed in double-double and rounded: sum_w w (u_w - u_v).
+/// The residual -L u at the free points, summed in double-double and rounded: sum_w w (u_w + c_vw - u_v), with
+/// c the per-edge offsets `jump` (CSR order; none if null: a multivalued function's jumps across a cut).
 template <class ConcurrencyTag>
 Eigen::VectorXd double_double_residual(const Neighborhood_graph& graph, const Large_vector<double>& weight,
-                                       const Laplace_system& system, const std::vector<Double_double>& u) {
+                                       const Laplace_system& system, const std::vector<Double_double>& u,
+                                       const Large_vector<double>* jump = nullptr) {
   Eigen::VectorXd residual(Eigen::Index(system.unknowns));
   for_each_index<ConcurrencyTag>(graph.number_of_vertices(), [&](std::size_t i) {
     const auto v = Neighborhood_graph::Vertex(i);
@@ -230,8 +242,9 @@ Eigen::VectorXd double_double_residual(const Neighborhood_graph& graph, const La
     Double_double sum;
     std::size_t e = graph.first_edge(v);
     for (const auto w : graph.neighbors(v)) {
-      const double wvw = weight[e++];
-      if (wvw != 0) sum = sum + (u[w] - u[v]) * wvw;
+      const double wvw = weight[e];
+      if (wvw != 0) sum = sum + (jump ? u[w] - u[v] + (*jump)[e] : u[w] - u[v]) * wvw;
+      ++e;
     }
     residual[system.row[v]] = sum.value();
   });
@@ -241,13 +254,15 @@ Eigen::VectorXd double_double_residual(const Neighborhood_graph& graph, const La
 /// Refines the free values of `u` (a solution of `system` in double precision) by corrections solved with
 /// `solver` from double-double residuals, until a correction no longer changes them (below 1e-30, about a
 /// double-double's resolution of values of order 1) or no longer shrinks. Returns the last residual's norm.
+/// `jump` as in `double_double_residual`.
 template <class ConcurrencyTag>
 double refine_in_double_double(const Neighborhood_graph& graph, const Large_vector<double>& weight,
-                               const Laplace_system& system, Laplace_solver& solver, std::vector<Double_double>& u) {
+                               const Laplace_system& system, Laplace_solver& solver, std::vector<Double_double>& u,
+                               const Large_vector<double>* jump = nullptr) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
   double previous = std::numeric_limits<double>::infinity();
   for (int round = 0; round != 8; ++round) {
-    const Eigen::VectorXd residual = double_double_residual<ConcurrencyTag>(graph, weight, system, u);
+    const Eigen::VectorXd residual = double_double_residual<ConcurrencyTag>(graph, weight, system, u, jump);
     const Eigen::VectorXd correction = solver.solve(residual, zero);
     const double change = correction.lpNorm<Eigen::Infinity>();
     if (!(change < 0.5 * previous)) return residual.norm();  // no longer converging (or not finite): keep u
@@ -256,7 +271,7 @@ double refine_in_double_double(const Neighborhood_graph& graph, const Large_vect
     if (change <= 1e-30) break;
     previous = change;
   }
-  return double_double_residual<ConcurrencyTag>(graph, weight, system, u).norm();
+  return double_double_residual<ConcurrencyTag>(graph, weight, system, u, jump).norm();
 }
 
 /// The potential's normalized tangential gradient at every solved free point (zero elsewhere): the quadratic
@@ -347,8 +362,7 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
   for (Vertex v = 0; v != n; ++v) solved[v] = has_boundary[component[v]];
   const internal::Laplace_system system = internal::laplace_system(graph, weight, boundary, solved);
 
-  const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
-  result.direct = choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && system.unknowns <= 4000000);
+  result.direct = internal::direct_solve(np, system.unknowns);
   std::vector<internal::Double_double> u(n, 0.5);
   if (system.unknowns > 0) {
     internal::Laplace_solver solver(system.matrix, result.direct);
@@ -369,7 +383,11 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
     result.iterations = solver.iterations;
   }
   result.potential.resize(n);
-  for (Vertex v = 0; v != n; ++v) result.potential[v] = u[v].value();
+  result.potential_low.resize(n);
+  for (Vertex v = 0; v != n; ++v) {
+    result.potential[v] = u[v].value();
+    result.potential_low[v] = (u[v] - internal::Double_double(result.potential[v])).value();
+  }
   result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, system, u, min_cos);
   result.guide.symmetry = 1;
   return result;

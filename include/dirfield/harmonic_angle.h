@@ -1,0 +1,188 @@
+// dirfield: the angle around a source from one global solve (beyond the paper): the harmonic conjugate of the
+// potential of harmonic guidance.
+//
+//   dirfield::Harmonic_guidance h = dirfield::harmonic_guidance(graph, field, np);   // u
+//   dirfield::Harmonic_angle a = dirfield::harmonic_angle(graph, field, np);          // theta
+//
+// On a surface of genus 0 with one source and one sink, u and its conjugate theta are the two coordinates of a
+// conformal map onto a cylinder: the level lines of theta are u's gradient lines, the streamlines the paper traces
+// one by one, and theta is the angle at which they leave the source. theta is harmonic everywhere but across a
+// cut from the source's center to the sink's, where it jumps by 2 pi (internal/harmonic_cut.h), so it is one
+// sparse solve with the same Laplacian as u: no streamline is traced. With u continued inside the discs as the
+// logarithm of the distance (harmonic_guidance.h), u and theta are, near the centers, the logarithm of the
+// distance and the angle of a point source and a point sink. The angle is measured counter-clockwise about the
+// normal and shifted so that near the source it agrees with the angle from the source's reference direction
+// (`Discontinuity::with_reference`, by default the projection of +x, or of +y where +x is within 25 degrees
+// of the normal), in the tangent plane at the source's center.
+//
+// For a harmonic pair on a continuous surface the map (u, theta) is a bijection of the surface between the
+// two rims onto the cylinder; with the graph's nonnegative weights there is no such theorem, and the corpus
+// benchmark counts the mesh triangles whose image is turned over. Like u, theta is refined in double-double:
+// in a limb far from the source and the sink both vary by less than a double resolves, and the low parts are
+// returned with the values.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_HARMONIC_ANGLE_H
+#define DIRFIELD_HARMONIC_ANGLE_H
+
+#include <dirfield/harmonic_guidance.h>
+#include <dirfield/internal/harmonic_cut.h>
+
+#include <cmath>
+#include <vector>
+
+namespace dirfield {
+
+/// What `harmonic_angle` returns: per vertex the angle theta conjugate to the harmonic potential, and the
+/// cut it jumps across.
+struct Harmonic_angle {
+  internal::Large_vector<double> theta;      ///< per vertex: in [0, 2 pi); 0 where it is not solved
+  internal::Large_vector<double> theta_low;  ///< per vertex: what `theta` rounded off (double-double)
+  std::vector<std::uint8_t> solved;          ///< per vertex: 1 where theta is defined (the cut's component)
+  std::vector<Neighborhood_graph::Vertex> cut;  ///< the cut's vertices, from the source's center to the sink's
+  std::size_t crossing_edges = 0;            ///< graph edges across the cut (they carry the 2 pi jump)
+  bool direct = true;                        ///< solved by Cholesky (else conjugate gradients)
+  double residual = 0;                       ///< relative residual of the solve
+};
+
+namespace internal {
+
+/// The vertices of the graph's positive-weight component that holds `seed`.
+inline std::vector<std::uint8_t> component_of(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                              Neighborhood_graph::Vertex seed) {
+  const std::vector<std::uint32_t> label = positive_components(graph, weight);
+  std::vector<std::uint8_t> in(graph.number_of_vertices(), 0);
+  for (std::size_t v = 0; v != in.size(); ++v) in[v] = label[v] == label[seed];
+  return in;
+}
+
+/// The component (a label of `component`) with the most points inside both discs, the smaller count of the two
+/// deciding (the lower label on ties); throws `Invalid_input` if no component reaches into both.
+inline std::uint32_t joining_component(const Neighborhood_graph& graph, const std::vector<std::uint32_t>& component,
+                                       const Discontinuity& source, const Discontinuity& sink) {
+  const std::uint32_t count = component.empty() ? 0 : *std::max_element(component.begin(), component.end()) + 1;
+  std::vector<std::size_t> in_source(count, 0), in_sink(count, 0);
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    in_source[component[v]] += CGAL::squared_distance(graph.point(v), source.center) <= source.radius * source.radius;
+    in_sink[component[v]] += CGAL::squared_distance(graph.point(v), sink.center) <= sink.radius * sink.radius;
+  }
+  std::uint32_t best = 0;
+  for (std::uint32_t c = 1; c < count; ++c)
+    if (std::min(in_source[c], in_sink[c]) > std::min(in_source[best], in_sink[best])) best = c;
+  if (count == 0 || std::min(in_source[best], in_sink[best]) == 0)
+    throw Invalid_input("harmonic angle: no part of the Laplacian joins the source to the sink");
+  return best;
+}
+
+/// The vertex of component `label` nearest p (the lowest index on ties).
+inline Neighborhood_graph::Vertex nearest_in(const Neighborhood_graph& graph, const std::vector<std::uint32_t>& component,
+                                             std::uint32_t label, const Point& p) {
+  Neighborhood_graph::Vertex best = 0;
+  double nearest = std::numeric_limits<double>::infinity();
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const double d2 = CGAL::squared_distance(graph.point(v), p);
+    if (component[v] == label && d2 < nearest) {
+      nearest = d2;
+      best = v;
+    }
+  }
+  return best;
+}
+
+/// The constant that makes theta agree, in the circular mean, with the angle about the source's center from its
+/// reference direction, over the free points between one and two radii from the center.
+inline double reference_offset(const Neighborhood_graph& graph, const Direction_field& field, const Discontinuity& source,
+                               Neighborhood_graph::Vertex center, const std::vector<Double_double>& theta,
+                               const std::vector<std::uint8_t>& solved) {
+  const Frame frame(field.normal(center));
+  Vector reference = source.reference ? *source.reference
+                     : std::abs(frame.n.x()) < std::cos(25 * M_PI / 180) ? Vector(1, 0, 0)
+                                                                              : Vector(0, 1, 0);
+  const Planar r = frame.coordinates(reference);
+  const double zero = std::atan2(r.y, r.x);
+  double c = 0, s = 0;
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const Vector d = graph.point(v) - source.center;
+    const double d2 = d.squared_length();
+    if (!solved[v] || d2 < source.radius * source.radius || d2 > 4 * source.radius * source.radius) continue;
+    const Planar x = frame.coordinates(d);
+    const double difference = theta[v].value() - (std::atan2(x.y, x.x) - zero);
+    c += std::cos(difference);
+    s += std::sin(difference);
+  }
+  return std::atan2(s, c);
+}
+
+}  // namespace internal
+
+/// The angle theta conjugate to the potential of `harmonic_guidance` (on the same graph and field, with the
+/// same named parameters): harmonic on the graph's Laplacian except across a cut from the source's center to
+/// the sink's, where it jumps by 2 pi. Named parameters: `discontinuities` (exactly one
+/// source and one sink), `normal_agreement_angle`, `harmonic_solver`. Throws `Invalid_input` unless there is
+/// one source and one sink, or if no path of the Laplacian joins them.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
+Harmonic_angle harmonic_angle(const Neighborhood_graph& graph, const Direction_field& field,
+                              const NamedParameters& np = parameters::default_values()) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  if (field.size() != n) throw Invalid_input("harmonic_angle: the graph and the field differ in size");
+  const std::vector<Discontinuity> discontinuities =
+      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
+  if (discontinuities.size() != 2 || discontinuities[0].kind == discontinuities[1].kind)
+    throw Invalid_input("harmonic angle: needs exactly one source and one sink");
+  const bool source_first = discontinuities[0].kind == Discontinuity::Kind::source;
+  const Discontinuity &source = discontinuities[source_first ? 0 : 1], &sink = discontinuities[source_first ? 1 : 0];
+  const double min_cos = internal::normal_agreement_cos(np);
+
+  std::size_t open_umbrellas = 0;
+  const auto weight = internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, open_umbrellas);
+  const std::vector<std::uint32_t> component = internal::positive_components(graph, weight);
+  const std::uint32_t joined = internal::joining_component(graph, component, source, sink);
+  const Vertex start = internal::nearest_in(graph, component, joined, source.center);
+  const Vertex end = internal::nearest_in(graph, component, joined, sink.center);
+  const auto cut = internal::harmonic_cut(graph, field, weight, start, end, {source.center, sink.center}, min_cos);
+  if (!cut) throw Invalid_input("harmonic angle: no path of the Laplacian joins the source to the sink");
+
+  Harmonic_angle result;
+  result.cut = cut->path;
+  result.crossing_edges = cut->crossing_edges;
+  result.solved = internal::component_of(graph, weight, start);
+  // One vertex pinned at 0 (the sink's center): the angle is defined up to a constant, and the offsets sum to 0
+  // over every edge's two directions, so the pinned vertex's own equation follows from the others.
+  internal::Harmonic_boundary pin;
+  pin.fixed.assign(n, std::numeric_limits<double>::quiet_NaN());
+  pin.fixed[cut->path.back()] = 0;
+  const internal::Laplace_system system = internal::laplace_system(graph, weight, pin, result.solved);
+  std::vector<internal::Double_double> theta(n, 0.);
+  if (system.unknowns > 0) {
+    internal::Laplace_solver solver(system.matrix, internal::direct_solve(np, system.unknowns));
+    result.direct = solver.direct();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+    const Eigen::VectorXd rhs = internal::double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut->jump);
+    const Eigen::VectorXd free = solver.solve(rhs, zero);
+    for (Vertex v = 0; v != n; ++v)
+      if (system.row[v] >= 0) theta[v] = free[system.row[v]];
+    const double residual =
+        internal::refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, theta, &cut->jump);
+    result.residual = rhs.norm() > 0 ? residual / rhs.norm() : 0;
+  }
+  const double offset = internal::reference_offset(graph, field, source, start, theta, result.solved);
+  result.theta.assign(n, 0.);
+  result.theta_low.assign(n, 0.);
+  for (Vertex v = 0; v != n; ++v) {
+    if (!result.solved[v]) continue;
+    internal::Double_double x = theta[v] - internal::Double_double(offset);
+    const double turns = std::floor(x.value() / (2 * M_PI));
+    x = x - internal::Double_double(2 * M_PI) * turns;  // 2 pi rounded: the same shift for every vertex
+    if (x.value() >= 2 * M_PI) x = x - internal::Double_double(2 * M_PI);
+    if (x.value() < 0) x = x + internal::Double_double(2 * M_PI);
+    result.theta[v] = x.value();
+    result.theta_low[v] = (x - internal::Double_double(result.theta[v])).value();
+  }
+  return result;
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_HARMONIC_ANGLE_H
