@@ -175,7 +175,7 @@ class Harmonic_chart {
   // The hull face the ray from the center along q passes through, with q's barycentric weights there: a walk
   // from a face of the hull vertex nearest q across edges q lies beyond, decided by exact orientation tests
   // (slivers abound where the coordinates are compressed) and chosen in turn among the candidates, which makes
-  // the walk end on any triangulation.
+  // the walk end on any triangulation; nothing if it does not end within its bound.
   std::optional<std::pair<std::uint32_t, std::array<double, 3>>> locate(const internal::Vector& q) const {
     using Exact = CGAL::Exact_predicates_inexact_constructions_kernel;
     if (faces_.empty() || !(q.squared_length() > 0)) return std::nullopt;
@@ -185,7 +185,10 @@ class Harmonic_chart {
     start_->nearest(CGAL::ORIGIN + q / std::sqrt(q.squared_length()), 1, nearest);
     const Vertex v = nearest.empty() ? 0 : nearest.front().first;
     std::uint32_t face = first_face_[v] != first_face_[v + 1] ? vertex_faces_[first_face_[v]] : 0;
-    for (std::size_t step = 0; step <= 4 * faces_.size(); ++step) {
+    // From the nearest vertex a walk takes a few steps; a ray that misses the hull (a chart whose canonical
+    // points do not surround the center) would walk on, so the walk is bounded.
+    const std::size_t steps = 1000 + 10 * std::size_t(std::sqrt(double(faces_.size())));
+    for (std::size_t step = 0; step <= steps; ++step) {
       int beyond = -1;
       for (int j = 0; j != 3 && beyond < 0; ++j) {
         const int k = int((step + std::size_t(j)) % 3);
