@@ -75,10 +75,11 @@ Sphere make_sphere(double radius, std::size_t samples, unsigned seed) {
   s.points = dirfield_programs::sphere_samples<Corpus_mesh::Point, Corpus_mesh::Vector>(samples, seed, radius, CGAL::ORIGIN);
   s.discs = {dirfield::Discontinuity::source(dirfield::internal::Point(0, 0, radius), radius / 10),
              dirfield::Discontinuity::sink(dirfield::internal::Point(0, 0, -radius), radius / 10)};
-  const auto f = dirfield::compute_direction_field(
-      s.points, dirfield::parameters::point_map(pm).normal_map(nm).discontinuities(s.discs).guidance(dirfield::Guidance::harmonic));
+  const auto np = dirfield::parameters::point_map(pm).normal_map(nm);
+  const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(s.points, np);
+  const dirfield::Direction_field field = dirfield::make_direction_field(s.points, graph, np);
   s.chart = std::make_unique<dirfield::Harmonic_chart>(
-      dirfield::harmonic_chart(f.graph, f.field, *f.harmonic, dirfield::parameters::discontinuities(s.discs)));
+      dirfield::harmonic_chart(graph, field, dirfield::parameters::discontinuities(s.discs)));
   return s;
 }
 
@@ -101,16 +102,14 @@ dirfield_programs::Coordinate_flips coordinate_flips(const Corpus_mesh& mesh, co
 
 // The mesh mapped onto the sphere and back by the harmonic map: its triangles' images against the sphere's
 // orientation, coverage, and the round trip within 1% of the diagonal; one JSON object.
-bench::Json map_onto(const Corpus_mesh& mesh, const std::vector<Point_with_normal>& points,
-                     const dirfield::Harmonic_chart& chart, const std::vector<dirfield::Discontinuity>& ds,
+bench::Json map_onto(const Corpus_mesh& mesh, const std::vector<std::vector<std::size_t>>& faces,
+                     const std::vector<Point_with_normal>& points, const dirfield::Harmonic_chart& chart, const std::vector<dirfield::Discontinuity>& ds,
                      const Sphere& sphere, Totals& totals) {
   dirfield::Mapped_points m, back;
   const double seconds = bench::measure(1, [&] {
                            m = dirfield::map_points(chart, *sphere.chart, points, dirfield::parameters::point_map(pm));
                            back = dirfield::map_points(*sphere.chart, chart, m.image);
                          }).seconds;
-  std::vector<std::vector<std::size_t>> faces;
-  for (const auto& f : mesh.triangles) faces.push_back({f[0], f[1], f[2]});
   const auto cover = dirfield_programs::sphere_cover(mesh.vertices, faces, m, ds);
   const double round_trip = dirfield_programs::round_trip_share(mesh.vertices, m, back, 0.01 * mesh.diagonal);
   ++totals.maps;
@@ -191,8 +190,11 @@ void run(const Corpus_mesh& mesh, const std::string& placement_name, const dirfi
       .field("angle_seconds", angle_seconds);
   const dirfield::Harmonic_chart chart(
       graph, result.field, dirfield::area_balanced_potential(graph, result.field, result.harmonic->potential), angle.theta);
+  std::vector<std::vector<std::size_t>> faces;
+  for (const auto& f : mesh.triangles) faces.push_back({f[0], f[1], f[2]});
   std::string maps;
-  for (const Sphere& sphere : spheres) maps += (maps.empty() ? "" : ", ") + map_onto(mesh, points, chart, ds, sphere, totals).str();
+  for (const Sphere& sphere : spheres)
+    maps += (maps.empty() ? "" : ", ") + map_onto(mesh, faces, points, chart, ds, sphere, totals).str();
   std::cout << line.raw("maps", "[" + maps + "]").str() << std::endl;
 }
 

@@ -186,8 +186,9 @@ void map_sample(std::vector<Point_with_normal>& a_points, std::vector<Point_with
 
   //! [harmonic map]
   const auto chart = [&](std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds) {
-    const auto f = dirfield::compute_direction_field(points, np.discontinuities(ds).guidance(dirfield::Guidance::harmonic));
-    return dirfield::harmonic_chart(f.graph, f.field, *f.harmonic, params::discontinuities(ds));
+    const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(points, np);
+    const dirfield::Direction_field field = dirfield::make_direction_field(points, graph, np);  // the normals
+    return dirfield::harmonic_chart(graph, field, params::discontinuities(ds));
   };
   const dirfield::Harmonic_chart chart_a = chart(a_points, poles), chart_b = chart(b_points, b_poles);
   const dirfield::Mapped_points h = dirfield::map_points(chart_a, chart_b, a_points, np);

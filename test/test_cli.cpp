@@ -318,29 +318,36 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
            std::to_string(normal.x()) + " " + std::to_string(normal.y()) + " " + std::to_string(normal.z()) + "\n";
   test::write_text(dir + "/b.xyz", xyz);
   const std::string poles = "--a-source 0,0,1,0.15 --a-sink 0,0,-1,0.15 --b-source 0,0,2,0.3 --b-sink 0,0,-2,0.3";
-  const Run map = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/map.ply " + poles, dir);
-  CHECK(map.exit_code == 0);
-  CHECK_THAT(map.out, Catch::Matchers::Contains("4000 mapped, 0 unmapped"));
-  const std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 4000\n"
-                             "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
-                             "property float nz\nproperty float mx\nproperty float my\nproperty float mz\n"
-                             "property uchar mapped\nproperty float theta\nproperty float t\nend_header\n";
-  const std::string ply = slurp(dir + "/map.ply");
-  REQUIRE(ply.rfind(header, 0) == 0);
-  REQUIRE(ply.size() == header.size() + 4000 * (3 * 8 + 6 * 4 + 1 + 2 * 4));
-  // Each image is near twice its point (the fields' own error aside: a few percent at this sampling).
-  std::vector<double> error;
-  for (std::size_t i = 0; i != 4000; ++i) {
-    const char* row = ply.data() + header.size() + i * 57;
-    double p[3];
-    float m[3];
-    std::memcpy(p, row, sizeof p);
-    std::memcpy(m, row + 36, sizeof m);
-    CHECK(row[48] == 1);
-    error.push_back(std::sqrt(CGAL::square(m[0] - 2 * p[0]) + CGAL::square(m[1] - 2 * p[1]) + CGAL::square(m[2] - 2 * p[2])) / 2);
+  // By streamline fans (the default) and by the harmonic charts.
+  for (const std::string method : {"", " --map-method harmonic"}) {
+    const Run map = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/map.ply " + poles + method, dir);
+    CHECK(map.exit_code == 0);
+    CHECK_THAT(map.out, Catch::Matchers::Contains("4000 mapped, 0 unmapped"));
+    const std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by dirfield\nelement vertex 4000\n"
+                               "property double x\nproperty double y\nproperty double z\nproperty float nx\nproperty float ny\n"
+                               "property float nz\nproperty float mx\nproperty float my\nproperty float mz\n"
+                               "property uchar mapped\nproperty float theta\nproperty float t\nend_header\n";
+    const std::string ply = slurp(dir + "/map.ply");
+    REQUIRE(ply.rfind(header, 0) == 0);
+    REQUIRE(ply.size() == header.size() + 4000 * (3 * 8 + 6 * 4 + 1 + 2 * 4));
+    // Each image is near twice its point (the fields' own error aside: a few percent at this sampling) and on
+    // the sphere of radius 2.
+    std::vector<double> error;
+    for (std::size_t i = 0; i != 4000; ++i) {
+      const char* row = ply.data() + header.size() + i * 57;
+      double p[3];
+      float m[3];
+      std::memcpy(p, row, sizeof p);
+      std::memcpy(m, row + 36, sizeof m);
+      CHECK(row[48] == 1);
+      CHECK(std::abs(std::sqrt(CGAL::square(m[0]) + CGAL::square(m[1]) + CGAL::square(m[2])) - 2) < 0.02);
+      error.push_back(std::sqrt(CGAL::square(m[0] - 2 * p[0]) + CGAL::square(m[1] - 2 * p[1]) + CGAL::square(m[2] - 2 * p[2])) / 2);
+    }
+    WARN("map" << method << ": |image - 2p| / 2: median " << test::quantile(error, 0.5) << ", max " << test::quantile(error, 1));
+    // The harmonic angle's discretization error at this sampling (about 2 degrees at the median, in a pattern
+    // of period pi about the poles) is what keeps the harmonic map's images further off than the fan's.
+    CHECK(test::quantile(error, 0.5) < (method.empty() ? 0.02 : 0.04));
   }
-  WARN("map: |image - 2p| / 2: median " << test::quantile(error, 0.5) << ", max " << test::quantile(error, 1));
-  CHECK(test::quantile(error, 0.5) < 0.02);
 
   const Run one_sink = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --a-source 0,0,1,0.15 "
                            "--a-sink 0,0,-1,0.15 --b-source 0,0,2,0.3 --b-sink 0,0,-2,0.3 --b-sink 2,0,0,0.3", dir);
@@ -351,6 +358,13 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
   const Run none = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --b-source 0,0,2,0.3", dir);
   CHECK(none.exit_code == 2);
   CHECK_THAT(none.err, Catch::Matchers::Contains("map needs --a-source"));
+  // The harmonic map uses no direction field: options shaping one are refused with it.
+  const Run guided = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply " + poles + " --passes 3 --map-method harmonic", dir);
+  CHECK(guided.exit_code == 2);
+  CHECK_THAT(guided.err, Catch::Matchers::Contains("--passes shapes a direction field"));
+  const Run method = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply " + poles + " --map-method streamlines", dir);
+  CHECK(method.exit_code == 2);
+  CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
 }
 
 TEST_CASE("cli: texture from a PNG exemplar, and its errors", "[cli][texture]") {
@@ -478,7 +492,7 @@ TEST_CASE("cli: SIGTERM stops a map inside its streamline fan within a second, e
   write_sphere_xyz(dir + "/sphere.xyz", 25000, 5);
   const std::string map = std::string(DIRFIELD_CLI) + " map " + dirfield_data::file("meshes/camel.off") + " " + dir +
                           "/sphere.xyz " + dir + "/out.ply --a-source -0.0008,0.441,0.479,0.036 --a-sink " +
-                          "-0.0573,-0.484,-0.448,0.036 --b-source 0,0,1,0.1 --b-sink 0,0,-1,0.1";
+                          "-0.0573,-0.484,-0.448,0.036 --b-source 0,0,1,0.1 --b-sink 0,0,-1,0.1 --map-method fan";
   const pid_t child = spawn(map, dir + "/stderr");
   REQUIRE(child >= 0);
   REQUIRE(catches_interrupts(child));

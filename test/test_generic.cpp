@@ -59,7 +59,7 @@ void guided_field(PointRange& points, const NP& np, Outcome& out) {
     }
   }
   // The harmonic chart, and the map of the points (through the user's property map) by it onto itself.
-  const auto chart = dirfield::harmonic_chart(result.graph, result.field, *result.harmonic, np.discontinuities(test::poles(0.2)));
+  const auto chart = dirfield::harmonic_chart(result.graph, result.field, np.discontinuities(test::poles(0.2)));
   const auto self = dirfield::map_points(chart, chart, points, np);
   out.unmapped = self.unmapped;
   const auto input = dirfield::internal::copy_points(points, np);

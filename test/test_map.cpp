@@ -237,8 +237,9 @@ TEST_CASE("map: the harmonic map takes the bunny onto spheres and placements its
       dirfield::Discontinuity::source(test::Point(0, radius, 0), 0.1 * radius).with_reference(test::Vector(0, 0, 1)),
       dirfield::Discontinuity::sink(test::Point(0, -radius, 0), 0.1 * radius)};
   const auto chart = [](std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds) {
-    const auto f = dirfield::compute_direction_field(points, params::point_map(pm).normal_map(nm).discontinuities(ds).guidance(dirfield::Guidance::harmonic));
-    return dirfield::harmonic_chart(f.graph, f.field, *f.harmonic, params::discontinuities(ds));
+    const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(points, params::point_map(pm));
+    const dirfield::Direction_field field = dirfield::make_direction_field(points, graph, params::point_map(pm).normal_map(nm));
+    return dirfield::harmonic_chart(graph, field, params::discontinuities(ds));
   };
   const dirfield::Harmonic_chart a = chart(bunny, on_bunny), b = chart(sphere, on_sphere);
   const auto m = dirfield::map_points(a, b, bunny, params::point_map(pm));

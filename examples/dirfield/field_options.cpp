@@ -145,7 +145,7 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
   return setup;
 }
 
-Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report) {
+Field_run prepare_samples(Point_cloud& cloud, const Field_setup& setup, Report& report) {
   namespace params = dirfield::parameters;
   const auto np = params::point_map(cloud.point_map()).normal_map(cloud.normal_map());
   return about_input(cloud, [&] {
@@ -176,6 +176,15 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
       warn(message.str());
     }
     run.field = dirfield::make_direction_field(cloud.indices, run.graph, np.symmetry_order(setup.symmetry));
+    return run;
+  });
+}
+
+Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report) {
+  namespace params = dirfield::parameters;
+  const auto np = params::point_map(cloud.point_map()).normal_map(cloud.normal_map());
+  Field_run run = prepare_samples(cloud, setup, report);
+  return about_input(cloud, [&] {
     const dirfield::Guide* guide = nullptr;
     if (setup.guide == Field_setup::Guide::harmonic) {
       report.stage("harmonic_guidance");
@@ -257,7 +266,7 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
     report.count("singularities", double(run.singularities.size()));
     report.count("singularity_index_sum", dirfield::index_sum(run.singularities));
     report.count("singularities_not_at_discontinuities", double(run.spurious));
-    return run;
+    return std::move(run);
   });
 }
 

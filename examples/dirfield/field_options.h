@@ -68,6 +68,10 @@ struct Field_run {
   std::size_t spurious = 0;  ///< singularities not at a discontinuity (within its radius plus h)
 };
 
+/// Normals (estimated, or the input's), graph, and a field with no direction yet: what every command starts
+/// from; reported as stages.
+Field_run prepare_samples(Point_cloud& cloud, const Field_setup& setup, Report& report);
+
 /// Normals (estimated, or the input's), graph, guide, initial directions, wavefront, relaxation, singularities;
 /// timings and counts go to `report`. The cloud's normals are updated.
 Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report);

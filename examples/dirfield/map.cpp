@@ -1,5 +1,6 @@
 // dirfield map A B OUT.ply: maps the points of A onto B, two surfaces with the same numbers of sources and
-// sinks (see Surface_map.h).
+// sinks: by streamline fans (Surface_map.h), or with --map-method harmonic (one source and one sink) by
+// their harmonic charts (harmonic_map.h).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "commands.h"
@@ -9,20 +10,25 @@
 #include <dirfield/Scalar_sampler.h>
 #include <dirfield/Streamline_fan.h>
 #include <dirfield/Surface_map.h>
+#include <dirfield/harmonic_map.h>
 #include <dirfield/prepare_map_surface.h>
 
 #include <iostream>
 #include <memory>
+#include <optional>
 
 namespace cli {
 namespace {
 
-/// One surface's field (harmonically guided unless --guide says otherwise, with prepare_map_surface's guide
-/// weight unless --guide-weight is given) and the fan over it.
+enum class Map_method { harmonic, fan };
+
+/// One surface: its harmonic chart, or its field (harmonically guided unless --guide says otherwise, with
+/// prepare_map_surface's guide weight unless --guide-weight is given) and the fan over it.
 struct Side {
   Point_cloud cloud;
   Field_setup setup;
   Field_run run;
+  std::optional<dirfield::Harmonic_chart> chart;
   std::unique_ptr<dirfield::Field_sampler> sample;
   std::unique_ptr<dirfield::MLS_projection> project;
   dirfield::internal::Large_vector<double> progress;  // the area-balanced potential, as prepare_map_surface
@@ -36,7 +42,15 @@ struct Side {
     if (setup.discontinuities.empty()) throw Usage_error("map needs --" + prefix + "source and --" + prefix + "sink");
   }
 
-  void compute(Report& report) {
+  void compute(Map_method method, Report& report) {
+    if (method == Map_method::harmonic) {
+      run = prepare_samples(cloud, setup, report);
+      report.stage("harmonic_chart");
+      about_input(cloud, [&] {
+        chart.emplace(dirfield::harmonic_chart(run.graph, run.field, dirfield::parameters::discontinuities(setup.discontinuities)));
+      });
+      return;
+    }
     run = run_field(cloud, setup, report);
     if (run.spurious > 0)
       std::cerr << "map: warning: " << cloud.filename << ": " << run.spurious
@@ -58,28 +72,51 @@ struct Side {
   }
 };
 
+/// --map-method: fan (default) or harmonic (one source and one sink on each surface); the harmonic chart uses
+/// no direction field, so the options that shape one are refused with it.
+Map_method map_method(const Arguments& args, const Side& a) {
+  const auto& ds = a.setup.discontinuities;
+  const bool one_each = ds.size() == 2 && ds[0].kind != ds[1].kind;
+  const std::string name = args.text("map-method", "fan");
+  if (name != "harmonic" && name != "fan") throw Usage_error("--map-method: expected harmonic or fan, got '" + name + "'");
+  if (name == "fan") return Map_method::fan;
+  if (!one_each) throw Usage_error("--map-method harmonic needs exactly one source and one sink on each surface");
+  for (const char* option : {"guide", "guide-weight", "method", "passes", "symmetry", "random-seed"})
+    if (args.has(option))
+      throw Usage_error(std::string("--") + option + " shapes a direction field, which --map-method harmonic does not use (add --map-method fan)");
+  return Map_method::harmonic;
+}
+
+/// The paper's map: each point along its streamline of A's fan onto the matched one of B's.
+template <class NamedParameters>
+dirfield::Mapped_points map_by_fans(const Side& a, const Side& b, const NamedParameters& np, Report& report) {
+  for (const Side* side : {&a, &b})
+    if (!side->fan->complete() && !side->fan->cancelled())
+      std::cerr << "map: warning: " << side->cloud.filename << ": the streamline fan stopped refining at "
+                << dirfield::default_maximum_fan_lines << " streamlines (the field bends them apart); points between "
+                << "its streamlines are interpolated coarsely\n";
+  const dirfield::Surface_map a_to_b(*a.fan, *b.fan);
+  for (const std::size_t s : a_to_b.unmatched_sources())
+    std::cerr << "map: warning: source " << s << " reaches its sinks in another order on the second surface; its points are unmapped\n";
+  report.count("fan_streamlines", double(a.fan->number_of_lines() + b.fan->number_of_lines()));
+  return dirfield::map_points(a_to_b, a.cloud.indices, np);
+}
+
 int run_map_command(const Arguments& args) {
   const Thread_limit threads(args.integer("threads", 0, 0, 1024));
   Report report;
   Side a(args.positional[0], args, "a-"), b(args.positional[1], args, "b-");
   // Before the fields are computed: a mismatch is cheap to find and costly to find late.
   dirfield::require_matching_discontinuities(a.setup.discontinuities, b.setup.discontinuities);
+  const Map_method method = map_method(args, a);
   report.stage("first surface");
-  a.compute(report);
+  a.compute(method, report);
   report.stage("second surface");
-  b.compute(report);
-  for (const Side* side : {&a, &b})
-    if (!side->fan->complete() && !side->fan->cancelled())
-      std::cerr << "map: warning: " << side->cloud.filename << ": the streamline fan stopped refining at "
-                << dirfield::default_maximum_fan_lines << " streamlines (the field bends them apart); points between "
-                << "its streamlines are interpolated coarsely\n";
+  b.compute(method, report);
   report.stage("map");
-  const dirfield::Surface_map a_to_b(*a.fan, *b.fan);
-  for (const std::size_t s : a_to_b.unmatched_sources())
-    std::cerr << "map: warning: source " << s << " reaches its sinks in another order on the second surface; its points are unmapped\n";
-  const auto m = dirfield::map_points(a_to_b, a.cloud.indices,
-                                     dirfield::parameters::point_map(a.cloud.point_map()).callback(report.progress()));
-  report.count("fan_streamlines", double(a.fan->number_of_lines() + b.fan->number_of_lines()));
+  const auto np = dirfield::parameters::point_map(a.cloud.point_map()).callback(report.progress());
+  const dirfield::Mapped_points m = method == Map_method::harmonic ? dirfield::map_points(*a.chart, *b.chart, a.cloud.indices, np)
+                                                                   : map_by_fans(a, b, np, report);
   report.count("unmapped_points", double(m.unmapped));
 
   report.stage("write");  // throws Interrupted if the map was stopped
@@ -116,14 +153,19 @@ const Command& map_command() {
                          true});
   for (const Option& o : field_options())
     if (o.name != "source" && o.name != "sink" && o.name != "directions") options.push_back(o);
+  options.push_back({"map-method", "harmonic|fan",
+                     "by streamline fans (default: the paper's, any sources and sinks) or by the surfaces' harmonic "
+                     "charts (one source and one sink: bijective where the coordinates are, no streamline traced)"});
   static const Command command{
       "map",
       {"A", "B", "OUT.ply"},
-      "Maps the points of A onto B: the i-th source of A goes with the i-th of B, likewise the sinks, and a\n"
-      "point goes where the streamline leaving the matched source at its angle reaches the same progress\n"
-      "(Surface_map.h). Both fields use --guide harmonic unless told otherwise (a map needs fields with no\n"
-      "singularity but the sources and sinks). Writes A's points in input order with mx my mz (the image on\n"
-      "B), mapped (0 where the point has no image), theta (angle at the source) and t.",
+      "Maps the points of A onto B: the i-th source of A goes with the i-th of B, likewise the sinks. A point\n"
+      "goes where the streamline leaving the matched source at its angle reaches the same progress\n"
+      "(Surface_map.h); both fields use --guide harmonic unless told otherwise. With --map-method harmonic\n"
+      "(one source and one sink) it goes to the point of B with the same harmonic coordinates: theta, the\n"
+      "angle conjugate to the harmonic potential, and t, that potential balanced by area (harmonic_map.h).\n"
+      "Writes A's points in input order with mx my mz (the image on B), mapped (0 where the point has no\n"
+      "image), theta (angle at the source) and t.",
       options,
       run_map_command};
   return command;

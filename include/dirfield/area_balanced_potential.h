@@ -28,7 +28,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/local_triangulation.h>
+#include <dirfield/internal/umbrella_laplacian.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 
@@ -41,44 +41,25 @@
 namespace dirfield {
 namespace internal {
 
-/// Each point's share of the surface's area: a third of the area of every triangle of its umbrella.
+/// Each point's share of the surface's area (`umbrella_area`).
 template <class ConcurrencyTag>
 std::vector<double> point_areas(const Neighborhood_graph& graph, const Direction_field& field, double min_cos) {
   std::vector<double> area(graph.number_of_vertices(), 0.);
   for_each_block<ConcurrencyTag>(area.size(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     Umbrella_builder builder(min_cos);
-    for (std::size_t i = begin; i != end; ++i) {
-      bool closed;
-      for (const Umbrella_triangle& t : builder.build(graph, field, Neighborhood_graph::Vertex(i), closed))
-        area[i] += std::abs(t.pa.x * t.pb.y - t.pa.y * t.pb.x) / 6;
-    }
+    bool closed;
+    for (std::size_t i = begin; i != end; ++i) area[i] = umbrella_area(builder.build(graph, field, Neighborhood_graph::Vertex(i), closed));
   });
   return area;
 }
 
-}  // namespace internal
-
-/// The potential `u` (one value per graph vertex, in graph order) relabeled toward the share of the area
-/// below each level: u plus the difference between that share and u, smoothed over `smoothing` in u (see
-/// above); a nondecreasing function of u. Points whose umbrellas have no area (a cloud on a line) count as
-/// much as the others' mean, or all alike if none has any. Named parameter: `normal_agreement_angle`
-/// (default 60 degrees), which neighbors the umbrellas use. Throws `Invalid_input` if the sizes differ, a
-/// value is not finite or `smoothing` is not positive.
-template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class ValueArray,
-          class NamedParameters = parameters::Default_named_parameters>
-internal::Large_vector<double> area_balanced_potential(const Neighborhood_graph& graph, const Direction_field& field,
-                                                       const ValueArray& u, double smoothing = 0.02,
-                                                       const NamedParameters& np = parameters::default_values()) {
-  const std::size_t n = graph.number_of_vertices();
-  if (field.size() != n || std::size_t(std::size(u)) != n)
-    throw Invalid_input("area_balanced_potential: the graph, the field and the potential differ in size");
-  if (!(smoothing > 0)) throw Invalid_input("area_balanced_potential: the smoothing must be positive");
-  for (std::size_t i = 0; i != n; ++i)
-    if (!std::isfinite(double(u[i])))
-      throw Invalid_input("area_balanced_potential: value " + std::to_string(i) + " is not finite");
-  internal::Large_vector<double> result(n);
+/// `area_balanced_potential` from the points' areas (`point_areas`; u and area of the same size, u finite,
+/// smoothing positive).
+template <class ConcurrencyTag, class ValueArray>
+Large_vector<double> area_balanced(const ValueArray& u, std::vector<double> area, double smoothing) {
+  const std::size_t n = area.size();
+  Large_vector<double> result(n);
   if (n == 0) return result;
-  std::vector<double> area = internal::point_areas<ConcurrencyTag>(graph, field, internal::normal_agreement_cos(np));
   const std::size_t with_area = std::size_t(std::count_if(area.begin(), area.end(), [](double a) { return a > 0; }));
   const double mean = with_area > 0 ? std::accumulate(area.begin(), area.end(), 0.) / double(with_area) : 1.;
   for (double& a : area)
@@ -121,6 +102,30 @@ internal::Large_vector<double> area_balanced_potential(const Neighborhood_graph&
     result[i] = double(u[i]) + (1 - f) * smoothed[std::size_t(k)] + f * smoothed[std::size_t(k + 1)];
   }
   return result;
+}
+
+}  // namespace internal
+
+/// The potential `u` (one value per graph vertex, in graph order) relabeled toward the share of the area
+/// below each level: u plus the difference between that share and u, smoothed over `smoothing` in u (see
+/// above); a nondecreasing function of u. Points whose umbrellas have no area (a cloud on a line) count as
+/// much as the others' mean, or all alike if none has any. Named parameter: `normal_agreement_angle`
+/// (default 60 degrees), which neighbors the umbrellas use. Throws `Invalid_input` if the sizes differ, a
+/// value is not finite or `smoothing` is not positive.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class ValueArray,
+          class NamedParameters = parameters::Default_named_parameters>
+internal::Large_vector<double> area_balanced_potential(const Neighborhood_graph& graph, const Direction_field& field,
+                                                       const ValueArray& u, double smoothing = 0.02,
+                                                       const NamedParameters& np = parameters::default_values()) {
+  const std::size_t n = graph.number_of_vertices();
+  if (field.size() != n || std::size_t(std::size(u)) != n)
+    throw Invalid_input("area_balanced_potential: the graph, the field and the potential differ in size");
+  if (!(smoothing > 0)) throw Invalid_input("area_balanced_potential: the smoothing must be positive");
+  for (std::size_t i = 0; i != n; ++i)
+    if (!std::isfinite(double(u[i])))
+      throw Invalid_input("area_balanced_potential: value " + std::to_string(i) + " is not finite");
+  return internal::area_balanced<ConcurrencyTag>(
+      u, internal::point_areas<ConcurrencyTag>(graph, field, internal::normal_agreement_cos(np)), smoothing);
 }
 
 }  // namespace dirfield

@@ -26,6 +26,7 @@
 #define DIRFIELD_HARMONIC_ANGLE_H
 
 #include <dirfield/harmonic_guidance.h>
+#include <dirfield/internal/Polar_frame.h>
 #include <dirfield/internal/harmonic_cut.h>
 
 #include <cmath>
@@ -46,15 +47,6 @@ struct Harmonic_angle {
 };
 
 namespace internal {
-
-/// The vertices of the graph's positive-weight component that holds `seed`.
-inline std::vector<std::uint8_t> component_of(const Neighborhood_graph& graph, const Large_vector<double>& weight,
-                                              Neighborhood_graph::Vertex seed) {
-  const std::vector<std::uint32_t> label = positive_components(graph, weight);
-  std::vector<std::uint8_t> in(graph.number_of_vertices(), 0);
-  for (std::size_t v = 0; v != in.size(); ++v) in[v] = label[v] == label[seed];
-  return in;
-}
 
 /// The component (a label of `component`) with the most points inside both discs, the smaller count of the two
 /// deciding (the lower label on ties); throws `Invalid_input` if no component reaches into both.
@@ -95,10 +87,7 @@ inline double reference_offset(const Neighborhood_graph& graph, const Direction_
                                Neighborhood_graph::Vertex center, const std::vector<Double_double>& theta,
                                const std::vector<std::uint8_t>& solved) {
   const Frame frame(field.normal(center));
-  Vector reference = source.reference ? *source.reference
-                     : std::abs(frame.n.x()) < std::cos(25 * M_PI / 180) ? Vector(1, 0, 0)
-                                                                              : Vector(0, 1, 0);
-  const Planar r = frame.coordinates(reference);
+  const Planar r = frame.coordinates(reference_direction(source, frame.n));
   const double zero = std::atan2(r.y, r.x);
   double c = 0, s = 0;
   for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
@@ -113,6 +102,67 @@ inline double reference_offset(const Neighborhood_graph& graph, const Direction_
   return std::atan2(s, c);
 }
 
+/// `harmonic_angle` on the Laplacian of edge weights `weight` (the umbrellas' of the same graph and field).
+template <class ConcurrencyTag, class NamedParameters>
+Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_field& field,
+                           const Large_vector<double>& weight, const NamedParameters& np) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  const std::vector<Discontinuity> discontinuities =
+      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
+  if (discontinuities.size() != 2 || discontinuities[0].kind == discontinuities[1].kind)
+    throw Invalid_input("harmonic angle: needs exactly one source and one sink");
+  const bool source_first = discontinuities[0].kind == Discontinuity::Kind::source;
+  const Discontinuity &source = discontinuities[source_first ? 0 : 1], &sink = discontinuities[source_first ? 1 : 0];
+  const double min_cos = normal_agreement_cos(np);
+
+  const std::vector<std::uint32_t> component = positive_components(graph, weight);
+  const std::uint32_t joined = joining_component(graph, component, source, sink);
+  const Vertex start = nearest_in(graph, component, joined, source.center);
+  const Vertex end = nearest_in(graph, component, joined, sink.center);
+  const auto cut = harmonic_cut(graph, field, weight, start, end, {source.center, sink.center}, min_cos);
+  if (!cut) throw Invalid_input("harmonic angle: no path of the Laplacian joins the source to the sink");
+
+  Harmonic_angle result;
+  result.cut = cut->path;
+  result.crossing_edges = cut->crossing_edges;
+  result.solved.resize(n);
+  for (Vertex v = 0; v != n; ++v) result.solved[v] = component[v] == joined;
+  // One vertex pinned at 0 (the sink's center): the angle is defined up to a constant, and the offsets sum to 0
+  // over every edge's two directions, so the pinned vertex's own equation follows from the others.
+  Harmonic_boundary pin;
+  pin.fixed.assign(n, std::numeric_limits<double>::quiet_NaN());
+  pin.fixed[cut->path.back()] = 0;
+  const Laplace_system system = laplace_system(graph, weight, pin, result.solved);
+  std::vector<Double_double> theta(n, 0.);
+  if (system.unknowns > 0) {
+    Laplace_solver solver(system.matrix, direct_solve(np, system.unknowns));
+    result.direct = solver.direct();
+    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+    const Eigen::VectorXd rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut->jump);
+    const Eigen::VectorXd free = solver.solve(rhs, zero);
+    for (Vertex v = 0; v != n; ++v)
+      if (system.row[v] >= 0) theta[v] = free[system.row[v]];
+    const double residual =
+        refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, theta, &cut->jump);
+    result.residual = rhs.norm() > 0 ? residual / rhs.norm() : 0;
+  }
+  const double offset = reference_offset(graph, field, source, start, theta, result.solved);
+  result.theta.assign(n, 0.);
+  result.theta_low.assign(n, 0.);
+  for (Vertex v = 0; v != n; ++v) {
+    if (!result.solved[v]) continue;
+    Double_double x = theta[v] - Double_double(offset);
+    const double turns = std::floor(x.value() / (2 * M_PI));
+    x = x - Double_double(2 * M_PI) * turns;  // 2 pi rounded: the same shift for every vertex
+    if (x.value() >= 2 * M_PI) x = x - Double_double(2 * M_PI);
+    if (x.value() < 0) x = x + Double_double(2 * M_PI);
+    result.theta[v] = x.value();
+    result.theta_low[v] = (x - Double_double(result.theta[v])).value();
+  }
+  return result;
+}
+
 }  // namespace internal
 
 /// The angle theta conjugate to the potential of `harmonic_guidance` (on the same graph and field, with the
@@ -124,63 +174,10 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_angle harmonic_angle(const Neighborhood_graph& graph, const Direction_field& field,
                               const NamedParameters& np = parameters::default_values()) {
-  using Vertex = Neighborhood_graph::Vertex;
-  const std::size_t n = graph.number_of_vertices();
-  if (field.size() != n) throw Invalid_input("harmonic_angle: the graph and the field differ in size");
-  const std::vector<Discontinuity> discontinuities =
-      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
-  if (discontinuities.size() != 2 || discontinuities[0].kind == discontinuities[1].kind)
-    throw Invalid_input("harmonic angle: needs exactly one source and one sink");
-  const bool source_first = discontinuities[0].kind == Discontinuity::Kind::source;
-  const Discontinuity &source = discontinuities[source_first ? 0 : 1], &sink = discontinuities[source_first ? 1 : 0];
-  const double min_cos = internal::normal_agreement_cos(np);
-
+  if (field.size() != graph.number_of_vertices()) throw Invalid_input("harmonic_angle: the graph and the field differ in size");
   std::size_t open_umbrellas = 0;
-  const auto weight = internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, open_umbrellas);
-  const std::vector<std::uint32_t> component = internal::positive_components(graph, weight);
-  const std::uint32_t joined = internal::joining_component(graph, component, source, sink);
-  const Vertex start = internal::nearest_in(graph, component, joined, source.center);
-  const Vertex end = internal::nearest_in(graph, component, joined, sink.center);
-  const auto cut = internal::harmonic_cut(graph, field, weight, start, end, {source.center, sink.center}, min_cos);
-  if (!cut) throw Invalid_input("harmonic angle: no path of the Laplacian joins the source to the sink");
-
-  Harmonic_angle result;
-  result.cut = cut->path;
-  result.crossing_edges = cut->crossing_edges;
-  result.solved = internal::component_of(graph, weight, start);
-  // One vertex pinned at 0 (the sink's center): the angle is defined up to a constant, and the offsets sum to 0
-  // over every edge's two directions, so the pinned vertex's own equation follows from the others.
-  internal::Harmonic_boundary pin;
-  pin.fixed.assign(n, std::numeric_limits<double>::quiet_NaN());
-  pin.fixed[cut->path.back()] = 0;
-  const internal::Laplace_system system = internal::laplace_system(graph, weight, pin, result.solved);
-  std::vector<internal::Double_double> theta(n, 0.);
-  if (system.unknowns > 0) {
-    internal::Laplace_solver solver(system.matrix, internal::direct_solve(np, system.unknowns));
-    result.direct = solver.direct();
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
-    const Eigen::VectorXd rhs = internal::double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut->jump);
-    const Eigen::VectorXd free = solver.solve(rhs, zero);
-    for (Vertex v = 0; v != n; ++v)
-      if (system.row[v] >= 0) theta[v] = free[system.row[v]];
-    const double residual =
-        internal::refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, theta, &cut->jump);
-    result.residual = rhs.norm() > 0 ? residual / rhs.norm() : 0;
-  }
-  const double offset = internal::reference_offset(graph, field, source, start, theta, result.solved);
-  result.theta.assign(n, 0.);
-  result.theta_low.assign(n, 0.);
-  for (Vertex v = 0; v != n; ++v) {
-    if (!result.solved[v]) continue;
-    internal::Double_double x = theta[v] - internal::Double_double(offset);
-    const double turns = std::floor(x.value() / (2 * M_PI));
-    x = x - internal::Double_double(2 * M_PI) * turns;  // 2 pi rounded: the same shift for every vertex
-    if (x.value() >= 2 * M_PI) x = x - internal::Double_double(2 * M_PI);
-    if (x.value() < 0) x = x + internal::Double_double(2 * M_PI);
-    result.theta[v] = x.value();
-    result.theta_low[v] = (x - internal::Double_double(result.theta[v])).value();
-  }
-  return result;
+  const auto weight = internal::umbrella_weights<ConcurrencyTag>(graph, field, internal::normal_agreement_cos(np), open_umbrellas);
+  return internal::solve_angle<ConcurrencyTag>(graph, field, weight, np);
 }
 
 }  // namespace dirfield

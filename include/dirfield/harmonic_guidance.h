@@ -325,6 +325,68 @@ Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction
   return direction;
 }
 
+/// The potential's solution in double-double with the system it solves (the free points' rows).
+struct Harmonic_solution {
+  Laplace_system system;
+  std::vector<Double_double> value;
+};
+
+/// The harmonic potential on the Laplacian of edge weights `weight` (see `harmonic_guidance`); fills `result`'s
+/// potential, its low parts and the solve's figures (not the guide), and returns the solution.
+template <class ConcurrencyTag, class NamedParameters>
+Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                  const std::vector<Discontinuity>& discontinuities, const NamedParameters& np,
+                                  Harmonic_guidance& result) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  Harmonic_solution solution;
+  Harmonic_boundary boundary = harmonic_boundary(graph, discontinuities);
+  if (boundary.sources == 0 || boundary.sinks == 0)
+    throw Invalid_input("harmonic guidance needs points inside at least one source and one sink (found " +
+                        std::to_string(boundary.sources) + " in sources, " + std::to_string(boundary.sinks) +
+                        " in sinks)");
+  result.boundary_points = boundary.sources + boundary.sinks;
+
+  // Components of the Laplacian (edges of positive weight) with no boundary point keep u = 0.5.
+  const std::vector<std::uint32_t> component = positive_components(graph, weight);
+  std::vector<std::uint8_t> has_boundary(n, 0), solved(n, 0);
+  for (Vertex v = 0; v != n; ++v) has_boundary[component[v]] |= boundary.is_fixed(v);
+  const std::uint32_t components = n == 0 ? 0 : *std::max_element(component.begin(), component.end()) + 1;
+  result.components_without_boundary = std::size_t(std::count(has_boundary.begin(), has_boundary.begin() + components, 0));
+  for (Vertex v = 0; v != n; ++v) solved[v] = has_boundary[component[v]];
+  solution.system = laplace_system(graph, weight, boundary, solved);
+  const Laplace_system& system = solution.system;
+
+  result.direct = direct_solve(np, system.unknowns);
+  std::vector<Double_double>& u = solution.value;
+  u.assign(n, 0.5);
+  if (system.unknowns > 0) {
+    Laplace_solver solver(system.matrix, result.direct);
+    result.direct = solver.direct();
+    Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+    free = solver.solve(boundary_terms(graph, weight, system, boundary), free);
+    // The logarithm inside the discontinuities, then the free points again: the flux settles in two rounds.
+    for (int round = 0; round != 2; ++round) {
+      continue_logarithmically(graph, weight, system, discontinuities, free, boundary);
+      free = solver.solve(boundary_terms(graph, weight, system, boundary), free);
+    }
+    for (Vertex v = 0; v != n; ++v)
+      if (system.row[v] >= 0) u[v] = free[system.row[v]];
+      else if (boundary.is_fixed(v)) u[v] = boundary.fixed[v];
+    const double rhs = boundary_terms(graph, weight, system, boundary).norm();
+    const double residual = refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, u);
+    result.residual = rhs > 0 ? residual / rhs : 0;
+    result.iterations = solver.iterations;
+  }
+  result.potential.resize(n);
+  result.potential_low.resize(n);
+  for (Vertex v = 0; v != n; ++v) {
+    result.potential[v] = u[v].value();
+    result.potential_low[v] = (u[v] - Double_double(result.potential[v])).value();
+  }
+  return solution;
+}
+
 }  // namespace internal
 
 /// The harmonic potential u (L u = 0 outside the discontinuities, L the umbrellas' cotangent Laplacian; 0 on the
@@ -337,58 +399,15 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direction_field& field,
                                     const NamedParameters& np = parameters::default_values()) {
-  using Vertex = Neighborhood_graph::Vertex;
-  const std::size_t n = graph.number_of_vertices();
-  if (field.size() != n) throw Invalid_input("harmonic_guidance: the graph and the field differ in size");
+  if (field.size() != graph.number_of_vertices()) throw Invalid_input("harmonic_guidance: the graph and the field differ in size");
   const std::vector<Discontinuity> discontinuities =
       parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
   const double min_cos = internal::normal_agreement_cos(np);
   Harmonic_guidance result;
-  internal::Harmonic_boundary boundary = internal::harmonic_boundary(graph, discontinuities);
-  if (boundary.sources == 0 || boundary.sinks == 0)
-    throw Invalid_input("harmonic guidance needs points inside at least one source and one sink (found " +
-                        std::to_string(boundary.sources) + " in sources, " + std::to_string(boundary.sinks) +
-                        " in sinks)");
-  result.boundary_points = boundary.sources + boundary.sinks;
   const internal::Large_vector<double> weight =
       internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, result.open_umbrellas);
-
-  // Components of the Laplacian (edges of positive weight) with no boundary point keep u = 0.5.
-  const std::vector<std::uint32_t> component = internal::positive_components(graph, weight);
-  std::vector<std::uint8_t> has_boundary(n, 0), solved(n, 0);
-  for (Vertex v = 0; v != n; ++v) has_boundary[component[v]] |= boundary.is_fixed(v);
-  const std::uint32_t components = n == 0 ? 0 : *std::max_element(component.begin(), component.end()) + 1;
-  result.components_without_boundary = std::size_t(std::count(has_boundary.begin(), has_boundary.begin() + components, 0));
-  for (Vertex v = 0; v != n; ++v) solved[v] = has_boundary[component[v]];
-  const internal::Laplace_system system = internal::laplace_system(graph, weight, boundary, solved);
-
-  result.direct = internal::direct_solve(np, system.unknowns);
-  std::vector<internal::Double_double> u(n, 0.5);
-  if (system.unknowns > 0) {
-    internal::Laplace_solver solver(system.matrix, result.direct);
-    result.direct = solver.direct();
-    Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
-    free = solver.solve(internal::boundary_terms(graph, weight, system, boundary), free);
-    // The logarithm inside the discontinuities, then the free points again: the flux settles in two rounds.
-    for (int round = 0; round != 2; ++round) {
-      internal::continue_logarithmically(graph, weight, system, discontinuities, free, boundary);
-      free = solver.solve(internal::boundary_terms(graph, weight, system, boundary), free);
-    }
-    for (Vertex v = 0; v != n; ++v)
-      if (system.row[v] >= 0) u[v] = free[system.row[v]];
-      else if (boundary.is_fixed(v)) u[v] = boundary.fixed[v];
-    const double rhs = internal::boundary_terms(graph, weight, system, boundary).norm();
-    const double residual = internal::refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, u);
-    result.residual = rhs > 0 ? residual / rhs : 0;
-    result.iterations = solver.iterations;
-  }
-  result.potential.resize(n);
-  result.potential_low.resize(n);
-  for (Vertex v = 0; v != n; ++v) {
-    result.potential[v] = u[v].value();
-    result.potential_low[v] = (u[v] - internal::Double_double(result.potential[v])).value();
-  }
-  result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, system, u, min_cos);
+  const internal::Harmonic_solution u = internal::solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, result);
+  result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos);
   result.guide.symmetry = 1;
   return result;
 }

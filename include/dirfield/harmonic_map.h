@@ -234,15 +234,25 @@ class Harmonic_chart {
   std::unique_ptr<internal::Point_tree> tree_, start_;  // over the samples, over the canonical points
 };
 
-/// A surface's chart: t the area-balanced potential of `harmonic` (from `harmonic_guidance` on the same graph and
-/// field), theta the harmonic angle (`harmonic_angle`, with the named parameters `discontinuities`,
-/// `normal_agreement_angle` and `harmonic_solver`; exactly one source and one sink).
+/// A surface's chart from the samples of `graph` with the normals of `field`: t the area-balanced potential
+/// (`area_balanced_potential` of the potential of `harmonic_guidance`), theta the harmonic angle
+/// (`harmonic_angle`), both on one Laplacian built once; the field's directions are not used. Named
+/// parameters: `discontinuities` (exactly one source and one sink), `normal_agreement_angle`, `harmonic_solver`.
+/// Throws what `harmonic_guidance` and `harmonic_angle` throw.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
-Harmonic_chart harmonic_chart(const Neighborhood_graph& graph, const Direction_field& field, const Harmonic_guidance& harmonic,
+Harmonic_chart harmonic_chart(const Neighborhood_graph& graph, const Direction_field& field,
                               const NamedParameters& np = parameters::default_values()) {
-  const Harmonic_angle angle = harmonic_angle<ConcurrencyTag>(graph, field, np);
-  const auto t = area_balanced_potential<ConcurrencyTag>(graph, field, harmonic.potential, 0.02, np);
+  if (field.size() != graph.number_of_vertices()) throw Invalid_input("harmonic_chart: the graph and the field differ in size");
+  const std::vector<Discontinuity> discontinuities =
+      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
+  Harmonic_guidance potential;
+  std::vector<double> area;
+  const internal::Large_vector<double> weight = internal::umbrella_weights<ConcurrencyTag>(
+      graph, field, internal::normal_agreement_cos(np), potential.open_umbrellas, &area);
+  internal::solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, potential);
+  const Harmonic_angle angle = internal::solve_angle<ConcurrencyTag>(graph, field, weight, np);
+  const auto t = internal::area_balanced<ConcurrencyTag>(potential.potential, std::move(area), 0.02);
   return Harmonic_chart(graph, field, t, angle.theta);
 }
 

@@ -14,6 +14,13 @@
 namespace dirfield {
 namespace internal {
 
+/// The reference direction a discontinuity's angles start from at a point of normal `normal`: its own, or by
+/// default +x, or +y where +x is within 25 degrees of the normal (not yet projected onto the tangent plane).
+inline Vector reference_direction(const Discontinuity& d, const Vector& normal) {
+  if (d.reference) return *d.reference;
+  return std::abs(normal.x()) < std::cos(25 * M_PI / 180) ? Vector(1, 0, 0) : Vector(0, 1, 0);
+}
+
 /// A discontinuity's center on the surface with its polar frame: the reference direction e1 and n x e1.
 struct Polar_frame {
   Point center;
@@ -26,9 +33,7 @@ struct Polar_frame {
     if (!s) throw Invalid_input(what + " center is not near the surface (no samples around it)");
     center = s->point;
     normal = s->normal;
-    Vector reference = d.reference ? *d.reference
-                       : std::abs(normal.x()) < std::cos(25 * M_PI / 180) ? Vector(1, 0, 0)
-                                                                           : Vector(0, 1, 0);
+    Vector reference = reference_direction(d, normal);
     reference = reference - normal * (reference * normal);
     if (!(reference.squared_length() > 1e-24))
       throw Invalid_input(what + " reference direction is normal to the surface");

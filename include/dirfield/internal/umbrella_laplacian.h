@@ -16,6 +16,7 @@
 #include <dirfield/internal/parallel.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <vector>
@@ -50,15 +51,24 @@ inline std::vector<std::uint32_t> positive_components(const Neighborhood_graph& 
 /// The largest cotangent an umbrella angle contributes (that of about half a degree).
 constexpr double maximum_cotangent = 100;
 
+/// A point's share of the surface's area: a third of its umbrella's area.
+inline double umbrella_area(const std::vector<Umbrella_triangle>& umbrella) {
+  double area = 0;
+  for (const Umbrella_triangle& t : umbrella) area += std::abs(t.pa.x * t.pb.y - t.pa.y * t.pb.x) / 6;
+  return area;
+}
+
 /// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas: the smaller of
-/// the two ends' weights (their mean between pieces the smaller would cut apart), clamped at 0.
+/// the two ends' weights (their mean between pieces the smaller would cut apart), clamped at 0. With `area`,
+/// also each point's `umbrella_area` (the same umbrellas, built once).
 template <class ConcurrencyTag>
 Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Direction_field& field, double min_cos,
-                                      std::size_t& open_umbrellas) {
+                                      std::size_t& open_umbrellas, std::vector<double>* area = nullptr) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   Large_vector<double> local(graph.number_of_edges(), 0.);
   std::vector<std::uint8_t> open(n, 0);
+  if (area) area->assign(n, 0.);
   auto edge = [&](Vertex v, Vertex w) {  // the index of edge (v, w): neighbor lists are sorted
     const auto list = graph.neighbors(v);
     return graph.first_edge(v) + std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
@@ -68,7 +78,9 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
     for (std::size_t i = begin; i != end; ++i) {
       const auto v = Vertex(i);
       bool closed;
-      for (const Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
+      const std::vector<Umbrella_triangle>& umbrella = builder.build(graph, field, v, closed);
+      if (area) (*area)[v] = umbrella_area(umbrella);
+      for (const Umbrella_triangle& t : umbrella) {
         const Planar origin{0, 0};
         // Capped: an angle under half a degree comes from collinear samples (a ring, a straight crease),
         // and its cotangent would swamp the row and the factorization's precision.
