@@ -318,8 +318,8 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
            std::to_string(normal.x()) + " " + std::to_string(normal.y()) + " " + std::to_string(normal.z()) + "\n";
   test::write_text(dir + "/b.xyz", xyz);
   const std::string poles = "--a-source 0,0,1,0.15 --a-sink 0,0,-1,0.15 --b-source 0,0,2,0.3 --b-sink 0,0,-2,0.3";
-  // By streamline fans (the default) and by the harmonic charts.
-  for (const std::string method : {"", " --map-method harmonic"}) {
+  // By the harmonic charts (the default with one source and one sink) and by streamline fans.
+  for (const std::string method : {"", " --map-method fan"}) {
     const Run map = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/map.ply " + poles + method, dir);
     CHECK(map.exit_code == 0);
     CHECK_THAT(map.out, Catch::Matchers::Contains("4000 mapped, 0 unmapped"));
@@ -344,9 +344,7 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
       error.push_back(std::sqrt(CGAL::square(m[0] - 2 * p[0]) + CGAL::square(m[1] - 2 * p[1]) + CGAL::square(m[2] - 2 * p[2])) / 2);
     }
     WARN("map" << method << ": |image - 2p| / 2: median " << test::quantile(error, 0.5) << ", max " << test::quantile(error, 1));
-    // The harmonic angle's discretization error at this sampling (about 2 degrees at the median, in a pattern
-    // of period pi about the poles) is what keeps the harmonic map's images further off than the fan's.
-    CHECK(test::quantile(error, 0.5) < (method.empty() ? 0.02 : 0.04));
+    CHECK(test::quantile(error, 0.5) < 0.02);
   }
 
   const Run one_sink = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply --a-source 0,0,1,0.15 "

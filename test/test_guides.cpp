@@ -292,12 +292,34 @@ TEST_CASE("guides: the harmonic angle on the sphere is the potential's conjugate
        << test::mean(error) << " degrees from the analytic conjugate on average, "
        << *std::max_element(error.begin(), error.end()) << " at worst (beyond 0.3 of the centers); cut of "
        << angle.cut.size() << " vertices, " << angle.crossing_edges << " edges across it; h = " << graph.radius());
-  // The angle's singular points sit within a graph radius h of the centers (the cut ends between samples), which
-  // turns the angle at distance 0.3 by at most atan(h / 0.3).
-  CHECK(test::mean(error) <= 1);
-  CHECK(*std::max_element(error.begin(), error.end()) <= std::atan2(graph.radius(), 0.3) * 180 / M_PI);
+  // Prescribed inside the discs, the angle's singular points are the centers themselves; what is left is the
+  // discretization's error, of the order of (h / rho)^2 at distance rho from a center (point vortices where
+  // the cut ends, up to half an edge from the centers, turned the angle by degrees on average).
+  CHECK(test::mean(error) <= 0.25);
+  CHECK(*std::max_element(error.begin(), error.end()) <= CGAL::square(graph.radius() / 0.3) * 180 / M_PI);
   const std::vector<dirfield::Discontinuity> source_only = {ds[0]};
   CHECK_THROWS_AS(dirfield::harmonic_angle(graph, field, params::discontinuities(source_only)), dirfield::Invalid_input);
+}
+
+TEST_CASE("guides: the harmonic angle about the poles is the longitude from the reference direction", "[guides][angle]") {
+  // Source at the north pole, sink at the south pole: theta is the longitude atan2(y, x), its zero the
+  // source's reference direction (+x, projected), with no offset fitted.
+  const auto samples = test::sphere_samples(20000, 22);
+  const std::vector<dirfield::Discontinuity> ds = {dirfield::Discontinuity::source(test::Point(0, 0, 1), 0.1),
+                                                   dirfield::Discontinuity::sink(test::Point(0, 0, -1), 0.1)};
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  const auto field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+  const dirfield::Harmonic_angle angle = dirfield::harmonic_angle(graph, field, params::discontinuities(ds));
+  std::vector<double> error;  // degrees, beyond 0.3 of the poles
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const auto& p = graph.point(v);
+    if (std::abs(p.z()) < std::sqrt(1 - 0.3 * 0.3))
+      error.push_back(std::abs(std::remainder(angle.theta[v] - std::atan2(p.y(), p.x()), 2 * M_PI)) * 180 / M_PI);
+  }
+  WARN("harmonic angle about the poles, sphere 20k: " << test::mean(error) << " degrees from the longitude on average, "
+       << *std::max_element(error.begin(), error.end()) << " at worst");
+  CHECK(test::mean(error) <= 0.25);
+  CHECK(*std::max_element(error.begin(), error.end()) <= CGAL::square(graph.radius() / 0.3) * 180 / M_PI);
 }
 
 TEST_CASE("guides: the harmonic angle and the potential keep a dead end's orientation to its tip", "[guides][dead end]") {

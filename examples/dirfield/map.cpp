@@ -1,6 +1,6 @@
 // dirfield map A B OUT.ply: maps the points of A onto B, two surfaces with the same numbers of sources and
-// sinks: by streamline fans (Surface_map.h), or with --map-method harmonic (one source and one sink) by
-// their harmonic charts (harmonic_map.h).
+// sinks: by their harmonic charts (harmonic_map.h) where each has one source and one sink, else (or with
+// --map-method fan) by streamline fans (Surface_map.h).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "commands.h"
@@ -13,6 +13,7 @@
 #include <dirfield/harmonic_map.h>
 #include <dirfield/prepare_map_surface.h>
 
+#include <algorithm>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -72,16 +73,19 @@ struct Side {
   }
 };
 
-/// --map-method: fan (default) or harmonic (one source and one sink on each surface); the harmonic chart uses
-/// no direction field, so the options that shape one are refused with it.
+/// --map-method: harmonic by default where the surfaces have one source and one sink each (fan otherwise, or
+/// when an option that shapes a direction field is given); the harmonic chart uses no direction field, so
+/// those options are refused with an explicit --map-method harmonic.
 Map_method map_method(const Arguments& args, const Side& a) {
+  static const char* const field_shaping[] = {"guide", "guide-weight", "method", "passes", "symmetry", "random-seed"};
   const auto& ds = a.setup.discontinuities;
   const bool one_each = ds.size() == 2 && ds[0].kind != ds[1].kind;
-  const std::string name = args.text("map-method", "fan");
+  const bool shaped = std::any_of(std::begin(field_shaping), std::end(field_shaping), [&](const char* o) { return args.has(o); });
+  const std::string name = args.text("map-method", one_each && !shaped ? "harmonic" : "fan");
   if (name != "harmonic" && name != "fan") throw Usage_error("--map-method: expected harmonic or fan, got '" + name + "'");
   if (name == "fan") return Map_method::fan;
   if (!one_each) throw Usage_error("--map-method harmonic needs exactly one source and one sink on each surface");
-  for (const char* option : {"guide", "guide-weight", "method", "passes", "symmetry", "random-seed"})
+  for (const char* option : field_shaping)
     if (args.has(option))
       throw Usage_error(std::string("--") + option + " shapes a direction field, which --map-method harmonic does not use (add --map-method fan)");
   return Map_method::harmonic;
@@ -154,18 +158,20 @@ const Command& map_command() {
   for (const Option& o : field_options())
     if (o.name != "source" && o.name != "sink" && o.name != "directions") options.push_back(o);
   options.push_back({"map-method", "harmonic|fan",
-                     "by streamline fans (default: the paper's, any sources and sinks) or by the surfaces' harmonic "
-                     "charts (one source and one sink: bijective where the coordinates are, no streamline traced)"});
+                     "by the surfaces' harmonic charts (default with one source and one sink and no option shaping a "
+                     "field: bijective where the coordinates are, no streamline traced) or by streamline fans (the "
+                     "paper's; any sources and sinks)"});
   static const Command command{
       "map",
       {"A", "B", "OUT.ply"},
-      "Maps the points of A onto B: the i-th source of A goes with the i-th of B, likewise the sinks. A point\n"
-      "goes where the streamline leaving the matched source at its angle reaches the same progress\n"
-      "(Surface_map.h); both fields use --guide harmonic unless told otherwise. With --map-method harmonic\n"
-      "(one source and one sink) it goes to the point of B with the same harmonic coordinates: theta, the\n"
-      "angle conjugate to the harmonic potential, and t, that potential balanced by area (harmonic_map.h).\n"
-      "Writes A's points in input order with mx my mz (the image on B), mapped (0 where the point has no\n"
-      "image), theta (angle at the source) and t.",
+      "Maps the points of A onto B: the i-th source of A goes with the i-th of B, likewise the sinks. With one\n"
+      "source and one sink, by default, a point goes to the point of B with the same harmonic coordinates:\n"
+      "theta, the angle conjugate to the harmonic potential, and t, that potential balanced by area\n"
+      "(harmonic_map.h). Otherwise (several sources or sinks, --map-method fan, or an option that shapes a\n"
+      "direction field) it goes where the streamline leaving the matched source at its angle reaches the\n"
+      "same progress (Surface_map.h); both fields then use --guide harmonic unless told otherwise. Writes A's\n"
+      "points in input order with mx my mz (the image on B), mapped (0 where the point has no image), theta\n"
+      "(angle at the source) and t.",
       options,
       run_map_command};
   return command;

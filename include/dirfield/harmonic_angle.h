@@ -8,12 +8,13 @@
 // conformal map onto a cylinder: the level lines of theta are u's gradient lines, the streamlines the paper traces
 // one by one, and theta is the angle at which they leave the source. theta is harmonic everywhere but across a
 // cut from the source's center to the sink's, where it jumps by 2 pi (internal/harmonic_cut.h), so it is one
-// sparse solve with the same Laplacian as u: no streamline is traced. With u continued inside the discs as the
-// logarithm of the distance (harmonic_guidance.h), u and theta are, near the centers, the logarithm of the
-// distance and the angle of a point source and a point sink. The angle is measured counter-clockwise about the
-// normal and shifted so that near the source it agrees with the angle from the source's reference direction
+// sparse solve with the same Laplacian as u: no streamline is traced. As u is continued inside the discs as the
+// logarithm of the distance (harmonic_guidance.h), theta is prescribed there as the angle about the center
+// (about the sink's up to a constant, the one that lets no net flux of theta leave the source), so that the
+// pair is, near the centers, that of a point source and a point sink placed exactly at them. The angle is
+// measured counter-clockwise about the normal, from the source's reference direction
 // (`Discontinuity::with_reference`, by default the projection of +x, or of +y where +x is within 25 degrees
-// of the normal), in the tangent plane at the source's center.
+// of the normal) in the tangent plane at the source's center.
 //
 // For a harmonic pair on a continuous surface the map (u, theta) is a bijection of the surface between the
 // two rims onto the cylinder; with the graph's nonnegative weights there is no such theorem, and the corpus
@@ -102,6 +103,155 @@ inline double reference_offset(const Neighborhood_graph& graph, const Direction_
   return std::atan2(s, c);
 }
 
+/// The angle of d from `from`, counter-clockwise about the frame's normal (both projected), in [0, 2 pi).
+inline double angle_between(const Frame& frame, const Vector& from, const Vector& d) {
+  const Planar a = frame.coordinates(from), b = frame.coordinates(d);
+  const double x = std::fmod(std::atan2(b.y, b.x) - std::atan2(a.y, a.x), 2 * M_PI);
+  return x < 0 ? x + 2 * M_PI : x;
+}
+
+/// Where the cut crosses the rim of disc d: the direction from its center to the first path vertex outside it,
+/// from the path's front (the source's end) or its back; toward `far` if every path vertex is inside.
+inline Vector cut_direction(const Neighborhood_graph& graph, const std::vector<Neighborhood_graph::Vertex>& path,
+                            const Discontinuity& d, bool from_front, const Point& far) {
+  for (std::size_t i = 0; i != path.size(); ++i) {
+    const Point& p = graph.point(path[from_front ? i : path.size() - 1 - i]);
+    if (CGAL::squared_distance(p, d.center) > d.radius * d.radius) return p - d.center;
+  }
+  return far - d.center;
+}
+
+/// The normal at disc d's center: the mean of the normals of the solved points inside it (the nearest sample's,
+/// `fallback`, is up to half a spacing away and turns the tangent plane by as much over the curvature radius).
+inline Vector disc_normal(const Neighborhood_graph& graph, const Direction_field& field, const Discontinuity& d,
+                          const std::vector<std::uint8_t>& solved, const Vector& fallback) {
+  Vector sum(0, 0, 0);
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
+    if (solved[v] && CGAL::squared_distance(graph.point(v), d.center) <= d.radius * d.radius) sum = sum + field.normal(v);
+  const double length = std::sqrt(sum.squared_length());
+  return length > 1e-9 ? sum / length : fallback;
+}
+
+/// The angle prescribed inside the two discs, as u is (harmonic_guidance.h): about the source's center,
+/// counter-clockwise from where the cut leaves it; about the sink's, clockwise from where the cut enters it,
+/// up to a constant found later. Each value is taken on the branch the cut's side labels ask for (2 pi more
+/// just right of the cut). A point at a center itself stays free.
+struct Disc_angles {
+  Harmonic_boundary boundary;      ///< the prescribed values (the sink's with the constant 0)
+  std::vector<signed char> disc;   ///< per vertex: 0 fixed in the source, 1 in the sink, -1 free
+  std::size_t in_source = 0, in_sink = 0;
+  double offset = 0;               ///< the angle of the cut's direction from the source's reference direction
+};
+
+inline Disc_angles disc_angles(const Neighborhood_graph& graph, const Discontinuity& source, const Discontinuity& sink,
+                               const Harmonic_cut& cut, const std::vector<std::uint8_t>& solved,
+                               const Vector& source_normal, const Vector& sink_normal) {
+  const std::size_t n = graph.number_of_vertices();
+  Disc_angles a;
+  a.boundary.fixed.assign(n, std::numeric_limits<double>::quiet_NaN());
+  a.disc.assign(n, -1);
+  const Frame at_source(source_normal), at_sink(sink_normal);
+  const Vector leaves = cut_direction(graph, cut.path, source, true, sink.center);
+  const Vector enters = cut_direction(graph, cut.path, sink, false, source.center);
+  a.offset = angle_between(at_source, reference_direction(source, source_normal), leaves);
+  for (Neighborhood_graph::Vertex v = 0; v != n; ++v) {
+    if (!solved[v]) continue;
+    const double to_source = CGAL::squared_distance(graph.point(v), source.center);
+    const double to_sink = CGAL::squared_distance(graph.point(v), sink.center);
+    const bool is_source = to_source <= to_sink;
+    const Discontinuity& d = is_source ? source : sink;
+    const double d2 = is_source ? to_source : to_sink;
+    if (d2 > d.radius * d.radius || d2 <= 1e-12 * d.radius * d.radius) continue;  // a center itself has no angle
+    // The source's angle grows counter-clockwise from the cut: 0 just left of it, 2 pi just right. The sink's
+    // is minus its counter-clockwise angle from the cut: 0 just right of it, -2 pi just left.
+    const double x = is_source ? angle_between(at_source, leaves, graph.point(v) - d.center)
+                               : angle_between(at_sink, enters, graph.point(v) - d.center);
+    const int branch_low = is_source ? 0 : 1;  // the side whose values start near 0
+    double value = x;
+    if (cut.side[v] == branch_low && x > M_PI) value -= 2 * M_PI;
+    if (cut.side[v] == 1 - branch_low && x < M_PI) value += 2 * M_PI;
+    a.boundary.fixed[v] = is_source ? value : -value;
+    a.disc[v] = is_source ? 0 : 1;
+    ++(is_source ? a.in_source : a.in_sink);
+  }
+  return a;
+}
+
+/// The flux of x (with the offsets `jump`, if any) out of the source's fixed points into the free ones.
+inline double source_flux(const Neighborhood_graph& graph, const Large_vector<double>& weight, const Laplace_system& system,
+                          const std::vector<signed char>& disc, const std::vector<Double_double>& x,
+                          const Large_vector<double>* jump) {
+  Double_double flux;
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    if (disc[v] != 0) continue;
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      if (system.row[w] >= 0 && weight[e] != 0) flux = flux + (jump ? x[w] - x[v] + (*jump)[e] : x[w] - x[v]) * weight[e];
+      ++e;
+    }
+  }
+  return flux.value();
+}
+
+/// x's free values solved from its fixed ones (already in x) and the offsets, in double precision.
+template <class ConcurrencyTag>
+void solve_free(const Neighborhood_graph& graph, const Large_vector<double>& weight, const Laplace_system& system,
+                Laplace_solver& solver, std::vector<Double_double>& x, const Large_vector<double>* jump) {
+  const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
+  const Eigen::VectorXd free = solver.solve(double_double_residual<ConcurrencyTag>(graph, weight, system, x, jump), zero);
+  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
+    if (system.row[v] >= 0) x[v] = x[v] + free[system.row[v]];
+}
+
+/// The angle with the discs' values prescribed: theta_0 (the sink's constant 0) and g (0 in the source, 1 in
+/// the sink, no cut) from one factorization, then theta = theta_0 + c g with c such that no net flux of theta
+/// leaves the source (the conjugate's level lines cross its rim, none ends there). Returns the residual's norm
+/// relative to the first right-hand side's.
+template <class ConcurrencyTag, class NamedParameters>
+double solve_between_discs(const Neighborhood_graph& graph, const Large_vector<double>& weight, const Harmonic_cut& cut,
+                           const Disc_angles& discs, const std::vector<std::uint8_t>& solved, const NamedParameters& np,
+                           Harmonic_angle& result, std::vector<Double_double>& theta) {
+  const std::size_t n = graph.number_of_vertices();
+  const Laplace_system system = laplace_system(graph, weight, discs.boundary, solved);
+  std::vector<Double_double> g(n, 0.);
+  for (Neighborhood_graph::Vertex v = 0; v != n; ++v) {
+    if (discs.disc[v] < 0) continue;
+    theta[v] = discs.boundary.fixed[v];
+    g[v] = double(discs.disc[v]);
+  }
+  if (system.unknowns == 0) return 0;
+  Laplace_solver solver(system.matrix, direct_solve(np, system.unknowns));
+  result.direct = solver.direct();
+  const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
+  solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
+  solve_free<ConcurrencyTag>(graph, weight, system, solver, g, nullptr);
+  const double unit = source_flux(graph, weight, system, discs.disc, g, nullptr);
+  const double c = unit > 0 ? -source_flux(graph, weight, system, discs.disc, theta, &cut.jump) / unit : 0;
+  for (Neighborhood_graph::Vertex v = 0; v != n; ++v) theta[v] = theta[v] + g[v] * c;
+  const double residual = refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
+  return rhs > 0 ? residual / rhs : 0;
+}
+
+/// The angle with point vortices at the cut's ends (where a disc holds no point to prescribe it on): one vertex
+/// pinned at 0, the sink's center. The angle is defined up to a constant, and the offsets sum to 0 over every
+/// edge's two directions, so the pinned vertex's own equation follows from the others.
+template <class ConcurrencyTag, class NamedParameters>
+double solve_with_vortices(const Neighborhood_graph& graph, const Large_vector<double>& weight, const Harmonic_cut& cut,
+                           const std::vector<std::uint8_t>& solved, const NamedParameters& np, Harmonic_angle& result,
+                           std::vector<Double_double>& theta) {
+  Harmonic_boundary pin;
+  pin.fixed.assign(graph.number_of_vertices(), std::numeric_limits<double>::quiet_NaN());
+  pin.fixed[cut.path.back()] = 0;
+  const Laplace_system system = laplace_system(graph, weight, pin, solved);
+  if (system.unknowns == 0) return 0;
+  Laplace_solver solver(system.matrix, direct_solve(np, system.unknowns));
+  result.direct = solver.direct();
+  const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
+  solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
+  const double residual = refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
+  return rhs > 0 ? residual / rhs : 0;
+}
+
 /// `harmonic_angle` on the Laplacian of edge weights `weight` (the umbrellas' of the same graph and field).
 template <class ConcurrencyTag, class NamedParameters>
 Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_field& field,
@@ -128,25 +278,18 @@ Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_fiel
   result.crossing_edges = cut->crossing_edges;
   result.solved.resize(n);
   for (Vertex v = 0; v != n; ++v) result.solved[v] = component[v] == joined;
-  // One vertex pinned at 0 (the sink's center): the angle is defined up to a constant, and the offsets sum to 0
-  // over every edge's two directions, so the pinned vertex's own equation follows from the others.
-  Harmonic_boundary pin;
-  pin.fixed.assign(n, std::numeric_limits<double>::quiet_NaN());
-  pin.fixed[cut->path.back()] = 0;
-  const Laplace_system system = laplace_system(graph, weight, pin, result.solved);
+  const Disc_angles discs = disc_angles(graph, source, sink, *cut, result.solved,
+                                        disc_normal(graph, field, source, result.solved, field.normal(start)),
+                                        disc_normal(graph, field, sink, result.solved, field.normal(end)));
   std::vector<Double_double> theta(n, 0.);
-  if (system.unknowns > 0) {
-    Laplace_solver solver(system.matrix, direct_solve(np, system.unknowns));
-    result.direct = solver.direct();
-    const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
-    const Eigen::VectorXd rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut->jump);
-    const Eigen::VectorXd free = solver.solve(rhs, zero);
-    for (Vertex v = 0; v != n; ++v)
-      if (system.row[v] >= 0) theta[v] = free[system.row[v]];
-    const double residual =
-        refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, theta, &cut->jump);
-    result.residual = rhs.norm() > 0 ? residual / rhs.norm() : 0;
+  if (discs.in_source > 0 && discs.in_sink > 0) {
+    result.residual = solve_between_discs<ConcurrencyTag>(graph, weight, *cut, discs, result.solved, np, result, theta);
+    for (Double_double& x : theta) x = x + Double_double(discs.offset);
+  } else {
+    result.residual = solve_with_vortices<ConcurrencyTag>(graph, weight, *cut, result.solved, np, result, theta);
   }
+  // What theta exceeds the angle from the source's reference direction by, just outside the source: with the
+  // discs prescribed, a fraction of a degree by which the free values turn against the discs' as a whole.
   const double offset = reference_offset(graph, field, source, start, theta, result.solved);
   result.theta.assign(n, 0.);
   result.theta_low.assign(n, 0.);

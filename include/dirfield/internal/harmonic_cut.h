@@ -35,6 +35,7 @@ namespace internal {
 struct Harmonic_cut {
   std::vector<Neighborhood_graph::Vertex> path;  ///< from the source's center vertex to the sink's
   Large_vector<double> jump;                     ///< per edge: a multiple of 2 pi, nonzero across the cut
+  std::vector<signed char> side;                 ///< per vertex: 1 right of the cut, 0 left, -1 unlabeled
   std::size_t crossing_edges = 0;                ///< edges that cross the cut
 };
 
@@ -133,11 +134,11 @@ inline std::optional<Harmonic_cut> harmonic_cut(const Neighborhood_graph& graph,
       for (const Vertex x : graph.neighbors(w)) visit(x);
     }
   }
-  std::vector<signed char> side(n, -1);
+  std::vector<signed char>& side = cut.side;
+  side.assign(n, -1);
   for (Vertex v = 0; v != n; ++v)
     if (nearest[v] != none) side[v] = static_cast<signed char>(side_of_cut(graph, field, cut.path, ends, nearest[v], graph.point(v)));
-  for (std::size_t k = 1; k + 1 < cut.path.size(); ++k) side[cut.path[k]] = 0;
-  side[cut.path.front()] = side[cut.path.back()] = -1;
+  for (const Vertex p : cut.path) side[p] = 0;
   // The offsets are the coboundary of the side (times -2 pi) within the band: they sum to zero around every
   // cycle of the band, so the angle's only periods are around the cut's two ends.
   cut.jump.assign(weight.size(), 0.);
