@@ -203,7 +203,11 @@ void Report::stage(const std::string& name) {
 
 void Report::end_stage() {
   if (current_.empty()) return;
-  stages_.emplace_back(current_, std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count());
+  // A stage met again (each surface of a map has its own "normals") adds to its first entry.
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  const auto same = std::find_if(stages_.begin(), stages_.end(), [&](const auto& s) { return s.first == current_; });
+  if (same != stages_.end()) same->second += seconds;
+  else stages_.emplace_back(current_, seconds);
   current_.clear();
   shown_percent_ = -1;
   std::cerr << clear_status() << std::flush;

@@ -140,7 +140,6 @@ struct Disc_angles {
   Harmonic_boundary boundary;      ///< the prescribed values (the sink's with the constant 0)
   std::vector<signed char> disc;   ///< per vertex: 0 fixed in the source, 1 in the sink, -1 free
   std::size_t in_source = 0, in_sink = 0;
-  double offset = 0;               ///< the angle of the cut's direction from the source's reference direction
 };
 
 inline Disc_angles disc_angles(const Neighborhood_graph& graph, const Discontinuity& source, const Discontinuity& sink,
@@ -153,7 +152,6 @@ inline Disc_angles disc_angles(const Neighborhood_graph& graph, const Discontinu
   const Frame at_source(source_normal), at_sink(sink_normal);
   const Vector leaves = cut_direction(graph, cut.path, source, true, sink.center);
   const Vector enters = cut_direction(graph, cut.path, sink, false, source.center);
-  a.offset = angle_between(at_source, reference_direction(source, source_normal), leaves);
   for (Neighborhood_graph::Vertex v = 0; v != n; ++v) {
     if (!solved[v]) continue;
     const double to_source = CGAL::squared_distance(graph.point(v), source.center);
@@ -284,7 +282,6 @@ Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_fiel
   std::vector<Double_double> theta(n, 0.);
   if (discs.in_source > 0 && discs.in_sink > 0) {
     result.residual = solve_between_discs<ConcurrencyTag>(graph, weight, *cut, discs, result.solved, np, result, theta);
-    for (Double_double& x : theta) x = x + Double_double(discs.offset);
   } else {
     result.residual = solve_with_vortices<ConcurrencyTag>(graph, weight, *cut, result.solved, np, result, theta);
   }
