@@ -294,7 +294,7 @@ TEST_CASE("guides: the harmonic angle on the sphere is the potential's conjugate
        << angle.cut.size() << " vertices, " << angle.crossing_edges << " edges across it; h = " << graph.radius());
   // Prescribed inside the discs, the angle's singular points are the centers themselves; what is left is the
   // discretization's error, of the order of (h / rho)^2 at distance rho from a center (point vortices where
-  // the cut ends, up to half an edge from the centers, turned the angle by degrees on average).
+  // the cut ends, up to half an edge from the centers, turn the angle by degrees on average).
   CHECK(test::mean(error) <= 0.25);
   CHECK(*std::max_element(error.begin(), error.end()) <= CGAL::square(graph.radius() / 0.3) * 180 / M_PI);
   const std::vector<dirfield::Discontinuity> source_only = {ds[0]};
