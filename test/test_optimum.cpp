@@ -10,7 +10,11 @@
 #include <dirfield/relax_directions.h>
 #include <dirfield/smoothest_field.h>
 
+#include <dirfield/internal/Smoothness_system.h>
+
 #include <CGAL/property_map.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <utility>
 
@@ -251,16 +255,21 @@ TEST_CASE("optimum: the exact solve and multiresolution give the same field at 1
   CHECK_FALSE(cut.converged);
 }
 
-TEST_CASE("optimum: the guide as a soft term, and components without constraint are kept and counted", "[optimum]") {
+TEST_CASE("optimum: the guide as a soft term, and a component without constraint gets the least eigenvector", "[optimum]") {
   const auto samples = strip(3000, 12);
   const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
   const auto blank = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
-  SECTION("no constraint, no guide: nothing to solve, the field is kept") {
+  SECTION("no constraint, no guide: on the plane the least eigenvector is a parallel field") {
     auto field = blank;
-    const auto r = dirfield::smoothest_field(graph, field);
+    const auto r = dirfield::smoothest_field(graph, field, params::coarsest_level_points(500));
     CHECK(r.unconstrained_components == 1);
-    CHECK(r.free_vertices == 0);
-    CHECK(field.directions() == blank.directions());
+    CHECK(r.free_vertices == graph.number_of_vertices());
+    CHECK(r.levels > 1);
+    double worst = 0;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v)
+      worst = std::max(worst, test::angle_degrees(field.direction(v), field.direction(0)));
+    CHECK(worst < 0.1);
+    CHECK(r.energy < 1e-6);
   }
   SECTION("a constant guide alone is followed exactly; against a constraint it is a dial") {
     dirfield::Guide guide;
@@ -294,6 +303,60 @@ TEST_CASE("optimum: the guide as a soft term, and components without constraint 
   }
 }
 
+TEST_CASE("optimum: without constraints the exact field on the sphere is the least eigenvector (index sum 2)", "[optimum]") {
+  const auto samples = test::sphere_samples(1000, 5);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  for (const int symmetry : {1, 4}) {
+    const auto blank = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm).symmetry_order(symmetry));
+    // The dense generalized eigenproblem A x = lambda D x of the same system.
+    const auto system = dirfield::internal::Smoothness_system::build(graph, blank, 0.5, nullptr, 0, CGAL::Sequential_tag());
+    const Eigen::Index n = Eigen::Index(graph.number_of_vertices());
+    Eigen::MatrixXcd a = Eigen::MatrixXcd::Zero(n, n), d = a;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+      a(v, v) = d(v, v) = system.diagonal(v);
+      std::size_t e = graph.first_edge(v);
+      for (const Vertex w : graph.neighbors(v)) a(v, w) -= system.coefficient(e++);
+    }
+    const Eigen::VectorXd lambda =
+        Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXcd>(a, d, Eigen::EigenvaluesOnly).eigenvalues();
+    for (const std::size_t coarsest : {std::size_t(2000), std::size_t(300)}) {
+      auto field = blank;
+      const auto r = dirfield::smoothest_field(graph, field, params::coarsest_level_points(coarsest));
+      INFO("symmetry " << symmetry << ", levels " << r.levels << ": lower bound " << r.lower_bound << ", least eigenvalues "
+                       << lambda[0] << " " << lambda[1]);
+      if (r.levels == 1)
+        CHECK(std::abs(r.lower_bound - lambda[0]) <= 1e-6 * lambda[0]);  // converged: the least eigenvalue
+      else
+        CHECK((r.lower_bound >= lambda[0] * (1 - 1e-6) && r.lower_bound < lambda[1]));  // in the least eigenspace
+      CHECK(dirfield::index_sum(dirfield::find_singularities(graph, field)) == Approx(2));
+      for (Vertex v = 0; v != graph.number_of_vertices(); ++v) REQUIRE(field.direction(v).squared_length() == Approx(1));
+    }
+  }
+}
+
+TEST_CASE("optimum: every method and symmetry writes unit tangent directions, with and without constraints", "[optimum]") {
+  auto samples = test::sphere_samples(3000, 8);
+  const auto np = params::point_map(pm).normal_map(nm);
+  for (const auto method : {dirfield::Field_method::wavefront_relaxation, dirfield::Field_method::multiresolution,
+                            dirfield::Field_method::smoothest})
+    for (const int symmetry : {1, 2, 4})
+      for (const bool constrained : {false, true}) {
+        const auto ds = constrained ? test::poles(0.1) : std::vector<dirfield::Discontinuity>();
+        const auto result = dirfield::compute_direction_field(
+            samples, np.field_method(method).symmetry_order(symmetry).discontinuities(ds).coarsest_level_points(500));
+        INFO("method " << int(method) << ", symmetry " << symmetry << (constrained ? ", poles" : ", no constraint"));
+        double worst_length = 0, worst_normal = 0;
+        for (Vertex v = 0; v != result.field.size(); ++v) {
+          const auto d = result.field.direction(v);
+          worst_length = std::max(worst_length, std::abs(std::sqrt(d.squared_length()) - 1));  // NaN fails below
+          if (!(std::abs(std::sqrt(d.squared_length()) - 1) < 1)) worst_length = 1;
+          worst_normal = std::max(worst_normal, std::abs(d * result.field.normal(v)));
+        }
+        CHECK(worst_length < 1e-9);
+        CHECK(worst_normal < 1e-9);
+      }
+}
+
 TEST_CASE("optimum: bad input gets a clear error", "[optimum][errors]") {
   const Poles_sphere sphere(2000);
   auto field = sphere.initial;
@@ -304,12 +367,14 @@ TEST_CASE("optimum: bad input gets a clear error", "[optimum][errors]") {
                     Catch::Contains("multiresolution"));
   dirfield::Direction_field other(dirfield::internal::Vector_array(10, test::Vector(0, 0, 1)), 1);
   CHECK_THROWS_AS(dirfield::smoothest_field(sphere.graph, other), dirfield::Invalid_input);
-  // A line guide on a vector field where nothing is directed yet adds nothing: every component unconstrained.
+  // A line guide on a vector field where nothing is directed yet adds nothing: every component unconstrained,
+  // solved by its least eigenvector.
   dirfield::Guide lines;
   lines.symmetry = 2;
   lines.direction.assign(sphere.graph.number_of_vertices(), test::Vector(0, 0, 0));
   auto blank = dirfield::make_direction_field(sphere.samples, sphere.graph, params::point_map(pm).normal_map(nm));
   const auto r = dirfield::smoothest_field(sphere.graph, blank, params::guide(std::cref(lines)));
   CHECK(r.unconstrained_components >= 1);
-  CHECK(r.free_vertices == 0);
+  CHECK(r.free_vertices == sphere.graph.number_of_vertices());
+  for (Vertex v = 0; v != blank.size(); ++v) REQUIRE(blank.direction(v).squared_length() == Approx(1));
 }

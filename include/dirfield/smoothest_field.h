@@ -23,9 +23,12 @@
 // to 6 digits) or after `maximum_solver_iterations` (default 10,000; `converged` says which). With
 // `multiresolution(false)` the whole system is solved by the sparse LDLT (small inputs only).
 //
-// Components of the graph (over edges of nonzero weight) with no constraint and no guide have the zero
-// minimizer: they keep their directions and are counted in `unconstrained_components`. Points where the
-// minimizer vanishes (an isolated zero, a singularity falling on a point) keep theirs too (`vanishing`).
+// A component of the graph (over edges of nonzero weight) with no constraint and no guide has the zero
+// minimizer; it gets instead the minimizer over fields of a fixed total size, the eigenvector of the least
+// eigenvalue (Knoeppel et al. 2013; internal/least_eigenvector.h), counted in `unconstrained_components`.
+// Points where the minimizer vanishes (an isolated zero, a singularity falling on a point) keep their
+// directions (`vanishing`); one that has none takes its neighbors' mean (transported), or its frame's first
+// axis where that vanishes too.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_SMOOTHEST_FIELD_H
@@ -39,6 +42,7 @@
 #include <dirfield/internal/Field_hierarchy.h>
 #include <dirfield/internal/Smoothness_system.h>
 #include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/least_eigenvector.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 
@@ -58,8 +62,8 @@ struct Smoothest_field_result {
   double residual = 0;                  ///< relative residual on the given graph
   bool converged = false;               ///< reached `solver_tolerance` within `maximum_solver_iterations`
   std::size_t levels = 1;               ///< levels solved (the coarser ones plus the given graph)
-  std::size_t free_vertices = 0;        ///< unknowns on the given graph
-  std::size_t unconstrained_components = 0;  ///< components with no constraint and no guide: left unchanged
+  std::size_t free_vertices = 0;        ///< unknowns on the given graph (the unconstrained components' included)
+  std::size_t unconstrained_components = 0;  ///< components with no constraint and no guide: least eigenvectors
   std::size_t vanishing = 0;                 ///< points where the minimizer vanishes: left unchanged
   bool cancelled = false;  ///< the callback stopped the solve (the field is the last iterate's)
 };
@@ -84,6 +88,7 @@ Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Directio
                                        const NamedParameters& np = parameters::default_values()) {
   using parameters::value_or;
   using internal::Complex;
+  using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   if (field.size() != n) throw Invalid_input("smoothest_field: the graph and the field differ in size");
   const double tolerance = value_or(np, internal_np::solver_tolerance, default_solver_tolerance);
@@ -133,12 +138,7 @@ Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Directio
     const internal::Smoothness_system& s = systems[l];
     const internal::Smoothness_system& coarse = systems[l + 1];
     // The coarse system stands for P^H A P: scaled to agree with it on the (free part of the) coarse solution.
-    internal::Complex_array free_part(x.size()), prolonged(s.size(), internal::Complex(0, 0));
-    for (std::size_t v = 0; v != x.size(); ++v) free_part[v] = coarse.is_free(v) ? x[v] : internal::Complex(0, 0);
-    transfers[l].template prolong_add<ConcurrencyTag>(free_part, prolonged);
-    const double coarse_form = coarse.template quadratic_form<ConcurrencyTag>(free_part);
-    const double fine_form = s.template quadratic_form<ConcurrencyTag>(prolonged);
-    if (coarse_form > 0 && fine_form > 0) scale[l + 1] = fine_form / coarse_form;
+    scale[l + 1] = internal::coarse_form_scale<ConcurrencyTag>(s, coarse, transfers[l], x);
     internal::Complex_array guess(s.size(), internal::Complex(0, 0));
     transfers[l].template prolong_add<ConcurrencyTag>(x, guess);
     x = std::move(guess);
@@ -166,18 +166,35 @@ Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Directio
       return s.is_free(v) ? std::norm(s.rhs(v)) : 0.;
     })));
   }
-  const internal::Smoothness_system& s = systems[0];
+  internal::Smoothness_system& s = systems[0];
   result.converged = result.residual <= tolerance;
-  result.free_vertices = s.free_count();
   result.unconstrained_components = s.unanchored_components();
+  std::vector<std::uint8_t> solved(n);
+  for (std::size_t v = 0; v != n; ++v) solved[v] = !s.is_fixed(v);  // free or unanchored
+  result.free_vertices = std::size_t(std::count(solved.begin(), solved.end(), std::uint8_t(1)));
+  if (result.unconstrained_components > 0 && !result.cancelled) {
+    internal::Complex_array eigen;
+    const std::function<bool(double)> keep_going = [&](double progress) { return !callback || callback(progress); };
+    result.cancelled = !internal::least_eigenvectors<ConcurrencyTag>(systems, transfers, tolerance, maximum_iterations,
+                                                                      keep_going, eigen, result.iterations,
+                                                                      result.coarse_iterations);
+    for (std::size_t v = 0; v != n; ++v)
+      if (s.is_free(v)) x[v] = eigen[v];  // the unanchored vertices, free now
+  }
   result.lower_bound = s.template normalized_energy<ConcurrencyTag>(x);
   std::vector<internal::Planar> z(n);
   for (std::size_t v = 0; v != n; ++v) {
-    if (!s.is_free(v)) continue;
-    if (std::norm(x[v]) > 1e-30)
+    if (!solved[v]) continue;
+    if (std::norm(x[v]) > 1e-30) {
       z[v] = internal::to_planar(x[v]);
-    else
-      ++result.vanishing;
+      continue;
+    }
+    ++result.vanishing;
+    if (field.is_directed(Vertex(v))) continue;
+    internal::Complex mean(0, 0);
+    std::size_t e = graph.first_edge(Vertex(v));
+    for (const Vertex w : graph.neighbors(Vertex(v))) mean += s.coefficient(e++) * x[w];
+    z[v] = internal::to_planar(std::norm(mean) > 1e-30 ? mean : internal::Complex(1, 0));
   }
   internal::set_from_powers<ConcurrencyTag>(field, z);
   result.energy = smoothness_energy<ConcurrencyTag>(graph, field, np);

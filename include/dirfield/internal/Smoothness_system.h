@@ -119,11 +119,36 @@ class Smoothness_system {
   std::size_t size() const { return diagonal_.size(); }
   std::size_t free_count() const { return std::size_t(std::count(state_.begin(), state_.end(), free)); }
   std::size_t unanchored_components() const { return unanchored_components_; }
+  /// The component (over edges of nonzero weight) of vertex v, numbered from 0.
+  std::uint32_t component(std::size_t v) const { return component_[v]; }
+  std::size_t components() const { return components_; }
+
+  /// Turns the system over to the components with no anchor, for their least eigenvectors: their vertices
+  /// become free with the diagonal D raised to (1 + shift) D, so that A + shift D is positive definite even
+  /// where a parallel field exists (a plane); every other vertex is fixed at zero. The right-hand side is
+  /// zero until `set_rhs`.
+  void free_unanchored(double shift) {
+    for (std::size_t v = 0; v != size(); ++v) {
+      rhs_[v] = Complex(0, 0);
+      fixed_[v] = Complex(0, 0);
+      if (state_[v] == unanchored) {
+        state_[v] = free;
+        diagonal_[v] *= 1 + shift;
+      } else {
+        state_[v] = fixed;
+      }
+    }
+    shift_ = shift;
+  }
+  /// D_v without the shift of `free_unanchored`.
+  double unshifted_diagonal(std::size_t v) const { return diagonal_[v] / (1 + shift_); }
+  void set_rhs(std::size_t v, const Complex& b) { rhs_[v] = b; }
   bool is_free(std::size_t v) const { return state_[v] == free; }
   bool is_fixed(std::size_t v) const { return state_[v] == fixed; }
   const Complex& fixed_value(std::size_t v) const { return fixed_[v]; }
   double diagonal(std::size_t v) const { return diagonal_[v]; }
   const Complex& rhs(std::size_t v) const { return rhs_[v]; }
+  const Complex_array& rhs_values() const { return rhs_; }
   Complex coefficient(std::size_t e) const { return Complex(coefficient_[e]); }
 
   /// (A x)_v for a free v (only x's free entries count).
@@ -188,6 +213,7 @@ class Smoothness_system {
     const std::size_t n = size();
     std::vector<std::uint32_t> queue;
     std::vector<std::uint8_t> seen(n, 0);
+    component_.assign(n, 0);
     for (std::size_t seed = 0; seed != n; ++seed) {
       if (seen[seed]) continue;
       queue.assign(1, std::uint32_t(seed));
@@ -204,8 +230,11 @@ class Smoothness_system {
           }
       }
       if (!anchored) ++unanchored_components_;
-      for (const auto v : queue)
+      for (const auto v : queue) {
         if (state_[v] == unknown) state_[v] = anchored ? free : unanchored;
+        component_[v] = std::uint32_t(components_);
+      }
+      ++components_;
     }
   }
 
@@ -214,7 +243,9 @@ class Smoothness_system {
   std::vector<double> diagonal_;
   Complex_array fixed_, rhs_;
   std::vector<State> state_;
-  std::size_t unanchored_components_ = 0;
+  std::vector<std::uint32_t> component_;
+  std::size_t unanchored_components_ = 0, components_ = 0;
+  double shift_ = 0;
 };
 
 class Level_transfer {
@@ -283,6 +314,19 @@ class Level_transfer {
   const Coarse_level* coarse_;
   std::vector<double> inverse_sum_;
 };
+
+/// The factor by which the coarse system's quadratic form is to be scaled to stand for P^H A P: the two forms
+/// compared on `coarse_values` (its free part) and its prolongation; 1 where either vanishes.
+template <class ConcurrencyTag>
+double coarse_form_scale(const Smoothness_system& fine, const Smoothness_system& coarse, const Level_transfer& transfer,
+                         const Complex_array& coarse_values) {
+  Complex_array free_part(coarse_values.size()), prolonged(fine.size(), Complex(0, 0));
+  for (std::size_t v = 0; v != coarse_values.size(); ++v) free_part[v] = coarse.is_free(v) ? coarse_values[v] : Complex(0, 0);
+  transfer.template prolong_add<ConcurrencyTag>(free_part, prolonged);
+  const double coarse_form = coarse.template quadratic_form<ConcurrencyTag>(free_part);
+  const double fine_form = fine.template quadratic_form<ConcurrencyTag>(prolonged);
+  return coarse_form > 0 && fine_form > 0 ? fine_form / coarse_form : 1.;
+}
 
 /// A direct solver for one system's free vertices (Eigen's SimplicialLDLT on the Hermitian matrix).
 class Direct_solver {
