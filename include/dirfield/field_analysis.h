@@ -167,6 +167,21 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
     return turning_index(s.vertex, loop, index);
   };
 
+  // Whether the field cannot turn around any ring of v's neighbors: every one on v's sheet (the umbrella's
+  // candidates) is directed and its N-th power, in v's frame, within a quarter turn of v's own. A closed loop
+  // through values confined to an open half-plane winds zero times, so the umbrella need not be built.
+  const auto surely_regular = [&](Vertex v) {
+    const internal::Frame frame(field.normal(v));
+    const internal::Planar own = internal::neighbor_power(field, frame, v, v, field.direction(v), options);
+    for (const Vertex w : graph.neighbors(v)) {
+      if (!internal::same_sheet(field.normal(v), field.normal(w), graph.point(w) - graph.point(v), min_cos)) continue;
+      if (!field.is_directed(w)) return false;
+      const internal::Planar z = internal::neighbor_power(field, frame, v, w, field.direction(w), options);
+      if (!(z.x * own.x + z.y * own.y > 0)) return false;
+    }
+    return true;
+  };
+
   // 1. Observers: the points whose umbrella's ring the field turns around.
   std::vector<double> ring_index(n, 0.);
   internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
@@ -174,7 +189,7 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
     std::vector<Vertex> ring;
     for (std::size_t i = begin; i != end; ++i) {
       const auto v = Vertex(i);
-      if (!field.is_directed(v)) continue;
+      if (!field.is_directed(v) || surely_regular(v)) continue;
       bool closed;
       const auto& umbrella = builder.build(graph, field, v, closed);
       if (!closed || umbrella.size() < 3) continue;  // a border of the cloud: not tested

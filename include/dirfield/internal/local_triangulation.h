@@ -62,17 +62,33 @@ class Umbrella_builder {
     triangles_.clear();
     closed = false;
     const Frame frame(field.normal(v));
-    dt_.clear();
-    const auto center = dt_.insert(K::Point_2(0, 0));
-    center->info() = v;
-    for (const auto w : graph.neighbors(v)) {  // in the graph's order: deterministic
+    candidates_.clear();
+    for (const auto w : graph.neighbors(v)) {
       const Vector d = graph.point(w) - graph.point(v);
       if (!same_sheet(field.normal(v), field.normal(w), d, min_cos_)) continue;
       const Planar x = frame.coordinates(d);
-      const auto handle = dt_.insert(K::Point_2(x.x, x.y));
-      if (handle != center) handle->info() = w;  // a point projected onto v itself is dropped
+      candidates_.push_back({x.x * x.x + x.y * x.y, w, x});
     }
-    if (dt_.dimension() < 2) return triangles_;
+    // Nearest first (ties by vertex: deterministic). A point farther from v than twice the circumradius of
+    // every triangle of v's closed star lies in none of their circumcircles (each passes through v), so it
+    // leaves the star as it is: the insertion stops there, with the star of the whole neighborhood's
+    // triangulation.
+    std::sort(candidates_.begin(), candidates_.end(), [](const Candidate& a, const Candidate& b) {
+      return a.distance2 != b.distance2 ? a.distance2 < b.distance2 : a.w < b.w;
+    });
+    dt_.clear();
+    const auto center = dt_.insert(K::Point_2(0, 0));
+    center->info() = v;
+    std::size_t next = 0, check = first_check;
+    while (next != candidates_.size()) {
+      const Candidate& c = candidates_[next++];
+      const auto handle = dt_.insert(K::Point_2(c.x.x, c.x.y));
+      if (handle != center) handle->info() = c.w;  // a point projected onto v itself is dropped
+      if (next == check && next != candidates_.size()) {
+        if (star_settles(center, candidates_[next].distance2)) break;
+        check += check_step;
+      }
+    }  if (dt_.dimension() < 2) return triangles_;
     closed = true;
     auto face = dt_.incident_faces(center), done = face;
     do {
@@ -88,8 +104,36 @@ class Umbrella_builder {
   }
 
  private:
+  struct Candidate {
+    double distance2;
+    Neighborhood_graph::Vertex w;
+    Planar x;
+  };
+  static constexpr std::size_t first_check = 10, check_step = 4;
+
+  // Whether the star of `center` is closed and every point at squared distance `distance2` or more lies
+  // outside all its triangles' circumcircles.
+  bool star_settles(Delaunay::Vertex_handle center, double distance2) const {
+    if (dt_.dimension() < 2) return false;
+    auto face = dt_.incident_faces(center), done = face;
+    double reach2 = 0;  // (2 R)^2, the largest over the star
+    do {
+      if (dt_.is_infinite(face)) return false;
+      const int i = face->index(center);
+      const auto& a = face->vertex(Delaunay::ccw(i))->point();
+      const auto& b = face->vertex(Delaunay::cw(i))->point();
+      // 2 R = |a| |b| |a - b| / |a x b| for the triangle (0, a, b).
+      const double cross = a.x() * b.y() - a.y() * b.x();
+      if (!(std::abs(cross) > 0)) return false;
+      const double ab2 = CGAL::square(a.x() - b.x()) + CGAL::square(a.y() - b.y());
+      reach2 = std::max(reach2, (a.x() * a.x() + a.y() * a.y()) * (b.x() * b.x() + b.y() * b.y()) * ab2 / (cross * cross));
+    } while (++face != done);
+    return distance2 > reach2 * (1 + 1e-9);
+  }
+
   double min_cos_;
   Delaunay dt_;
+  std::vector<Candidate> candidates_;
   std::vector<Umbrella_triangle> triangles_;
 };
 
