@@ -27,8 +27,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/Surface_map.h>
 #include <dirfield/Surface_projection.h>
-#include <dirfield/area_balanced_potential.h>
-#include <dirfield/harmonic_angle.h>
+#include <dirfield/harmonic_polar.h>
 #include <dirfield/internal/Point_tree.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
@@ -65,7 +64,11 @@ class Harmonic_chart {
     for (std::size_t v = 0; v != n; ++v) {
       if (!std::isfinite(t[v]) || !std::isfinite(theta[v]))
         throw Invalid_input("Harmonic_chart: the coordinates of vertex " + std::to_string(v) + " are not finite");
-      canonical_.push_back(canonical_point(t[v], theta[v]));
+      // Off the sphere by a fixed relative 1e-10 or less per vertex: points exactly on one sphere make every
+      // in-sphere test of the hull's Delaunay triangulation degenerate (decided in exact arithmetic), and the
+      // offset, far below the depth of a hull facet under its vertices, changes no facet between distinct points.
+      const double offset = 1e-10 * (double((std::uint64_t(v) * 2654435761u) % 4294967296u) / 4294967296. - 0.5);
+      canonical_.push_back(CGAL::ORIGIN + (canonical_point(t[v], theta[v]) - CGAL::ORIGIN) * (1 + offset));
     }
     triangulate();
     tree_ = std::make_unique<internal::Point_tree>(points_, CGAL::Sequential_tag());
@@ -78,7 +81,8 @@ class Harmonic_chart {
   }
 
   std::size_t size() const { return points_.size(); }  ///< the number of samples
-  const internal::Point& canonical(Vertex v) const { return canonical_[v]; }  ///< vertex v's canonical point
+  /// Vertex v's canonical point (on the unit sphere to within a relative 1e-10).
+  const internal::Point& canonical(Vertex v) const { return canonical_[v]; }
   double t(Vertex v) const { return t_[v]; }                                   ///< vertex v's t
   double theta(Vertex v) const { return theta_[v]; }                           ///< vertex v's theta
   /// The triangles of the samples (graph vertices), counter-clockwise about the canonical sphere's outward
@@ -234,26 +238,16 @@ class Harmonic_chart {
   std::unique_ptr<internal::Point_tree> tree_, start_;  // over the samples, over the canonical points
 };
 
-/// A surface's chart from the samples of `graph` with the normals of `field`: t the area-balanced potential
-/// (`area_balanced_potential` of the potential of `harmonic_guidance`), theta the harmonic angle
-/// (`harmonic_angle`), both on one Laplacian built once; the field's directions are not used. Named
-/// parameters: `discontinuities` (exactly one source and one sink), `normal_agreement_angle`, `harmonic_solver`.
-/// Throws what `harmonic_guidance` and `harmonic_angle` throw.
+/// A surface's chart from the samples of `graph` with the normals of `field`: t and theta of `harmonic_polar`
+/// (the area-balanced potential and the harmonic angle, on one Laplacian built once); the field's directions
+/// are not used. Named parameters: `discontinuities` (exactly one source and one sink),
+/// `normal_agreement_angle`, `harmonic_solver`. Throws what `harmonic_polar` throws.
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_chart harmonic_chart(const Neighborhood_graph& graph, const Direction_field& field,
                               const NamedParameters& np = parameters::default_values()) {
-  if (field.size() != graph.number_of_vertices()) throw Invalid_input("harmonic_chart: the graph and the field differ in size");
-  const std::vector<Discontinuity> discontinuities =
-      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
-  Harmonic_guidance potential;
-  std::vector<double> area;
-  const internal::Large_vector<double> weight = internal::umbrella_weights<ConcurrencyTag>(
-      graph, field, internal::normal_agreement_cos(np), potential.open_umbrellas, &area);
-  internal::solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, potential);
-  const Harmonic_angle angle = internal::solve_angle<ConcurrencyTag>(graph, field, weight, np);
-  const auto t = internal::area_balanced<ConcurrencyTag>(potential.potential, std::move(area), 0.02);
-  return Harmonic_chart(graph, field, t, angle.theta);
+  const Harmonic_polar polar = internal::harmonic_coordinates<ConcurrencyTag>(graph, field, np, false);
+  return Harmonic_chart(graph, field, polar.t, polar.angle.theta);
 }
 
 /// Maps every point of `points` (any kernel, through `point_map` in `np`), near the surface of chart `a`, onto

@@ -1,0 +1,70 @@
+// dirfield: polar coordinates about one source and one sink from two sparse solves, no streamline traced
+// (beyond the paper; polar_parameterization.h traces the paper's).
+//
+//   dirfield::Harmonic_polar polar = dirfield::harmonic_polar(graph, field, np.discontinuities(ds));
+//
+// On one umbrella Laplacian built once: the harmonic potential u with its normalized gradient, the guide of
+// harmonic guidance (harmonic_guidance.h); theta, its conjugate angle (harmonic_angle.h); and t, the
+// area-balanced potential (area_balanced_potential.h: about the share of the area below the point's level).
+// The gradient's streamlines run from the source to the sink, theta is constant along them and t grows along
+// them, so (theta, t) are the polar coordinates the traced streamlines give, as smooth functions of the
+// surface. The same three are what a harmonic chart (harmonic_map.h) is built from.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_HARMONIC_POLAR_H
+#define DIRFIELD_HARMONIC_POLAR_H
+
+#include <dirfield/area_balanced_potential.h>
+#include <dirfield/harmonic_angle.h>
+#include <dirfield/harmonic_guidance.h>
+
+#include <vector>
+
+namespace dirfield {
+
+/// What `harmonic_polar` returns, per vertex (graph order).
+struct Harmonic_polar {
+  Harmonic_guidance potential;      ///< u, its low parts, the solve's figures, and (if asked) its gradient as a guide
+  Harmonic_angle angle;             ///< theta in [0, 2 pi), conjugate to u
+  internal::Large_vector<double> t; ///< the area-balanced potential: 0 at the source, 1 at the sink
+};
+
+namespace internal {
+
+/// `harmonic_polar`, the potential's gradient computed only `with_gradient`.
+template <class ConcurrencyTag, class NamedParameters>
+Harmonic_polar harmonic_coordinates(const Neighborhood_graph& graph, const Direction_field& field,
+                                    const NamedParameters& np, bool with_gradient) {
+  if (field.size() != graph.number_of_vertices()) throw Invalid_input("harmonic polar coordinates: the graph and the field differ in size");
+  const std::vector<Discontinuity> discontinuities =
+      parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
+  const double min_cos = normal_agreement_cos(np);
+  Harmonic_polar out;
+  std::vector<double> area;
+  const Large_vector<double> weight = umbrella_weights<ConcurrencyTag>(graph, field, min_cos, out.potential.open_umbrellas, &area);
+  const Harmonic_solution u = solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, out.potential);
+  if (with_gradient) {
+    out.potential.guide.direction = potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos);
+    out.potential.guide.symmetry = 1;
+  }
+  out.angle = solve_angle<ConcurrencyTag>(graph, field, weight, np);
+  out.t = area_balanced<ConcurrencyTag>(out.potential.potential, std::move(area), 0.02);
+  return out;
+}
+
+}  // namespace internal
+
+/// The harmonic polar coordinates of the samples of `graph` about one source and one sink (see above), with
+/// the potential's normalized gradient as `potential.guide` (zero inside the discs). Named parameters:
+/// `discontinuities` (exactly one source and one sink), `normal_agreement_angle`, `harmonic_solver`. Throws
+/// what `harmonic_guidance` and `harmonic_angle` throw.
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
+Harmonic_polar harmonic_polar(const Neighborhood_graph& graph, const Direction_field& field,
+                              const NamedParameters& np = parameters::default_values()) {
+  return internal::harmonic_coordinates<ConcurrencyTag>(graph, field, np, true);
+}
+
+}  // namespace dirfield
+
+#endif  // DIRFIELD_HARMONIC_POLAR_H
