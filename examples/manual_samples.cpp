@@ -16,6 +16,7 @@
 #include <dirfield/estimate_normals.h>
 #include <dirfield/field_analysis.h>
 #include <dirfield/harmonic_angle.h>
+#include <dirfield/harmonic_polar.h>
 #include <dirfield/harmonic_guidance.h>
 #include <dirfield/harmonic_map.h>
 #include <dirfield/initial_directions.h>
@@ -167,6 +168,12 @@ void travel_samples(std::vector<Point_with_normal>& points) {
   const auto angle = dirfield::harmonic_angle(graph, field, params::discontinuities(poles));
   std::cout << "vertex 0: u " << harmonic.potential[0] << ", theta " << angle.theta[0] << "\n";
   //! [harmonic angle]
+
+  //! [harmonic polar]
+  const dirfield::Harmonic_polar coordinates = dirfield::harmonic_polar(graph, field, params::discontinuities(poles));
+  std::cout << "vertex 0: theta " << coordinates.angle.theta[0] << ", t " << coordinates.t[0] << ", toward the sink "
+            << coordinates.potential.guide.direction[0] << "\n";
+  //! [harmonic polar]
 }
 
 void map_sample(std::vector<Point_with_normal>& a_points, std::vector<Point_with_normal>& b_points) {

@@ -220,8 +220,47 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
                                                   "property float t\nproperty int source\nproperty int sink\n");
   CHECK_THAT(slurp(dir + "/polar.json"), Catch::Matchers::Contains("\"points_without_source\": 0,") &&
                                              Catch::Matchers::Contains("\"points_without_sink\": 0,"));
+  // With one source and one sink and nothing shaping the field: harmonic coordinates, against the sphere's own
+  // (theta the longitude from the reference direction, t the area's share above, r the arc from the pole).
+  const Run harmonic_polar = run("polar " + in + " " + dir + "/hpolar.ply --source 0,0,1,0.2,1,0,0 --sink 0,0,-1,0.2", dir);
+  CHECK(harmonic_polar.exit_code == 0);
+  CHECK_THAT(harmonic_polar.out, Catch::Matchers::Contains("harmonic coordinates"));
+  const std::string header = common + "property float potential\nproperty float r\nproperty float theta\n"
+                                      "property float t\nproperty int source\nproperty int sink\nend_header\n";
+  const std::string ply = slurp(dir + "/hpolar.ply");
+  REQUIRE(ply.rfind(header, 0) == 0);
+  const std::size_t row_size = 3 * 8 + 6 * 4 + 1 + 5 * 4 + 2 * 4;
+  REQUIRE(ply.size() == header.size() + 4000 * row_size);
+  double worst_theta = 0, worst_t = 0, worst_r = 0, worst_direction = 0;
+  for (std::size_t i = 0; i != 4000; ++i) {
+    const char* row = ply.data() + header.size() + i * row_size;
+    double p[3];
+    float d[3], polar[5];  // dist, potential, r, theta, t
+    std::int32_t ends[2];
+    std::memcpy(p, row, sizeof p);
+    std::memcpy(d, row + 36, sizeof d);
+    std::memcpy(polar, row + 49, sizeof polar);
+    std::memcpy(ends, row + 69, sizeof ends);
+    CHECK((ends[0] == 0 && ends[1] == 1));
+    if (std::abs(p[2]) > 0.9) continue;  // beyond the discs' rims by about 0.25
+    const double longitude = std::atan2(p[1], p[0]), colatitude = std::acos(std::clamp(p[2], -1., 1.));
+    worst_theta = std::max(worst_theta, std::abs(std::remainder(double(polar[3]) - longitude, 2 * M_PI)));
+    worst_t = std::max(worst_t, std::abs(double(polar[4]) - (1 - p[2]) / 2));
+    worst_r = std::max(worst_r, std::abs(double(polar[2]) - colatitude) / colatitude);
+    const double ring = std::sqrt(p[0] * p[0] + p[1] * p[1]);  // the direction against the meridian's, south
+    worst_direction = std::max(worst_direction, std::acos(std::clamp((d[0] * p[0] * p[2] + d[1] * p[1] * p[2] - d[2] * ring * ring) / ring, -1., 1.)));
+  }
+  INFO("harmonic polar on 4000 sphere samples: worst theta error " << worst_theta * 180 / M_PI << " deg, t " << worst_t
+       << ", r " << 100 * worst_r << "%, direction " << worst_direction * 180 / M_PI << " deg");
+  CHECK(worst_theta < 1.5 * M_PI / 180);
+  CHECK(worst_t < 0.02);
+  CHECK(worst_direction < 5 * M_PI / 180);
+  CHECK(worst_r < 0.2);  // a shortest path through random samples zigzags: longer than the arc
   for (const auto& [options, message] : std::vector<std::pair<std::string, std::string>>{
            {"--source 0,0,1,0.2 --integrator midpoint", "euler or rk4"},
+           {"--source 0,0,1,0.2 --polar-method harmonic", "exactly one source and one sink"},
+           {"--source 0,0,1,0.2 --sink 0,0,-1,0.2 --polar-method harmonic --step 0.01", "--step shapes"},
+           {"--source 0,0,1,0.2 --sink 0,0,-1,0.2 --polar-method spiral", "harmonic or traced"},
            {"--source 0,0,1,0.2 --projection plane", "mls or jet"},
            {"", "at least one --source or --sink"}}) {
     const Run bad = run("polar " + in + " " + dir + "/bad.ply " + options, dir);
@@ -359,7 +398,7 @@ TEST_CASE("cli: map one sphere onto a sphere twice as large", "[cli][map]") {
   // The harmonic map uses no direction field: options shaping one are refused with it.
   const Run guided = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply " + poles + " --passes 3 --map-method harmonic", dir);
   CHECK(guided.exit_code == 2);
-  CHECK_THAT(guided.err, Catch::Matchers::Contains("--passes shapes a direction field"));
+  CHECK_THAT(guided.err, Catch::Matchers::Contains("--passes shapes a direction field or its streamlines"));
   const Run method = run("map " + dir + "/a.xyz " + dir + "/b.xyz " + dir + "/bad.ply " + poles + " --map-method streamlines", dir);
   CHECK(method.exit_code == 2);
   CHECK_FALSE(std::filesystem::exists(dir + "/bad.ply"));
@@ -448,7 +487,7 @@ TEST_CASE("cli: a progress bar on a terminal, and Ctrl-C stops with exit code 13
   const std::string dir = test::scratch_folder("cli_interrupt");
   write_sphere_xyz(dir + "/sphere.xyz", 200000, 12);
   const std::string field = std::string(DIRFIELD_CLI) + " field " + dir + "/sphere.xyz " + dir +
-                            "/out.ply --source 0,0,1,0.1 --sink 0,0,-1,0.1 --passes 30";
+                            "/out.ply --source 0,0,1,0.1 --sink 0,0,-1,0.1 --passes 150";
 
   // On a terminal (script(1) gives it one) the stages show with their bars; piped, stderr stays empty.
   const Run shown = run_shell("script -qec '" + field + "' /dev/null", dir);

@@ -3,6 +3,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "field_options.h"
 
+#include <algorithm>
+
 #include <dirfield/estimate_normals.h>
 #include <dirfield/initial_directions.h>
 
@@ -285,6 +287,27 @@ Tracing_setup parse_tracing_options(const Arguments& args, const std::string& in
   setup.jet = projection == "jet";
   setup.step = args.real("step", 0, 1e-300, 1e300);
   return setup;
+}
+
+const std::vector<std::string>& field_shaping_options() {
+  static const std::vector<std::string> names{"guide", "guide-weight", "method", "passes", "symmetry", "random-seed"};
+  return names;
+}
+
+bool harmonic_method(const Arguments& args, const std::string& option, const std::string& other,
+                     const std::vector<dirfield::Discontinuity>& ds, const std::vector<std::string>& shaping) {
+  const bool one_each = ds.size() == 2 && ds[0].kind != ds[1].kind;
+  const bool shaped = std::any_of(shaping.begin(), shaping.end(), [&](const std::string& o) { return args.has(o); });
+  const std::string name = args.text(option, one_each && !shaped ? "harmonic" : other);
+  if (name != "harmonic" && name != other)
+    throw Usage_error("--" + option + ": expected harmonic or " + other + ", got '" + name + "'");
+  if (name == other) return false;
+  if (!one_each) throw Usage_error("--" + option + " harmonic needs exactly one source and one sink");
+  for (const std::string& o : shaping)
+    if (args.has(o))
+      throw Usage_error("--" + o + " shapes a direction field or its streamlines, which --" + option +
+                        " harmonic does not use (add --" + option + " " + other + ")");
+  return true;
 }
 
 Field_columns field_columns(const Field_run& run) {

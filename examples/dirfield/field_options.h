@@ -76,6 +76,16 @@ Field_run prepare_samples(Point_cloud& cloud, const Field_setup& setup, Report& 
 /// timings and counts go to `report`. The cloud's normals are updated.
 Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report);
 
+/// Whether a command with a harmonic method and a field-based one (`other`) uses the harmonic one: `--<option>`
+/// if given, else harmonic where the discontinuities are one source and one sink and none of `shaping` (options
+/// that only the field-based method reads) is given. Usage errors: an unknown method name, harmonic without
+/// one source and one sink, harmonic with an option of `shaping`.
+bool harmonic_method(const Arguments& args, const std::string& option, const std::string& other,
+                     const std::vector<dirfield::Discontinuity>& discontinuities, const std::vector<std::string>& shaping);
+
+/// The options that shape a direction field (the harmonic methods use none).
+const std::vector<std::string>& field_shaping_options();
+
 /// The field's directions, dist and constrained flags, per input point in input order.
 struct Field_columns {
   std::vector<Vector> direction;

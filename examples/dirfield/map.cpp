@@ -77,18 +77,8 @@ struct Side {
 /// when an option that shapes a direction field is given); the harmonic chart uses no direction field, so
 /// those options are refused with an explicit --map-method harmonic.
 Map_method map_method(const Arguments& args, const Side& a) {
-  static const char* const field_shaping[] = {"guide", "guide-weight", "method", "passes", "symmetry", "random-seed"};
-  const auto& ds = a.setup.discontinuities;
-  const bool one_each = ds.size() == 2 && ds[0].kind != ds[1].kind;
-  const bool shaped = std::any_of(std::begin(field_shaping), std::end(field_shaping), [&](const char* o) { return args.has(o); });
-  const std::string name = args.text("map-method", one_each && !shaped ? "harmonic" : "fan");
-  if (name != "harmonic" && name != "fan") throw Usage_error("--map-method: expected harmonic or fan, got '" + name + "'");
-  if (name == "fan") return Map_method::fan;
-  if (!one_each) throw Usage_error("--map-method harmonic needs exactly one source and one sink on each surface");
-  for (const char* option : field_shaping)
-    if (args.has(option))
-      throw Usage_error(std::string("--") + option + " shapes a direction field, which --map-method harmonic does not use (add --map-method fan)");
-  return Map_method::harmonic;
+  return harmonic_method(args, "map-method", "fan", a.setup.discontinuities, field_shaping_options()) ? Map_method::harmonic
+                                                                                                   : Map_method::fan;
 }
 
 /// The paper's map: each point along its streamline of A's fan onto the matched one of B's.
