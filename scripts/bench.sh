@@ -6,10 +6,10 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash scripts/install-deps.sh --bench
-bash scripts/build.sh graph_build field polar map texture scaling corpus corpus_fields
+bash scripts/build.sh graph_build field polar map texture scaling corpus corpus_fields commands
 mkdir -p build/bench doc/images
 : > build/bench/results.jsonl
-for b in graph_build field polar map texture; do
+for b in graph_build field polar map texture commands; do
   build/release/benchmark/$b "$@" | tee -a build/bench/results.jsonl
 done
 # Normals on every closed mesh of the demo data, against CGAL's spanning tree, and their speed.
