@@ -25,7 +25,7 @@ if(DIRFIELD_TOP_LEVEL)
   endif()
 endif()
 
-# CTest first: find_package(CGAL) declares BUILD_TESTING OFF otherwise (CGAL-NOTES.md section 9).
+# CTest first: find_package(CGAL) declares BUILD_TESTING OFF otherwise (doc/design.md, "CGAL facts relied on").
 if(DIRFIELD_BUILD_TESTS)
   include(CTest)
 endif()

@@ -70,10 +70,7 @@ TEST_CASE("map: the unit sphere onto the sphere of radius 2, with one and with t
                  << ", p99 " << test::quantile(e, 0.99) << ", max " << test::quantile(e, 1) << "; "
                  << on_a.fan->number_of_lines() << " + " << on_b.fan->number_of_lines() << " fan streamlines");
   CHECK(m.unmapped == 0);
-  // The issue's target is 1% for every point. One source and one sink: mean 0.13%, p99 0.41%, max 0.73%;
-  // two of each: mean 0.14%, p99 0.43%, max 0.76%. With two of each, the angles read at the radius plus
-  // 2 h (0.27 and 0.24 of the spheres' radii) made the mean 0.52%, and without the saddles' discs the
-  // points nearest the saddles were 1.4% off (1.9% with the smooth progress).
+  // Every point within 1% of the diagonal of where it belongs, the mean and the 99th percentile well inside.
   CHECK(test::mean(e) < 0.002);
   CHECK(test::quantile(e, 0.99) < 0.005);
   CHECK(test::quantile(e, 1) < 0.01);

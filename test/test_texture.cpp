@@ -215,7 +215,7 @@ TEST_CASE("texture: on the sphere, stripes follow the meridians", "[texture][sph
   // keep their width. From near a pole they widen all the way to the equator: seeds 1, 3, 4 and 5 (patches
   // at z = 0.74 to 0.97) measured 0.92 to 0.97 along and +0.16 to +0.65 across (seed 2, z = 0.22: 0.64 and
   // -0.42): the stripes still follow the meridians (the next test), but not at their width. A known limit
-  // of growing the texture from one seed (README, "Texture synthesis").
+  // of growing the texture from one seed (doc/design.md, "Texture synthesis").
   CHECK(along >= 0.5);
   CHECK(across <= -0.5);
 }

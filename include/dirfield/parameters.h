@@ -83,7 +83,7 @@ Named_function_parameters<T, Tag, Base> extend(const CGAL::Named_function_parame
 #undef DIRFIELD_add_named_parameter
 
 /// The value of `tag` in `np`, or `default_value`. Read by value: CGAL's `get_parameter` returns a
-/// temporary, and binding it to a reference dangles (CGAL-NOTES.md section 6).
+/// temporary, and binding it to a reference dangles.
 template <class NP, class Tag, class D>
 auto value_or(const NP& np, Tag tag, const D& default_value) {
   return choose_parameter(get_parameter(np, tag), default_value);

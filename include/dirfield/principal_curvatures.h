@@ -2,7 +2,7 @@
 //
 // `principal_curvatures(graph, field, np)` fits, at every point, a degree-2 jet (`CGAL::Monge_via_jet_fitting`,
 // `degree_fitting`, default 2) to its `curvature_neighbors` nearest points (default 40: on noisy patches too
-// few points make the sagitta smaller than the noise and the curvature signs flip, CGAL-NOTES.md section 4),
+// few points make the sagitta smaller than the noise and the curvature signs flip),
 // with the Monge frame made to agree with the point's normal. Result per vertex (graph order): k1 >= k2 (positive
 // where the surface bends toward the normal), the unit directions d1 (of k1) and d2, and the anisotropy
 // confidence (|k_a| - |k_b|) / (|k_a| + |k_b|) in [0, 1], k_a the curvature of larger magnitude. `guide()` is

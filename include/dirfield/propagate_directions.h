@@ -76,7 +76,7 @@ struct Heap_index_map {
 };
 
 /// A min-heap of vertices by `key[v]`. Keys are doubles: it must compare them with std::less<double>, not
-/// std::less<Vertex> (CGAL-NOTES.md section 8).
+/// std::less<Vertex>: with the latter the heap orders by vertex index.
 using Vertex_heap = boost::d_ary_heap_indirect<Neighborhood_graph::Vertex, 4, Heap_index_map,
                                                boost::iterator_property_map<Large_vector<double>::iterator,
                                                                             boost::identity_property_map>,

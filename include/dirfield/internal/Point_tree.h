@@ -48,7 +48,7 @@ class Point_tree {
 
  public:
   /// Indexes `points`, which must outlive the tree and not change. Built at once, never lazily: a lazy
-  /// build on the first query is not thread-safe (CGAL-NOTES.md section 3).
+  /// build on the first query is not thread-safe.
   template <class ConcurrencyTag>
   Point_tree(const Point_array& points, ConcurrencyTag) : map_(points.data()) {
     leave_out_copies(points);

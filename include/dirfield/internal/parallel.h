@@ -73,7 +73,7 @@ void run_beside(const A& a, const B& b) {
   b();
 }
 
-/// Builds a CGAL kd-tree now (a lazy build on the first query is not thread-safe, CGAL-NOTES.md section 3),
+/// Builds a CGAL kd-tree now (a lazy build on the first query is not thread-safe),
 /// its subtrees in parallel with a parallel tag: the same tree either way.
 template <class ConcurrencyTag, class Tree>
 void build_kd_tree(Tree& tree) {

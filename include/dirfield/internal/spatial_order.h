@@ -1,6 +1,6 @@
 // Internal: the spatial (Hilbert) order in which dirfield stores points. Neighbor queries issued in this
-// order were 2.3 to 3 times faster than in input order (CGAL-NOTES.md section 3), and every later pass over
-// the graph gains the same cache locality.
+// order touch the tree's nodes and the points in cache order, several times faster than in input order, and
+// every later pass over the graph gains the same locality.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_SPATIAL_ORDER_H
