@@ -1,5 +1,10 @@
 cmake_minimum_required(VERSION 3.16)
 project(dirfield VERSION 0.1.0 DESCRIPTION "Direction fields over point-sampled geometry" LANGUAGES CXX)
+# The headers carry the version too (dirfield/version.h, for users without CMake): the two must agree.
+file(STRINGS include/dirfield/version.h dirfield_header_version REGEX "^#define DIRFIELD_VERSION \"")
+if(NOT dirfield_header_version MATCHES "\"${PROJECT_VERSION}\"")
+  message(FATAL_ERROR "include/dirfield/version.h (${dirfield_header_version}) disagrees with the project version ${PROJECT_VERSION}")
+endif()
 
 set(DIRFIELD_TOP_LEVEL OFF)
 if(CMAKE_SOURCE_DIR STREQUAL PROJECT_SOURCE_DIR)

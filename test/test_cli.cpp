@@ -3,6 +3,7 @@
 #include "support.h"
 
 #include <dirfield/IO/PNG.h>
+#include <dirfield/version.h>
 
 #include <chrono>
 #include <csignal>
@@ -81,6 +82,9 @@ TEST_CASE("cli: info and normals on real data, with reports", "[cli][data]") {
     INFO(command);
     CHECK(run(command, dir).exit_code == 0);
   }
+  const Run version = run("--version", dir);
+  CHECK(version.exit_code == 0);
+  CHECK(version.out == std::string("dirfield ") + DIRFIELD_VERSION + "\n");
 }
 
 TEST_CASE("cli: bad input gives exit code 1, one line on stderr, no output file", "[cli][errors]") {

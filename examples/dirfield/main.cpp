@@ -1,6 +1,7 @@
 // dirfield: the command-line program over the dirfield library.
 //
 //   dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]
+//   dirfield --version
 //
 // Exit codes: 0 on success, 1 on bad input (a one-line reason on stderr), 2 on a usage error, 130 when
 // Ctrl-C stopped it (no output file is written).
@@ -9,13 +10,14 @@
 #include "commands.h"
 
 #include <dirfield/errors.h>
+#include <dirfield/version.h>
 
 #include <iostream>
 
 namespace {
 
 void print_overview(std::ostream& out) {
-  out << "usage: dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]\n\ncommands:\n";
+  out << "usage: dirfield COMMAND ARGUMENTS... [--report FILE.json] [--threads N]\n       dirfield --version\n\ncommands:\n";
   for (const cli::Command* command : cli::all_commands())
     out << "  " << command->name << std::string(12 - std::min<std::size_t>(11, command->name.size()), ' ')
         << command->summary.substr(0, command->summary.find('\n')) << '\n';
@@ -32,6 +34,10 @@ int main(int argc, char** argv) {
   const std::string name = argv[1];
   if (name == "--help" || name == "-h" || name == "help") {
     print_overview(std::cout);
+    return 0;
+  }
+  if (name == "--version") {
+    std::cout << "dirfield " << DIRFIELD_VERSION << '\n';
     return 0;
   }
   const cli::Command* command = nullptr;

@@ -64,11 +64,7 @@ class Harmonic_chart {
     for (std::size_t v = 0; v != n; ++v) {
       if (!std::isfinite(t[v]) || !std::isfinite(theta[v]))
         throw Invalid_input("Harmonic_chart: the coordinates of vertex " + std::to_string(v) + " are not finite");
-      // Off the sphere by a fixed relative 1e-10 or less per vertex: points exactly on one sphere make every
-      // in-sphere test of the hull's Delaunay triangulation degenerate (decided in exact arithmetic), and the
-      // offset, far below the depth of a hull facet under its vertices, changes no facet between distinct points.
-      const double offset = 1e-10 * (double((std::uint64_t(v) * 2654435761u) % 4294967296u) / 4294967296. - 0.5);
-      canonical_.push_back(CGAL::ORIGIN + (canonical_point(t[v], theta[v]) - CGAL::ORIGIN) * (1 + offset));
+      canonical_.push_back(canonical_point(t[v], theta[v]));
     }
     triangulate();
     tree_ = std::make_unique<internal::Point_tree>(points_, CGAL::Sequential_tag());
@@ -81,8 +77,7 @@ class Harmonic_chart {
   }
 
   std::size_t size() const { return points_.size(); }  ///< the number of samples
-  /// Vertex v's canonical point (on the unit sphere to within a relative 1e-10).
-  const internal::Point& canonical(Vertex v) const { return canonical_[v]; }
+  const internal::Point& canonical(Vertex v) const { return canonical_[v]; }  ///< vertex v's canonical point
   double t(Vertex v) const { return t_[v]; }                                   ///< vertex v's t
   double theta(Vertex v) const { return theta_[v]; }                           ///< vertex v's theta
   /// The triangles of the samples (graph vertices), counter-clockwise about the canonical sphere's outward
