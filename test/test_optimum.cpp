@@ -271,6 +271,15 @@ TEST_CASE("optimum: the guide as a soft term, and a component without constraint
     CHECK(worst < 0.1);
     CHECK(r.energy < 1e-6);
   }
+  SECTION("no constraint and a point far from the rest (no weight to anyone): unit directions, no error") {
+    auto lonely = samples;
+    lonely.emplace_back(test::Point(20, 20, 0), test::Vector(0, 0, 1));
+    const auto g = dirfield::build_neighborhood_graph(lonely, params::point_map(pm));
+    auto field = dirfield::make_direction_field(lonely, g, params::point_map(pm).normal_map(nm));
+    const auto r = dirfield::smoothest_field(g, field, params::coarsest_level_points(500));
+    CHECK(r.unconstrained_components >= 2);
+    for (Vertex v = 0; v != field.size(); ++v) REQUIRE(field.direction(v).squared_length() == Approx(1));
+  }
   SECTION("a constant guide alone is followed exactly; against a constraint it is a dial") {
     dirfield::Guide guide;
     guide.direction.assign(graph.number_of_vertices(), test::Vector(1, 1, 0) / std::sqrt(2.));

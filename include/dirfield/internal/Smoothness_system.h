@@ -125,13 +125,13 @@ class Smoothness_system {
 
   /// Turns the system over to the components with no anchor, for their least eigenvectors: their vertices
   /// become free with the diagonal D raised to (1 + shift) D, so that A + shift D is positive definite even
-  /// where a parallel field exists (a plane); every other vertex is fixed at zero. The right-hand side is
-  /// zero until `set_rhs`.
+  /// where a parallel field exists (a plane); every other vertex is fixed at zero, as is a vertex with no
+  /// weight at all (an isolated point: nothing to solve). The right-hand side is zero until `set_rhs`.
   void free_unanchored(double shift) {
     for (std::size_t v = 0; v != size(); ++v) {
       rhs_[v] = Complex(0, 0);
       fixed_[v] = Complex(0, 0);
-      if (state_[v] == unanchored) {
+      if (state_[v] == unanchored && diagonal_[v] > 0) {
         state_[v] = free;
         diagonal_[v] *= 1 + shift;
       } else {
