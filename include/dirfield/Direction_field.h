@@ -31,12 +31,14 @@ namespace dirfield {
 class Direction_field {
  public:
   using Vertex = Neighborhood_graph::Vertex;  ///< a vertex index of the graph
-  using Vector = internal::Vector;            ///< the library's 3D vector type
+  using Vector = dirfield::Vector;            ///< the library's 3D vector type
 
   Direction_field() = default;
-  /// A field with no direction yet. `normals` are per vertex, in graph order; they are normalized, and a
-  /// zero or non-finite one is an `Invalid_input`. `symmetry` must be 1, 2 or 4.
-  Direction_field(internal::Vector_array normals, int symmetry) : normals_(std::move(normals)), symmetry_(symmetry) {
+  /// A field with no direction yet and no constraint.
+  /// \param normals one per vertex, in graph order; they are normalized
+  /// \param symmetry N: 1 (a vector field), 2 (a line field) or 4 (a cross field)
+  /// \throws Invalid_input if `symmetry` is not 1, 2 or 4, or a normal is zero or not finite
+  Direction_field(Vector_array normals, int symmetry) : normals_(std::move(normals)), symmetry_(symmetry) {
     if (symmetry != 1 && symmetry != 2 && symmetry != 4)
       throw Invalid_input("symmetry must be 1, 2 or 4, not " + std::to_string(symmetry));
     for (std::size_t v = 0; v != normals_.size(); ++v) {
@@ -49,33 +51,38 @@ class Direction_field {
     constrained_.assign(normals_.size(), 0);
   }
 
-  /// The number of vertices.
+  /// \returns the number of vertices
   std::size_t size() const { return normals_.size(); }
-  /// The symmetry N: 1 (vector field), 2 (line field) or 4 (cross field).
+  /// \returns the symmetry N: 1 (vector field), 2 (line field) or 4 (cross field)
   int symmetry() const { return symmetry_; }
-  /// The unit normal of v.
+  /// \param v a vertex \pre `v < size()` \returns the unit normal of `v`
   const Vector& normal(Vertex v) const { return normals_[v]; }
-  /// The representative direction of v: a unit tangent vector, or zero if v is not directed yet.
+  /// \param v a vertex \pre `v < size()`
+  /// \returns the representative direction of `v`: a unit tangent vector, or zero if `v` is not directed yet
   const Vector& direction(Vertex v) const { return directions_[v]; }
-  /// Whether v has a direction (a nonzero one).
+  /// \param v a vertex \pre `v < size()` \returns whether `v` has a direction (a nonzero one)
   bool is_directed(Vertex v) const { return directions_[v] != CGAL::NULL_VECTOR; }
-  /// Whether v is constrained, that is keeps its direction in every algorithm.
+  /// \param v a vertex \pre `v < size()`
+  /// \returns whether `v` is constrained, that is keeps its direction in every algorithm
   bool is_constrained(Vertex v) const { return constrained_[v] != 0; }
 
-  /// Sets the direction of v to the tangential part of d, normalized; returns false (and leaves v
-  /// unchanged) if d has no tangential part.
+  /// Sets the direction of `v` to the tangential part of `d`, normalized.
+  /// \param v a vertex \param d any vector \pre `v < size()`
+  /// \returns false (and leaves `v` unchanged) if `d` has no tangential part, true otherwise
   bool set_direction(Vertex v, const Vector& d) {
     const Vector t = internal::tangent_unit(d, normals_[v]);
     if (t == CGAL::NULL_VECTOR) return false;
     directions_[v] = t;
     return true;
   }
-  /// Marks v as constrained (or not).
+  /// Marks `v` as constrained (or not). \param v a vertex \param constrained the flag \pre `v < size()`
   void set_constrained(Vertex v, bool constrained) { constrained_[v] = constrained ? 1 : 0; }
-  /// Makes v undirected again (a zero direction).
+  /// Makes `v` undirected again (a zero direction). \param v a vertex \pre `v < size()`
   void clear_direction(Vertex v) { directions_[v] = Vector(0, 0, 0); }
 
-  /// The N directions v stands for, the representative first.
+  /// \param v a vertex \pre `v < size()`
+  /// \returns the N directions `v` stands for, the representative first (zero vectors if `v` is not
+  ///   directed)
   std::vector<Vector> all_directions(Vertex v) const {
     std::vector<Vector> out;
     const Vector& d = directions_[v];
@@ -87,23 +94,49 @@ class Direction_field {
     return out;
   }
 
-  /// The unit normals, per vertex, in graph order.
-  const internal::Vector_array& normals() const { return normals_; }
-  /// The representative directions, per vertex, in graph order (zero where not directed).
-  const internal::Vector_array& directions() const { return directions_; }
-  /// The representative directions, writable: values written must be unit tangent vectors or zero.
-  internal::Vector_array& directions() { return directions_; }
-  /// The constrained flags (1 or 0), per vertex, in graph order.
-  const internal::Large_vector<std::uint8_t>& constrained() const { return constrained_; }
+  /// \returns the unit normals, per vertex, in graph order
+  const Vector_array& normals() const { return normals_; }
+  /// \returns the representative directions, per vertex, in graph order (zero where not directed)
+  const Vector_array& directions() const { return directions_; }
+  /// The representative directions, writable.
+  /// \returns the directions; values written must be unit vectors tangent at their vertex, or zero
+  Vector_array& directions() { return directions_; }
+  /// \returns the constrained flags (1 or 0), per vertex, in graph order
+  const Large_vector<std::uint8_t>& constrained() const { return constrained_; }
 
  private:
-  internal::Vector_array normals_, directions_;
-  internal::Large_vector<std::uint8_t> constrained_;  // std::uint8_t, not bool: written in parallel
+  Vector_array normals_, directions_;
+  Large_vector<std::uint8_t> constrained_;  // std::uint8_t, not bool: written in parallel
   int symmetry_ = 1;
 };
 
-/// A field on `graph` with the normals of `points` (named parameter `normal_map`, required) and the
-/// symmetry `symmetry_order` (default 1). No vertex is directed yet.
+/// A field on `graph` with the normals of `points` and the symmetry `symmetry_order`. No vertex is directed
+/// yet.
+///
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the range `graph` was built from
+/// \param graph the neighborhood graph of `points`
+/// \param np a sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{normal_map}
+///     \cgalParamDescription{the normals of the elements of `points` (required: a missing one fails to
+///       compile)}
+///     \cgalParamType{a readable \ref NormalMap}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{symmetry_order}
+///     \cgalParamDescription{N, the symmetry of the field: 1 for a vector field, 2 for a line field, 4 for
+///       a cross field}
+///     \cgalParamType{`int`: 1, 2 or 4}
+///     \cgalParamDefault{1}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the field, with the normals normalized, in graph order
+/// \throws Invalid_input if `points` and `graph` differ in size, a normal is zero or not finite, or
+///   `symmetry_order` is not 1, 2 or 4
 template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
 Direction_field make_direction_field(const PointRange& points, const Neighborhood_graph& graph,
                                      const NamedParameters& np = parameters::default_values()) {
@@ -113,10 +146,10 @@ Direction_field make_direction_field(const PointRange& points, const Neighborhoo
     throw Invalid_input("the point range has " + std::to_string(points.size()) + " points, the graph " +
                         std::to_string(graph.number_of_vertices()));
   auto normal_map = Helper::get_normal_map(points, np);
-  std::vector<internal::Vector> by_input;
+  std::vector<Vector> by_input;
   by_input.reserve(points.size());
   for (const auto& element : points) by_input.push_back(internal::to_work_vector(get(normal_map, element)));
-  internal::Vector_array normals(points.size());
+  Vector_array normals(points.size());
   for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
     normals[v] = by_input[graph.input_index(v)];
     const double l2 = normals[v].squared_length();
@@ -126,8 +159,26 @@ Direction_field make_direction_field(const PointRange& points, const Neighborhoo
   return Direction_field(std::move(normals), parameters::value_or(np, internal_np::symmetry_order, 1));
 }
 
-/// Writes the field's directions through the named parameter `direction_map` (the user's vector type), in
-/// the user's order; undirected vertices get the zero vector.
+/// Writes the field's directions through the named parameter `direction_map`, converted to the map's vector
+/// type, in the order of `points`; undirected vertices get the zero vector.
+///
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the range `graph` was built from
+/// \param graph the neighborhood graph of `points`
+/// \param field a field on `graph`
+/// \param np a sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{direction_map}
+///     \cgalParamDescription{where the directions are written (required: a missing one fails to compile)}
+///     \cgalParamType{a writable \ref DirectionMap}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \pre `points` is the range `graph` was built from (same size, same order), and `field` has
+///   `graph.number_of_vertices()` vertices (neither is checked)
 template <class PointRange, class NamedParameters>
 void write_directions(PointRange& points, const Neighborhood_graph& graph, const Direction_field& field,
                       const NamedParameters& np) {

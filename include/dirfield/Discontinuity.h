@@ -29,42 +29,58 @@ struct Discontinuity {
   enum class Kind { source, sink };
 
   Kind kind = Kind::source;  ///< source or sink
-  internal::Point center;    ///< the center, which need not be a sample
+  Point center;    ///< the center, which need not be a sample
   double radius = 0;         ///< positive: the points within this distance of the center are directed
-  std::optional<internal::Vector> reference;  ///< a tangent direction where polar angles start
+  std::optional<Vector> reference;  ///< a tangent direction where polar angles start
   bool constrained = true;                    ///< whether the points inside keep their direction
 
-  /// A source at `center` (any CGAL point type) with radius `radius`.
+  /// A constrained source with no reference direction.
+  /// \tparam Point a `Point_3` of any CGAL kernel (converted to double precision)
+  /// \param center the center \param radius the radius
+  /// \returns the source
+  /// \throws Invalid_input if the center is not finite or the radius is not positive and finite
   template <class Point>
   static Discontinuity source(const Point& center, double radius) {
     return make(Kind::source, center, radius);
   }
-  /// A sink at `center` (any CGAL point type) with radius `radius`.
+  /// A constrained sink with no reference direction.
+  /// \tparam Point a `Point_3` of any CGAL kernel (converted to double precision)
+  /// \param center the center \param radius the radius
+  /// \returns the sink
+  /// \throws Invalid_input if the center is not finite or the radius is not positive and finite
   template <class Point>
   static Discontinuity sink(const Point& center, double radius) {
     return make(Kind::sink, center, radius);
   }
-  /// A copy with the reference direction `direction` (any CGAL vector type), where polar angles start.
+  /// A copy with a reference direction, where polar angles about the center start.
+  /// \tparam Vector a `Vector_3` of any CGAL kernel (converted to double precision)
+  /// \param direction the reference direction; it is projected onto the tangent plane at the center, so
+  ///   it must not be normal to the surface there
+  /// \returns the copy
   template <class Vector>
   Discontinuity with_reference(const Vector& direction) const {
     Discontinuity d = *this;
     d.reference = internal::to_work_vector(direction);
     return d;
   }
-  /// The points inside are initialized but may change in relaxation.
+  /// A copy whose points inside are initialized but not constrained: they may change in relaxation.
+  /// \returns the copy
   Discontinuity free() const {
     Discontinuity d = *this;
     d.constrained = false;
     return d;
   }
 
-  /// The direction the discontinuity gives at p (not yet projected): away from the center for a source,
-  /// toward it for a sink.
-  internal::Vector direction_at(const internal::Point& p) const {
+  /// The direction the discontinuity gives at a point, not yet projected onto its tangent plane.
+  /// \param p a point
+  /// \returns `p - center` for a source, `center - p` for a sink
+  Vector direction_at(const Point& p) const {
     return kind == Kind::source ? p - center : center - p;
   }
 
-  /// "source 0 at (0, 0, 1) with radius 0.1", for messages.
+  /// The discontinuity in words, for messages.
+  /// \param index its index among the discontinuities
+  /// \returns for instance "source 0 at (0, 0, 1) with radius 0.1"
   std::string describe(std::size_t index) const {
     std::ostringstream s;
     s << (kind == Kind::source ? "source " : "sink ") << index << " at (" << center.x() << ", " << center.y()

@@ -1,4 +1,5 @@
-// dirfield: the direction field anywhere near the surface (a model of FieldSampler, see trace_streamline.h).
+// dirfield: the FieldSampler concept (its page below), and `Field_sampler`, its model: the direction field
+// anywhere near the surface.
 //
 //   dirfield::Field_sampler sample(graph, field, np);
 //   Vector d = sample(x, n, along);     // x on the surface, n its unit normal
@@ -11,7 +12,10 @@
 // rotations nearest `along` (the direction of travel; where it is zero, nearest the nearest sample's). Samples
 // whose normals disagree with n by more than `normal_agreement_angle` (default 60 degrees) are left out. The
 // result is zero where the sum nearly cancels (less than `vanishing_fraction`, default 0.05, of the total
-// weight: at a singularity) or where no sample lies within the radius.
+// weight: at a singularity) or where no sample lies within the radius. With `Field_interpolation::linear`
+// (the default of `field_interpolation`) the result is instead, where it points the same way as the sum, the
+// value at x of the weighted least-squares linear fit of the same directions over their tangent-plane
+// offsets: the mean is the field at the samples' weighted centroid, the fit corrects it to x.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_FIELD_SAMPLER_H
@@ -43,10 +47,54 @@ class Field_sampler {
   /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
   static constexpr unsigned minimum_samples = 6;
 
-  using Point = internal::Point;    ///< the library's 3D point type
-  using Vector = internal::Vector;  ///< the library's 3D vector type
+  using Point = dirfield::Point;    ///< the library's 3D point type
+  using Vector = dirfield::Vector;  ///< the library's 3D vector type
 
-  /// The graph and the field must outlive the sampler.
+  /// A sampler of `field`, read from the samples of `graph`.
+  ///
+  /// \tparam NamedParameters a sequence of named parameters
+  /// \param graph the graph the field lives on; it must outlive the sampler
+  /// \param field the direction field, one normal and direction per vertex of `graph`; it must outlive the
+  ///   sampler
+  /// \param np an optional sequence of named parameters among the ones listed below
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{neighbor_radius}
+  ///     \cgalParamDescription{the radius of the support: the samples within it of the query point are
+  ///       averaged (where fewer than `minimum_samples` are, the `minimum_samples` nearest, if the nearest
+  ///       lies within it), with Gaussian weights of that radius}
+  ///     \cgalParamType{`double`, positive and finite}
+  ///     \cgalParamDefault{`graph.radius()`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{transport_directions}
+  ///     \cgalParamDescription{how a sample's direction is brought into the query point's tangent plane: by
+  ///       the smallest rotation between the normals (`true`) or by projection, as in the paper (`false`)}
+  ///     \cgalParamType{`bool`}
+  ///     \cgalParamDefault{`true`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{normal_agreement_angle}
+  ///     \cgalParamDescription{samples whose normals differ from the query point's normal by more than this
+  ///       angle, in degrees, are left out (they lie on another sheet of the surface)}
+  ///     \cgalParamType{`double`, in (0, 180]}
+  ///     \cgalParamDefault{60}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{vanishing_fraction}
+  ///     \cgalParamDescription{the result is zero where the length of the weighted sum of the unit
+  ///       directions is below this fraction of the total weight (near a singularity)}
+  ///     \cgalParamType{`double`, in [0, 1)}
+  ///     \cgalParamDefault{0.05}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{field_interpolation}
+  ///     \cgalParamDescription{the weighted mean of the paper's Eq. 2, or its first-order correction, the
+  ///       weighted least-squares linear fit evaluated at the query point}
+  ///     \cgalParamType{`Field_interpolation`}
+  ///     \cgalParamDefault{`Field_interpolation::linear`}
+  ///   \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  ///
+  /// \throws Invalid_input if the radius is not positive and finite, `vanishing_fraction` is outside
+  ///   [0, 1), `normal_agreement_angle` is outside (0, 180], or `field` has another number of vertices than
+  ///   `graph`
   template <class NamedParameters = parameters::Default_named_parameters>
   Field_sampler(const Neighborhood_graph& graph, const Direction_field& field,
                 const NamedParameters& np = parameters::default_values())
@@ -60,12 +108,18 @@ class Field_sampler {
     if (!(vanishing_ >= 0 && vanishing_ < 1)) throw Invalid_input("Field_sampler: vanishing_fraction must be in [0, 1)");
   }
 
-  /// The radius of the support (`neighbor_radius`, default the graph's radius h).
+  /// \returns the radius of the support (`neighbor_radius`, by default the graph's radius h)
   double radius() const { return radius_; }
-  /// The field's symmetry N.
+  /// \returns the field's symmetry N (1, 2 or 4)
   int symmetry() const { return field_->symmetry(); }
 
-  /// The unit field direction at x (normal n), or zero.
+  /// The field at a point of the surface.
+  /// \param x a point on (or near) the surface
+  /// \param n the unit surface normal at `x`
+  /// \param along for N > 1, the direction of travel: of its N rotations, each sample's direction counts
+  ///   as the one nearest `along` (zero: nearest the nearest sample's direction); ignored for N = 1
+  /// \returns the unit field direction at `x`, tangent to the plane normal to `n`, or the zero vector
+  ///   where the field vanishes or no sample lies within the radius
   Vector operator()(const Point& x, const Vector& n, const Vector& along = CGAL::NULL_VECTOR) const {
     std::vector<std::uint32_t> found;
     const double support = samples_.gather(x, radius_, minimum_samples, found);
@@ -126,6 +180,31 @@ class Field_sampler {
   double radius_ = 0, min_cos_ = 0.5, vanishing_ = 0.05;
   bool transport_ = true, linear_ = true;
 };
+
+/// \page FieldSampler FieldSampler
+///
+/// A model of FieldSampler evaluates a direction field anywhere on the surface, between the samples. The
+/// algorithms that trace streamlines take one: `trace_streamline`, `polar_parameterization`,
+/// `iso_contours` and `Streamline_fan`.
+///
+/// \section FieldSampler_requirements Requirements
+///
+/// For `sample` a const object of a model, `x` a `dirfield::Point` on the surface, `n` the unit
+/// `dirfield::Vector` normal to the surface there and `along` a `dirfield::Vector`:
+///
+/// | expression | type | meaning |
+/// |---|---|---|
+/// | `sample(x, n, along)` | `dirfield::Vector` | the unit field direction at `x`, in the plane normal to `n`, or the zero vector where the field vanishes (a singularity) or is not known; for N > 1, the one of the N directions nearest `along`, the direction of travel (`along` zero: any of them, the same for the same `x` and `n`) |
+/// | `sample.symmetry()` | `int` | N: 1 for a vector field, 2 for a line field, 4 for a cross field |
+/// | `sample.radius()` | `double` | the field's scale, positive: `trace_streamline` steps a quarter of it by default, `Streamline_fan` and `polar_parameterization` size their tolerances by it |
+///
+/// Calls are const and thread-safe (the algorithms trace streamlines in parallel), and the same arguments
+/// always give the same result. `Streamline_fan` keeps a pointer to its sampler, which must outlive the fan.
+///
+/// \section FieldSampler_models Models
+///
+/// - `Field_sampler`: the samples' directions near `x`, weighted and normalized (the paper's Eq. 2, or a
+///   weighted least-squares linear fit).
 
 }  // namespace dirfield
 

@@ -35,12 +35,34 @@ namespace dirfield {
 /// `Monge_via_jet_fitting`, fitted to the samples nearest the query point.
 class Jet_projection {
  public:
-  using Point = internal::Point;    ///< the library's 3D point type
-  using Vector = internal::Vector;  ///< the library's 3D vector type
+  using Point = dirfield::Point;    ///< the library's 3D point type
+  using Vector = dirfield::Vector;  ///< the library's 3D vector type
 
-  /// `normals`: one per graph vertex (for instance `field.normals()`); both must outlive the projection.
+  /// A projection onto the surface of the samples of `graph`.
+  ///
+  /// \tparam NamedParameters a sequence of named parameters
+  /// \param graph the samples; it must outlive the projection
+  /// \param normals one per graph vertex, in graph order (for instance `field.normals()`): they orient the
+  ///   jets' normals; they must outlive the projection
+  /// \param np an optional sequence of named parameters among the ones listed below
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{degree_fitting}
+  ///     \cgalParamDescription{the jet's degree}
+  ///     \cgalParamType{`int`: 2, 3 or 4}
+  ///     \cgalParamDefault{2}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{neighbor_count}
+  ///     \cgalParamDescription{the number of samples nearest the query point each jet is fitted to}
+  ///     \cgalParamType{`unsigned int`, at least the degree's (d + 1)(d + 2) / 2 coefficients}
+  ///     \cgalParamDefault{40}
+  ///   \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  ///
+  /// \throws Invalid_input if `degree_fitting` is not 2, 3 or 4, `neighbor_count` or the graph's number of
+  ///   vertices is below the jet's number of coefficients, or `normals` is not one per vertex
   template <class NamedParameters = parameters::Default_named_parameters>
-  Jet_projection(const Neighborhood_graph& graph, const internal::Vector_array& normals,
+  Jet_projection(const Neighborhood_graph& graph, const Vector_array& normals,
                  const NamedParameters& np = parameters::default_values())
       : samples_(graph, normals, "Jet_projection") {
     degree_ = unsigned(parameters::value_or(np, CGAL::internal_np::degree_fitting, 2));
@@ -51,8 +73,11 @@ class Jet_projection {
     if (graph.number_of_vertices() < needed) throw Invalid_input("Jet_projection: too few points for the jet");
   }
 
-  /// The point of the jet nearest q and the jet's unit normal there, or nothing when q is farther than the
-  /// graph's radius from every sample (or is not finite, or the fit fails).
+  /// Projects a point onto the surface.
+  /// \param q the point
+  /// \returns the point of the jet nearest `q` and the jet's unit normal there, oriented like the nearest
+  ///   sample's normal; nothing when `q` is farther than the graph's radius from every sample (or is not
+  ///   finite, or the fit fails)
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
     std::vector<std::pair<std::uint32_t, double>> near;

@@ -91,12 +91,37 @@ class MLS_projection {
   /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
   static constexpr unsigned minimum_samples = 10;
 
-  using Point = internal::Point;    ///< the library's 3D point type
-  using Vector = internal::Vector;  ///< the library's 3D vector type
+  using Point = dirfield::Point;    ///< the library's 3D point type
+  using Vector = dirfield::Vector;  ///< the library's 3D vector type
 
-  /// `normals`: one per graph vertex (for instance `field.normals()`); both must outlive the projection.
+  /// A projection onto the surface of the samples of `graph`.
+  ///
+  /// \tparam NamedParameters a sequence of named parameters
+  /// \param graph the samples; it must outlive the projection
+  /// \param normals one per graph vertex, in graph order (for instance `field.normals()`): they orient the
+  ///   result's normals; they must outlive the projection
+  /// \param np an optional sequence of named parameters among the ones listed below
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{neighbor_radius}
+  ///     \cgalParamDescription{the radius of the support: the samples within it of the query point are fitted
+  ///       (where fewer than `minimum_samples` are, the `minimum_samples` nearest, if the nearest lies within
+  ///       it), with Gaussian weights of half the support's radius}
+  ///     \cgalParamType{`double`, positive and finite}
+  ///     \cgalParamDefault{`graph.radius()`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{degree_fitting}
+  ///     \cgalParamDescription{the degree of the polynomial height over the reference plane; it drops where
+  ///       the samples are too few or too flat for it}
+  ///     \cgalParamType{`int`, 1 to 4}
+  ///     \cgalParamDefault{2}
+  ///   \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  ///
+  /// \throws Invalid_input if the radius is not positive and finite, `degree_fitting` is outside 1 to 4, or
+  ///   `normals` is not one per vertex
   template <class NamedParameters = parameters::Default_named_parameters>
-  MLS_projection(const Neighborhood_graph& graph, const internal::Vector_array& normals,
+  MLS_projection(const Neighborhood_graph& graph, const Vector_array& normals,
                  const NamedParameters& np = parameters::default_values())
       : samples_(graph, normals, "MLS_projection") {
     radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
@@ -105,11 +130,14 @@ class MLS_projection {
     if (degree_ < 1 || degree_ > 4) throw Invalid_input("MLS_projection: degree_fitting must be 1 to 4");
   }
 
-  /// The radius of the support (`neighbor_radius`, default the graph's radius h).
+  /// \returns the radius of the support (`neighbor_radius`, by default the graph's radius h)
   double radius() const { return radius_; }
 
-  /// The foot of q on the surface and the unit normal there, or nothing when no surface is near q (fewer
-  /// than 3 samples in the support, q not finite, or the fit fails).
+  /// Projects a point onto the surface.
+  /// \param q the point
+  /// \returns the foot of `q` on the surface and the unit normal there, oriented like the support's
+  ///   normals; nothing when no surface is near `q` (fewer than 3 samples in the support, `q` not finite,
+  ///   or the fit fails)
   std::optional<Surface_point> operator()(const Point& q) const {
     if (!std::isfinite(q.x()) || !std::isfinite(q.y()) || !std::isfinite(q.z())) return std::nullopt;
     std::vector<std::uint32_t> near;

@@ -35,12 +35,15 @@
 #include <vector>
 
 namespace dirfield {
+namespace internal {
+struct Graph_assembly;
+}  // namespace internal
 
 /// The connected components of a graph.
 struct Graph_components {
   std::vector<std::uint32_t> component_of;  ///< per vertex; components are numbered by their first vertex
   std::vector<std::size_t> size;            ///< per component
-  /// The number of components.
+  /// \returns the number of components
   std::size_t count() const { return size.size(); }
 };
 
@@ -49,19 +52,26 @@ struct Graph_components {
 class Neighborhood_graph {
  public:
   using Vertex = std::uint32_t;    ///< a vertex index, 0 to `number_of_vertices()` - 1, in graph order
-  using Point = internal::Point;  ///< the library's 3D point type (double precision)
+  using Point = dirfield::Point;  ///< the library's 3D point type (double precision)
 
-  /// The neighbors of one vertex: a sorted random-access range of vertices (decoded from 16 or 32 bits as
-  /// it is read; internal/Neighbor_lists.h).
-  using Neighbor_range = internal::Neighbor_lists::Range;
+  /// The neighbors of one vertex: a sorted random-access range of vertices, decoded as it is read.
+  using Neighbor_range = dirfield::Neighbor_range;
 
   Neighborhood_graph() = default;
 
-  /// Assembles a graph from its arrays: `points` in the graph's vertex order, `input_index[v]` the user's
-  /// index of vertex v, and CSR arrays (`offsets` has one entry per vertex plus one; the neighbors of v are
-  /// `targets[offsets[v] .. offsets[v+1])`, sorted). Throws `Invalid_input` if the arrays are inconsistent.
-  Neighborhood_graph(internal::Point_array points, internal::Index_array input_index,
-                     const internal::Index_array& offsets, const internal::Index_array& targets, double radius)
+  /// Assembles a graph from its arrays, in compressed sparse row (CSR) form.
+  /// \param points the points, in the graph's vertex order
+  /// \param input_index per vertex v, the index in the user's range of the point v stands for
+  /// \param offsets one entry per vertex plus one, nondecreasing from 0 to `targets.size()`: the
+  ///   neighbors of v are `targets[offsets[v]]` to `targets[offsets[v + 1] - 1]`
+  /// \param targets the neighbor lists, each sorted
+  /// \param radius h, the graph's radius
+  /// \pre `input_index` is a permutation of 0 to n - 1, and the lists are symmetric (w is a neighbor of v
+  ///   whenever v is one of w) and do not list a vertex as its own neighbor (not checked)
+  /// \throws Invalid_input if the sizes do not match, the offsets are not sorted, a list is not sorted or
+  ///   names a vertex out of range
+  Neighborhood_graph(Point_array points, Index_array input_index,
+                     const Index_array& offsets, const Index_array& targets, double radius)
       : points_(std::move(points)), input_index_(std::move(input_index)), radius_(radius) {
     const std::size_t n = points_.size();
     if (input_index_.size() != n || offsets.size() != n + 1 || offsets.front() != 0 ||
@@ -75,46 +85,46 @@ class Neighborhood_graph {
     lists_.reserve(n, targets.size());
     for (std::size_t v = 0; v != n; ++v) lists_.append(targets.begin() + offsets[v], targets.begin() + offsets[v + 1]);
   }
-  /// Assembles a graph from neighbor lists already encoded (`build_neighborhood_graph` does).
-  Neighborhood_graph(internal::Point_array points, internal::Index_array input_index, internal::Neighbor_lists lists,
-                     double radius)
-      : points_(std::move(points)), input_index_(std::move(input_index)), lists_(std::move(lists)), radius_(radius) {
-    if (input_index_.size() != points_.size() || lists_.vertices() != points_.size())
-      throw Invalid_input("neighborhood graph: inconsistent arrays");
-  }
 
-  /// The number of vertices, one per input point.
+  /// \returns the number of vertices, one per input point
   std::size_t number_of_vertices() const { return points_.size(); }
-  /// Directed edges: a symmetric pair of neighbors counts twice.
+  /// \returns the number of directed edges: a symmetric pair of neighbors counts twice
   std::size_t number_of_edges() const { return lists_.edges(); }
-  /// The neighbors of v, sorted by vertex.
+  /// \param v a vertex \pre `v < number_of_vertices()` \returns the neighbors of `v`, sorted by vertex
   Neighbor_range neighbors(Vertex v) const { return lists_.neighbors(v); }
-  /// The number of neighbors of v.
+  /// \param v a vertex \pre `v < number_of_vertices()` \returns the number of neighbors of `v`
   std::size_t degree(Vertex v) const { return lists_.degree(v); }
   /// The index of v's first edge: v's neighbors are edges first_edge(v) .. first_edge(v + 1) - 1, in the
   /// order of `neighbors(v)`. Per-edge data (weights) is stored in that order.
+  /// \param v a vertex, or `number_of_vertices()` for the end of the last list
+  /// \returns the index of the first edge of `v`
   std::size_t first_edge(Vertex v) const { return lists_.first_edge(v); }
-  /// The position of vertex v (working precision).
+  /// \param v a vertex \pre `v < number_of_vertices()`
+  /// \returns the position of vertex `v` (working precision)
   const Point& point(Vertex v) const { return points_[v]; }
-  /// The positions of all vertices, in graph order (working precision).
-  const internal::Point_array& points() const { return points_; }
-  /// The index, in the user's range, of the point that vertex v stands for.
+  /// \returns the positions of all vertices, in graph order (working precision)
+  const Point_array& points() const { return points_; }
+  /// \param v a vertex \pre `v < number_of_vertices()`
+  /// \returns the index, in the user's range, of the point that vertex `v` stands for
   std::size_t input_index(Vertex v) const { return input_index_[v]; }
-  /// The inverse of `input_index`: the vertex of each of the user's points.
+  /// The inverse of `input_index`.
+  /// \returns per index of the user's range, the vertex of that point
   std::vector<Vertex> vertex_of_input() const {
     std::vector<Vertex> vertex(points_.size());
     for (Vertex v = 0; v != Vertex(points_.size()); ++v) vertex[input_index_[v]] = v;
     return vertex;
   }
-  /// h: the search radius (for a k-nearest graph, its longest edge). Edges added for `minimum_neighbors`
-  /// may be longer.
+  /// \returns h, the search radius (for a k-nearest graph, its longest edge); edges added for
+  ///   `minimum_neighbors` may be longer
   double radius() const { return radius_; }
-  /// The distance between the points of u and v (computed, not stored).
+  /// \param u a vertex \param v a vertex \pre `u` and `v` are below `number_of_vertices()`
+  /// \returns the distance between the points of `u` and `v` (computed, not stored)
   double edge_length(Vertex u, Vertex v) const { return std::sqrt(CGAL::squared_distance(points_[u], points_[v])); }
-  /// The mean number of neighbors per vertex (0 for an empty graph).
+  /// \returns the mean number of neighbors per vertex (0 for an empty graph)
   double mean_degree() const { return points_.empty() ? 0. : double(lists_.edges()) / double(points_.size()); }
 
   /// Connected components by breadth-first search; deterministic (numbered in vertex order).
+  /// \returns each vertex's component and each component's size
   Graph_components connected_components() const {
     const Vertex none = std::numeric_limits<Vertex>::max();
     Graph_components c;
@@ -136,22 +146,38 @@ class Neighborhood_graph {
     return c;
   }
 
-  /// Bytes held by the graph's arrays.
+  /// \returns the bytes held by the graph's arrays, capacity included
   std::size_t memory_bytes() const {
     return points_.capacity() * sizeof(Point) + input_index_.capacity() * sizeof(std::uint32_t) + lists_.memory_bytes();
   }
 
  private:
-  internal::Point_array points_;
-  internal::Index_array input_index_;
+  friend struct internal::Graph_assembly;
+  // From neighbor lists already encoded (what `build_neighborhood_graph` makes).
+  Neighborhood_graph(Point_array points, Index_array input_index, internal::Neighbor_lists lists, double radius)
+      : points_(std::move(points)), input_index_(std::move(input_index)), lists_(std::move(lists)), radius_(radius) {
+    if (input_index_.size() != points_.size() || lists_.vertices() != points_.size())
+      throw Invalid_input("neighborhood graph: inconsistent arrays");
+  }
+
+  Point_array points_;
+  Index_array input_index_;
   internal::Neighbor_lists lists_;
   double radius_ = 0;
 };
 
+namespace internal {
+/// Builds a graph from encoded lists (the constructor `build_neighborhood_graph` needs is private).
+struct Graph_assembly {
+  static Neighborhood_graph assemble(Point_array points, Index_array input_index, Neighbor_lists lists, double radius) {
+    return Neighborhood_graph(std::move(points), std::move(input_index), std::move(lists), radius);
+  }
+};
+}  // namespace internal
+
 /// The default radius is this many average spacings (CGAL's definition, `compute_average_spacing` with k = 6).
-/// On uniform random surface samples it gives about 35 neighbors per point. The wavefront needs that many:
-/// on 20k random sphere samples its mean error ranged over 2.6-7.1 degrees (5 samplings) at 3 spacings
-/// (20 neighbors) and over 1.6-3.0 at 4; at 2.5 spacings (14 neighbors) 1M samples already isolate a point.
+/// The wavefront needs the neighbors so many spacings give: with fewer its error grows, and a much smaller
+/// radius leaves stray points of large samplings without neighbors.
 constexpr double default_spacing_factor = 4;
 /// In the default radius graph, a point with fewer neighbors than this within h also gets its nearest ones
 /// (symmetrically), so that sparse regions and stray points stay connected to the surface.
@@ -161,7 +187,7 @@ constexpr double default_maximum_graph_bytes = 4. * (1u << 30);
 
 namespace internal {
 
-/// What `estimate_degree` finds on a sample of vertices spread evenly along the spatial order.
+/// What `estimate_degree` finds on a sample of vertices drawn by a fixed hash.
 struct Degree_estimate {
   double mean = 0;          ///< the mean degree
   double upper = 0;         ///< the mean plus 3 standard errors: the graph's mean degree is below it but by chance
@@ -169,9 +195,9 @@ struct Degree_estimate {
 
 /// The radius-h neighbors of every point, excluding itself, sorted.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
-/// The candidates come from `grid`'s cubes (internal/Cell_grid.h: about twice as fast as the kd-tree's ball
-/// queries on 1M points), or from `tree` where there is no grid (h tiny against the extent); the lists are
-/// the same.
+/// The candidates come from `grid`'s cubes (internal/Cell_grid.h: faster than the kd-tree's ball queries for
+/// many searches of one radius), or from `tree` where there is no grid (h tiny against the extent); the
+/// lists are the same.
 /// The points are searched in blocks, a group of blocks at a time in parallel, each block encoding its own
 /// lists; those are then appended in order, so that only one group's lists exist beside the graph's. The
 /// lists are reserved for the estimate's upper bound on the edges; past it they grow.
@@ -275,8 +301,8 @@ inline Neighbor_lists add_symmetric_edges(std::vector<std::pair<std::uint32_t, s
 
 /// CGAL's average spacing (`compute_average_spacing` with k = 6: the mean, over points, of the distances to
 /// the point itself and its 6 nearest neighbors, divided by 7). Above 20,000 points it is estimated from
-/// 20,000 query points spread evenly along the spatial order; that changes the estimate by well under 1% and
-/// costs 50 times less on a million points. `nearest(q, p, d2)` gives the squared distances of query q's
+/// 20,000 query points spread evenly along the spatial order: the mean of so many distances hardly changes,
+/// and its cost no longer grows with the input. `nearest(q, p, d2)` gives the squared distances of query q's
 /// (point p's) 7 nearest points, ascending, or false if it cannot; those queries then go to `fallback()`.
 template <class ConcurrencyTag, class Nearest, class Fallback>
 double average_spacing(const Point_array& points, const Nearest& nearest, const Fallback& fallback) {
@@ -323,8 +349,8 @@ double average_spacing(const Point_array& points, const Point_tree& tree) {
 }
 
 /// An upper bound on `average_spacing`: each query's 7 nearest among the 64 points before and after it in
-/// the spatial order (a subset of all points, so none nearer than the true ones; 10% above on 1M sphere and
-/// bunny samples). It sizes the cubes the exact spacing is then found in; `seventh2` gets, per query, the
+/// the spatial order (a subset of all points, so none nearer than the true ones; close to them, as the
+/// spatial order keeps most neighbors near). It sizes the cubes the exact spacing is then found in; `seventh2` gets, per query, the
 /// squared distance of the 7th so found, a bound on the true 7th's.
 template <class ConcurrencyTag>
 double spacing_upper_bound(const Point_array& points, std::vector<double>& seventh2) {
@@ -345,8 +371,8 @@ double spacing_upper_bound(const Point_array& points, std::vector<double>& seven
   return average_spacing<ConcurrencyTag>(points, nearby, [&] { return nearby; });
 }
 
-/// Estimates the degrees of a radius-h graph from 1,024 vertices drawn by a fixed hash (evenly spaced ones
-/// along the spatial order were biased: 3% low on a cube), and throws `Resource_error` if the graph would
+/// Estimates the degrees of a radius-h graph from 1,024 vertices drawn by a fixed hash (vertices evenly
+/// spaced along the spatial order fall in step with its regular pattern and bias the estimate), and throws `Resource_error` if the graph would
 /// exceed `max_bytes` or the 32-bit edge index.
 template <class Count_in_ball>
 Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& count_in_ball, double h,
@@ -377,38 +403,73 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
 
 }  // namespace internal
 
-/// Builds the neighborhood graph of `points`.
+/// Builds the neighborhood graph of `points`: each point's neighbors within a radius h, or its k nearest.
 ///
-/// \tparam ConcurrencyTag `CGAL::Sequential_tag` or `CGAL::Parallel_tag`; the result does not depend on it.
-/// \tparam PointRange a range of elements from which the point map reads points of a CGAL kernel.
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the input points
+/// \param np an optional sequence of named parameters among the ones listed below
 ///
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{point_map} the points; default: `CGAL::Identity_property_map` \cgalParamNEnd
-///   \cgalParamNBegin{neighbor_radius} h, the search radius; default: `spacing_factor` times the average
-///     spacing \cgalParamNEnd
-///   \cgalParamNBegin{spacing_factor} the default radius in average spacings; default: 4 \cgalParamNEnd
-///   \cgalParamNBegin{neighbor_count} k: build the symmetric k-nearest graph instead (within
-///     `neighbor_radius` if that is given too); default: unused \cgalParamNEnd
-///   \cgalParamNBegin{minimum_neighbors} m: in a radius graph, a point with fewer than m neighbors
-///     within h is also joined to its m nearest points (both ways); 0 gives the plain radius graph;
-///     default: 6 \cgalParamNEnd
-///   \cgalParamNBegin{maximum_graph_bytes} the size guard; default: 4 GiB \cgalParamNEnd
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{the points of the elements of `points`}
+///     \cgalParamType{a readable \ref PointMap}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the range's value type}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{neighbor_radius}
+///     \cgalParamDescription{h, the search radius: q is a neighbor of p if their distance is at most h}
+///     \cgalParamType{`double`, positive and finite}
+///     \cgalParamDefault{`spacing_factor` times the average spacing (CGAL's, `compute_average_spacing` with
+///       k = 6; above 20,000 points, estimated from 20,000 of them spread along the spatial order)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{spacing_factor}
+///     \cgalParamDescription{the default radius, in average spacings; not used if `neighbor_radius` or
+///       `neighbor_count` is given}
+///     \cgalParamType{`double`, positive and finite}
+///     \cgalParamDefault{`default_spacing_factor` (4)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{neighbor_count}
+///     \cgalParamDescription{k: build the k-nearest graph instead, each point joined to its k nearest both
+///       ways (within `neighbor_radius` if that is given too); its radius is then its longest edge, and
+///       `minimum_neighbors` and `maximum_graph_bytes` are not used}
+///     \cgalParamType{`unsigned int`, at least 1}
+///     \cgalParamDefault{none: a radius graph}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{minimum_neighbors}
+///     \cgalParamDescription{m: in a radius graph, a point with fewer than m neighbors within h is also
+///       joined to its m nearest points, both ways (sparse regions and stray points stay connected); 0 gives
+///       the plain radius graph}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{`default_minimum_neighbors` (6)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{maximum_graph_bytes}
+///     \cgalParamDescription{the size guard of a radius graph: a radius whose neighbor lists are estimated
+///       to take more bytes than this is refused}
+///     \cgalParamType{`double`}
+///     \cgalParamDefault{`default_maximum_graph_bytes` (4 GiB)}
+///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
 ///
-/// Throws `Invalid_input` (empty input, a non-finite coordinate, a radius that is not positive, or one that
-/// cannot be estimated because all points coincide) and `Resource_error` (the graph would not fit).
+/// \returns the graph, with its own copy of the points in spatial order
+/// \throws Invalid_input if `points` is empty or has a non-finite coordinate, `neighbor_radius` or
+///   `spacing_factor` is not positive and finite, `neighbor_count` is 0, or the default radius cannot be
+///   found (a single point, or all points coincide)
+/// \throws Resource_error if there are 2^32 - 1 points or more, or a radius graph's estimated size exceeds
+///   `maximum_graph_bytes` or 2^32 edges
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Neighborhood_graph build_neighborhood_graph(const PointRange& points,
                                             const NamedParameters& np = parameters::default_values()) {
   using parameters::is_default_parameter;
   using parameters::value_or;
-  internal::Point_array input = internal::copy_points(points, np);
+  Point_array input = internal::copy_points(points, np);
   if (input.size() >= std::numeric_limits<std::uint32_t>::max())
     throw Resource_error("more than 2^32 - 2 points");
 
-  internal::Point_array sorted;
-  internal::Index_array order = internal::hilbert_order<ConcurrencyTag>(input, &sorted);
+  Point_array sorted;
+  Index_array order = internal::hilbert_order<ConcurrencyTag>(input, &sorted);
   input = {};
 
   double h = value_or(np, CGAL::internal_np::neighbor_radius, 0.);
@@ -434,8 +495,8 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
       throw Invalid_input("spacing_factor must be positive and finite, not " + std::to_string(factor));
     if (sorted.size() < 2) throw Invalid_input("one point has no neighbors; give neighbor_radius to build its graph");
     // On large inputs the spacing is found in the radius search's cubes, sized by an upper bound on it (a
-    // kd-tree built for it alone took 0.1 to 0.3 s on 1M points); on small ones the kd-tree is cheaper
-    // (the bunny's 37,706 vertices: 13 ms against 23).
+    // kd-tree built for the spacing alone would be a large share of the build); on small ones the kd-tree is
+    // cheaper than the cubes.
     std::vector<double> seventh2;  // per query, a bound on its 7th nearest's squared distance
     if (sorted.size() >= 100000) {
       const double bound = factor * internal::spacing_upper_bound<ConcurrencyTag>(sorted, seventh2);
@@ -444,7 +505,7 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     double spacing = 0;
     if (grid) {
       // The 7 nearest lie within 3 cubes of a query but around stray points: those ask the kd-tree.
-      const auto in_cubes = [&](std::size_t q, const internal::Point& p, std::vector<double>& d2) {
+      const auto in_cubes = [&](std::size_t q, const Point& p, std::vector<double>& d2) {
         return grid->nearest_squared_distances(p, 7, 3, d2, seventh2[q]);
       };
       spacing = internal::average_spacing<ConcurrencyTag>(sorted, in_cubes, [&] { return internal::nearest_in_tree(kd_tree()); });
@@ -459,7 +520,7 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
   if (!knn && !grid && internal::Cell_grid::usable(sorted, h)) grid.emplace(sorted, h);
 
   internal::Neighbor_lists lists;
-  internal::Index_array sparse;  // vertices that get their nearest neighbors added
+  Index_array sparse;  // vertices that get their nearest neighbors added
   unsigned nearest = 0;
   double max_nearest_distance = std::numeric_limits<double>::infinity();
   if (knn) {
@@ -473,7 +534,7 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
     nearest = value_or(np, internal_np::minimum_neighbors, default_minimum_neighbors);
     std::vector<std::uint32_t> found;
     internal::Cell_grid::Runs runs;
-    const auto count_in_ball = [&](const internal::Point& p, double radius) {
+    const auto count_in_ball = [&](const Point& p, double radius) {
       if (!grid) return kd_tree().count_in_ball(p, radius);
       found.clear();
       grid->points_in_ball(p, radius, runs, found);
@@ -495,7 +556,7 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
       for (const std::uint32_t w : lists.neighbors(v)) longest2 = std::max(longest2, CGAL::squared_distance(sorted[v], sorted[w]));
     h = std::sqrt(longest2);
   }
-  return Neighborhood_graph(std::move(sorted), std::move(order), std::move(lists), h);
+  return internal::Graph_assembly::assemble(std::move(sorted), std::move(order), std::move(lists), h);
 }
 
 }  // namespace dirfield

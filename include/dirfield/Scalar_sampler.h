@@ -7,10 +7,10 @@
 // 12 samples are used), in the tangent plane of the sample nearest x, of the values within twice
 // `neighbor_radius` r (default: the graph's radius h) of x (where fewer than 6 are, the 6 nearest),
 // weighted by exp(-d^2 / r^2) (1 - d^2 / (2 r)^2)^2; where the fit is ill-conditioned, their weighted mean.
-// The weight falls smoothly to zero at the support's edge, so the value is continuous in x: with the
-// Gaussian cut at r (a sample entering with weight 1/e) it jumped by 1e-4 where the bunny's area-balanced
-// potential changes by 2e-3 over a whole ear, and 7 of its triangles flipped in the map onto the sphere,
-// none now. Points with no sample within 2 r get NaN. The graph, the normals and the values must outlive
+// The weight falls smoothly to zero at the support's edge, so the value is continuous in x: a Gaussian cut
+// off at the radius would let each sample enter with a finite weight and make the value jump, by as much as
+// a slowly varying potential changes over a whole protrusion, enough to fold a map that measures progress
+// with it. Points with no sample within 2 r get NaN. The graph, the normals and the values must outlive
 // the sampler; calls are thread-safe.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -32,16 +32,36 @@ namespace dirfield {
 
 /// A scalar given per graph vertex (a potential, a distance, ...), evaluated anywhere on the surface by a
 /// weighted least-squares fit of the nearby samples' values in a tangent plane. Calls are thread-safe.
+/// \tparam ValueArray a random-access container of numbers (anything convertible to `double`), with
+///   `size()` and `operator[]`: `Large_vector<double>`, `std::vector<float>`, ...
 template <class ValueArray>
 class Scalar_sampler {
  public:
   /// Where fewer samples lie within the radius, the support grows to this many nearest ones.
   static constexpr unsigned minimum_samples = 6;
 
-  /// `values`: one per graph vertex, in graph order; named parameter `neighbor_radius` (default: the
-  /// graph's radius h). The graph, the normals and the values must outlive the sampler.
+  /// A sampler of `values` on the samples of `graph`.
+  ///
+  /// \tparam NamedParameters a sequence of named parameters
+  /// \param graph the samples; it must outlive the sampler
+  /// \param normals one per graph vertex, in graph order; they must outlive the sampler
+  /// \param values one per graph vertex, in graph order; they must outlive the sampler
+  /// \param np an optional sequence of named parameters among the ones listed below
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{neighbor_radius}
+  ///     \cgalParamDescription{r: the samples within 2 r of the query point are fitted (where fewer than
+  ///       `minimum_samples` are, the `minimum_samples` nearest, if the nearest lies within 2 r), with
+  ///       weights exp(-d^2 / r^2) (1 - d^2 / (2 r)^2)^2}
+  ///     \cgalParamType{`double`, positive and finite}
+  ///     \cgalParamDefault{`graph.radius()`}
+  ///   \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  ///
+  /// \throws Invalid_input if `values` or `normals` is not one per graph vertex, or the radius is not
+  ///   positive and finite
   template <class NamedParameters = parameters::Default_named_parameters>
-  Scalar_sampler(const Neighborhood_graph& graph, const internal::Vector_array& normals, const ValueArray& values,
+  Scalar_sampler(const Neighborhood_graph& graph, const Vector_array& normals, const ValueArray& values,
                  const NamedParameters& np = parameters::default_values())
       : samples_(graph, normals, "Scalar_sampler"), values_(&values) {
     radius_ = parameters::value_or(np, CGAL::internal_np::neighbor_radius, graph.radius());
@@ -49,8 +69,10 @@ class Scalar_sampler {
     if (!(radius_ > 0) || !std::isfinite(radius_)) throw Invalid_input("Scalar_sampler: the radius must be positive");
   }
 
-  /// The value at x (near the surface), or NaN if no sample lies within twice the radius.
-  double operator()(const internal::Point& x) const {
+  /// The scalar at a point near the surface.
+  /// \param x the point
+  /// \returns the value at `x`, or NaN if no sample lies within twice the radius
+  double operator()(const Point& x) const {
     std::vector<std::uint32_t> found;
     const double support = samples_.gather(x, 2 * radius_, minimum_samples, found);  // the weights' zero
     if (found.empty()) return std::numeric_limits<double>::quiet_NaN();

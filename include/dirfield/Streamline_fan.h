@@ -14,12 +14,10 @@
 // where it crosses the reading circle about the center, in the frame polar_parameterization.h uses: at
 // three times the source's radius, or at its radius plus twice the sampler's if that is farther. Not at
 // the rim: there the discretization error of the field around the constrained disc is magnified by
-// 1 / distance (on the unit sphere, 20k samples: 2.2 degrees mean deviation from the longitude at the
-// rim, 0.6 at the circle). In units of the radius: where the other discontinuities bend the streamlines,
-// two surfaces agree on the angles only where they read them at the same share of the way (unit sphere
-// onto the sphere of radius 2, two sources and two sinks, 20k and 30k samples: read at the radius plus
-// 2 h, 0.27 and 0.24 radii of the sphere, the angles differed by 0.027 rad and the images by 1.4% of the
-// radius; at three radii, 0.43% at the 99th percentile). Its progress runs from 0 where it
+// 1 / distance. In units of the radius: where the other discontinuities bend the streamlines, two surfaces
+// agree on the angles only where they read them at the same share of the way, and a reading circle at a
+// fixed distance (the sampler's radius, which follows each sampling) lies at different shares on two
+// samplings. Its progress runs from 0 where it
 // leaves the source's sphere to 1 where it enters a sink's: the fraction of its length, or, given a scalar
 // that grows along the streamlines (`line_progress`, a callable `double(const Point&)` such as a
 // Scalar_sampler of the harmonic potential), that scalar, mapped affinely per source and sink to 0 and 1
@@ -27,7 +25,8 @@
 // Where two neighbors end at different sinks (or one at none), or their points at equal progress lie
 // farther apart than `fan_spacing` (default a quarter of the sampler's radius), a streamline is added at
 // the middle start angle, until neighbors are less than 1e-5 radians apart; `maximum_fan_lines` (default
-// `default_maximum_fan_lines`, 20,000, an order of magnitude above what smooth fields need) bounds the total, and `complete()` says whether refinement finished within it. CGAL's `callback`
+// `default_maximum_fan_lines`, far more than smooth fields need) bounds the total, and `complete()` says
+// whether refinement finished within it. CGAL's `callback`
 // is called after every few dozen streamlines with the share of that bound traced; when it returns false
 // the refinement stops there (`cancelled()`). A source's
 // `sectors` are its runs of streamlines that reach one sink; one narrower than 1e-3 rad (streamlines that
@@ -80,8 +79,9 @@ struct Fan_coordinates {
   ///@}
   double theta = 0;            ///< the angle at the source, in [0, 2 pi)
   double t = 0;                ///< distance from the source's center / (that + distance to the sink's), along the way
-  /// In a source's or sink's sphere: the distance to its center / its radius. On the way: the fraction of
-  /// the streamline's length between the two spheres.
+  /// In a source's or sink's sphere: the distance to its center / its radius. On the way: the progress
+  /// along the streamline between the two spheres (`Fan_line::progress`: the fraction of its length, or of
+  /// the growth of the fan's progress scalar).
   double along = 0;
   double sink_angle = 0;  ///< in a sink's sphere: the angle about the sink's center (in its own frame)
 };
@@ -100,21 +100,28 @@ struct Fan_line {
   /// the growth of the fan's `progress` scalar.
   std::vector<double> progress;
 
-  /// The length from the source's center to the sink's: `up` plus the streamline's length plus `down`.
+  /// \returns the length from the source's center to the sink's: `up` plus the streamline's length plus
+  ///   `down`
   double total() const { return up + streamline.length() + down; }
-  /// t at progress `along`.
+  /// The polar coordinate t at a progress.
+  /// \param along a progress in [0, 1] (clamped)
+  /// \returns the distance from the source's center to the point at progress `along`, along the line,
+  ///   divided by `total()` (0 if that is 0)
   double t(double along) const {
     const auto [j, u] = segment(along);
     const auto& s = streamline.arc_length;
     return total() > 0 ? (up + (j == 0 ? 0 : s[j - 1] + (s[j] - s[j - 1]) * u)) / total() : 0;
   }
-  /// The point at progress `along` (linear between the vertices).
-  internal::Point at(double along) const {
+  /// \param along a progress in [0, 1] (clamped) \pre the streamline is not empty
+  /// \returns the point at progress `along` (linear between the vertices)
+  Point at(double along) const {
     const auto [j, u] = segment(along);
     if (j == 0) return streamline.points.front();
     return streamline.points[j - 1] + (streamline.points[j] - streamline.points[j - 1]) * u;
   }
-  /// Progress `along` lies at share u of the way from vertex j - 1 to vertex j (j = 0: at the start).
+  /// Where a progress lies on the polyline.
+  /// \param along a progress in [0, 1] (clamped)
+  /// \returns (j, u): `along` lies at share u of the way from vertex j - 1 to vertex j (j = 0: at the start)
   std::pair<std::size_t, double> segment(double along) const {
     const double target = std::clamp(along, 0., 1.);
     std::size_t j = std::size_t(std::lower_bound(progress.begin(), progress.end(), target) - progress.begin());
@@ -151,19 +158,84 @@ inline double angle_between(double a, double b, double w) {
 
 /// Fans of streamlines from the sources, traced once: the polar coordinates (`Fan_coordinates`) of any point
 /// on the surface, and the point at given coordinates, which is what a map between surfaces needs.
+/// \tparam FieldSampler a model of \ref FieldSampler
+/// \tparam SurfaceProjection a model of \ref SurfaceProjection
 template <class FieldSampler, class SurfaceProjection>
 class Streamline_fan {
  public:
-  using Point = internal::Point;    ///< the library's 3D point type
-  using Vector = internal::Vector;  ///< the library's 3D vector type
+  using Point = dirfield::Point;    ///< the library's 3D point type
+  using Vector = dirfield::Vector;  ///< the library's 3D vector type
   /// Neighbors closer in angle than this are not split further (the resolution of a separatrix).
   static constexpr double minimum_angle = 1e-5;
   /// The reading circle's radius in source radii (at least the radius plus twice the sampler's).
   static constexpr double reading_radii = 3;
 
-  /// Traces the fans of the sources among the named parameter `discontinuities` (with `fan_angles`,
-  /// `fan_spacing`, `maximum_fan_lines`, `line_progress`, `callback` and trace_streamline's named parameters). The
-  /// sampler, the projection and the progress scalar must outlive the fan.
+  /// Traces the fans of the sources among the `discontinuities`, refined until neighbors agree (see the
+  /// header comment), and indexes them for `locate`.
+  ///
+  /// \tparam NamedParameters a sequence of named parameters
+  /// \param sample the field; it must outlive the fan
+  /// \param project the projection onto the surface; it must outlive the fan
+  /// \param np an optional sequence of named parameters among the ones listed below
+  ///
+  /// \cgalNamedParamsBegin
+  ///   \cgalParamNBegin{discontinuities}
+  ///     \cgalParamDescription{the sources and sinks; the fan re-centers each on its center's projection
+  ///       onto the surface, and traces from the sources}
+  ///     \cgalParamType{`std::vector<Discontinuity>`}
+  ///     \cgalParamDefault{none (an empty fan)}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{fan_angles}
+  ///     \cgalParamDescription{the number of streamlines each source starts with, at equal angles}
+  ///     \cgalParamType{`std::size_t`, at least 3}
+  ///     \cgalParamDefault{64}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{fan_spacing}
+  ///     \cgalParamDescription{neighboring streamlines whose points at equal progress lie farther apart
+  ///       than this get a streamline between them}
+  ///     \cgalParamType{`double`, positive and finite}
+  ///     \cgalParamDefault{`sample.radius() / 4`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{maximum_fan_lines}
+  ///     \cgalParamDescription{the number of streamlines traced at most, over all sources; refinement stops
+  ///       there (`complete()` is then false)}
+  ///     \cgalParamType{`std::size_t`}
+  ///     \cgalParamDefault{`default_maximum_fan_lines` (20,000)}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{line_progress}
+  ///     \cgalParamDescription{a scalar that grows along the streamlines (such as a `Scalar_sampler` of the
+  ///       harmonic potential): progress is measured by it, mapped per source and sink onto [0, 1]; it is
+  ///       copied into the fan (an object passed by `std::cref` must outlive the fan)}
+  ///     \cgalParamType{a callable `double(const dirfield::Point&)`}
+  ///     \cgalParamDefault{none: progress is the fraction of each streamline's length}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{integrator}
+  ///     \cgalParamDescription{as in `trace_streamline`}
+  ///     \cgalParamType{`Integrator`}
+  ///     \cgalParamDefault{`Integrator::rk4`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{step_length}
+  ///     \cgalParamDescription{as in `trace_streamline`}
+  ///     \cgalParamType{`double`, positive and finite}
+  ///     \cgalParamDefault{`sample.radius() / 4`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{maximum_length}
+  ///     \cgalParamDescription{as in `trace_streamline` (the streamlines always run forward: `backward` is
+  ///       not read)}
+  ///     \cgalParamType{`double`, nonnegative}
+  ///     \cgalParamDefault{`10000 * step_length`}
+  ///   \cgalParamNEnd
+  ///   \cgalParamNBegin{callback}
+  ///     \cgalParamDescription{called on this thread after every 32 streamlines with the share of
+  ///       `maximum_fan_lines` traced; returning false stops the refinement (`cancelled()`)}
+  ///     \cgalParamType{`std::function<bool(double)>`}
+  ///     \cgalParamDefault{none}
+  ///   \cgalParamNEnd
+  /// \cgalNamedParamsEnd
+  ///
+  /// \throws Invalid_input if `fan_spacing` is not positive and finite, `fan_angles` is below 3, a
+  ///   discontinuity's center is not near the surface or its reference direction is normal to it, or
+  ///   `trace_streamline` throws
   template <class NamedParameters = parameters::Default_named_parameters>
   Streamline_fan(const FieldSampler& sample, const SurfaceProjection& project,
                  const NamedParameters& np = parameters::default_values())
@@ -245,36 +317,44 @@ class Streamline_fan {
   Streamline_fan& operator=(const Streamline_fan&) = delete;
   /// Moves a fan.
   Streamline_fan(Streamline_fan&&) = default;
-  /// Move-assigns a fan.
+  /// Move-assigns a fan. \returns `*this`
   Streamline_fan& operator=(Streamline_fan&&) = default;
 
-  /// The discontinuities, re-centered on the surface.
+  /// \returns the discontinuities, re-centered on the surface, in the order given
   const std::vector<Discontinuity>& discontinuities() const { return discontinuities_; }
-  /// Whether discontinuity i is a source (else a sink).
+  /// \param i an index in `discontinuities()` \pre `i < discontinuities().size()`
+  /// \returns whether discontinuity `i` is a source (else a sink)
   bool is_source(std::size_t i) const { return discontinuities_[i].kind == Discontinuity::Kind::source; }
-  /// Source i's streamlines in angle order (empty for a sink).
+  /// \param source an index in `discontinuities()` \pre `source < discontinuities().size()`
+  /// \returns the streamlines of `source` in the order of their start angles (none for a sink)
   const std::vector<Fan_line>& lines(std::size_t source) const { return lines_[source]; }
-  /// The number of streamlines, over all sources.
+  /// \returns the number of streamlines, over all sources
   std::size_t number_of_lines() const {
     std::size_t n = 0;
     for (const auto& lines : lines_) n += lines.size();
     return n;
   }
-  /// Whether refinement finished within `maximum_fan_lines`.
+  /// \returns whether refinement finished within `maximum_fan_lines`
   bool complete() const { return complete_; }
-  /// Whether the `callback` stopped the refinement (the fan is then not complete either).
+  /// \returns whether the `callback` stopped the refinement (the fan is then not complete either)
   bool cancelled() const { return cancelled_; }
-  /// Whether some source's angles had to be read on its rim (its streamlines' readings were inconsistent).
+  /// \returns whether some source's angle coordinates are the angles on its rim, its streamlines' readings
+  ///   on the reading circle being inconsistent (they do not turn once around the source)
   bool angles_read_at_rim() const { return angles_at_rim_; }
-  /// The `fan_spacing`: neighbors farther apart than this at equal progress got a streamline between them.
+  /// \returns the `fan_spacing`: neighbors farther apart than this at equal progress got a streamline
+  ///   between them
   double spacing() const { return spacing_; }
-  /// The radius of the field sampler's support, the scale of the field's resolution.
+  /// \returns the radius of the field sampler's support, the scale of the field's resolution
   double sampler_radius() const { return sample_->radius(); }
-  /// The surface projection the fan was built with.
+  /// \returns the surface projection the fan was built with
   const SurfaceProjection& projection() const { return *project_; }
 
-  /// Source i's sectors in angle order, from the streamlines that reach a sink (the others are skipped:
-  /// where they leave, the neighbors' sectors meet).
+  /// A source's sectors in angle order, from the streamlines that reach a sink (the others are skipped:
+  /// where they leave, the neighbors' sectors meet). A sector narrower than `minimum_sector_angle` is
+  /// shared by its neighbors.
+  /// \param source an index in `discontinuities()` \pre `source < discontinuities().size()`
+  /// \returns the sectors: none if no streamline of `source` reaches a sink, one (the whole circle, begin
+  ///   and end 0) if all reach one sink
   std::vector<Fan_sector> sectors(std::size_t source) const {
     std::vector<const Fan_line*> reaching;
     for (const Fan_line& l : lines_[source])
@@ -326,8 +406,10 @@ class Streamline_fan {
   /// where the nearest fan streamlines on either side of theta that reach a sink (two different sinks)
   /// have parted by twice the fan spacing at equal progress, their midpoint, projected onto the surface.
   /// Past a saddle its two outgoing separatrices leave in opposite directions, and points at equal
-  /// progress lie symmetrically on them, so the midpoint is the saddle up to their curvature. Nothing if
-  /// both reach the same sink, or they never part.
+  /// progress lie symmetrically on them, so the midpoint is the saddle up to their curvature.
+  /// \param source an index in `discontinuities()` \param theta an angle coordinate of `source`, in
+  ///   [0, 2 pi) \pre `source < discontinuities().size()`
+  /// \returns the saddle on the surface; nothing if both streamlines reach the same sink, or they never part
   std::optional<Surface_point> saddle_at(std::size_t source, double theta) const {
     const Bracket near = bracket(source, theta);
     if (!near.a) return std::nullopt;
@@ -350,7 +432,10 @@ class Streamline_fan {
     return (*project_)(pa + (pb - pa) / 2);
   }
 
-  /// p's polar coordinates.
+  /// A point's polar coordinates, without tracing from it (see the header comment).
+  /// \param p a point on (or near) the surface
+  /// \returns its coordinates; region `Fan_region::none` if no fan streamline that reaches a sink lies
+  ///   within the sampler's radius plus the spacing
   Fan_coordinates locate(const Point& p) const {
     Fan_coordinates c;
     for (std::size_t i = 0; i != discontinuities_.size(); ++i) {
@@ -449,7 +534,12 @@ class Streamline_fan {
     return c;
   }
 
-  /// The point on the surface at coordinates c (region, source or sink, theta or sink_angle, along).
+  /// The inverse of `locate`: the point at given coordinates, projected onto the surface.
+  /// \param c coordinates in this fan: the region, the source (in a source's sphere and on the way) and the
+  ///   sink (on the way and in a sink's sphere), theta or `sink_angle`, and `along`
+  /// \pre the indices in `c` are those of discontinuities of the kinds the region says
+  /// \returns the point and the surface normal there; nothing for `Fan_region::none`, where no fan
+  ///   streamline of the source reaches the sink, or where the projection finds no surface
   std::optional<Surface_point> point_at(const Fan_coordinates& c) const {
     switch (c.region) {
       case Fan_region::none: return std::nullopt;
@@ -471,16 +561,23 @@ class Streamline_fan {
     return (*project_)(a->at(c.along) + (b->at(c.along) - a->at(c.along)) * w);
   }
 
-  /// Where the fan streamline of source i at angle theta that reaches sink j enters it, about the sink's
-  /// center (interpolated between the neighbors that reach it); nothing if neither does.
+  /// Where the fan streamline of a source at an angle coordinate that reaches a sink enters it.
+  /// \param source the source's index in `discontinuities()` \param sink the sink's index
+  /// \param theta the angle coordinate at the source, in [0, 2 pi)
+  /// \pre both indices are below `discontinuities().size()`
+  /// \returns the angle about the sink's center, interpolated between the fan streamlines beside `theta`
+  ///   that reach the sink; nothing if none near does
   std::optional<double> sink_angle_of(std::size_t source, std::size_t sink, double theta) const {
     const auto [a, b, w] = bracket_to(source, theta, int(sink));
     if (!a) return std::nullopt;
     return internal::angle_between(a->sink_angle, b->sink_angle, w);
   }
 
-  /// The source and source angle of the fan streamline entering sink j at angle phi (interpolated between
-  /// the entries beside phi where they are neighbors in one fan, else the nearer entry's).
+  /// The source and angle coordinate of the fan streamline entering a sink at an angle.
+  /// \param sink the sink's index in `discontinuities()` \param phi the angle about the sink's center
+  /// \pre `sink < discontinuities().size()`
+  /// \returns (source, theta), interpolated between the entries beside `phi` where they are neighbors in
+  ///   one fan, else the nearer entry's; nothing if no fan streamline enters the sink
   std::optional<std::pair<int, double>> source_angle_at_sink(std::size_t sink, double phi) const {
     const auto& entries = sinks_[sink];
     if (entries.empty()) return std::nullopt;
@@ -737,7 +834,7 @@ class Streamline_fan {
   std::vector<std::size_t> theta_offset_;  ///< per source: its line with the smallest theta
   std::vector<std::vector<Fan_line>> lines_;  ///< per discontinuity (sources only), in angle order
   std::vector<std::vector<Entry>> sinks_;     ///< per discontinuity (sinks only)
-  internal::Point_array vertices_;
+  Point_array vertices_;
   std::vector<std::pair<std::size_t, std::size_t>> line_of_vertex_;
   std::vector<std::size_t> vertex_index_;
   std::unique_ptr<internal::Point_tree> tree_;

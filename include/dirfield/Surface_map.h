@@ -29,8 +29,8 @@
 // source goes with the k-th of B's: the saddles are matched too (`saddles`). Around a saddle the polar
 // coordinates hardly tell points apart (they vary with the square of the distance), so points of A within
 // A's sampler radius of one map by its disc: the rim's image in p's direction, scaled toward B's saddle by
-// p's distance over the radius. A disc is kept only where its rim's image winds once around B's saddle (on
-// the bunny with two sources and two sinks neither is; there the fan's map stays).
+// p's distance over the radius. A disc is kept only where its rim's image winds once around B's saddle
+// (elsewhere the disc would fold, and the fan's map stays).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_SURFACE_MAP_H
@@ -73,8 +73,10 @@ inline std::array<std::vector<std::size_t>, 2> indices_by_kind(const std::vector
 
 }  // namespace internal
 
-/// Throws `Invalid_input` unless the discontinuities of two surfaces can be matched: as many sources and as
-/// many sinks, and at least one source. Cheap, so a program can check before it computes the fields.
+/// Checks that the discontinuities of two surfaces can be matched: as many sources and as many sinks, and
+/// at least one source. Cheap, so a program can check before it computes the fields.
+/// \param a the first surface's discontinuities \param b the second surface's
+/// \throws Invalid_input if they cannot be matched
 inline void require_matching_discontinuities(const std::vector<Discontinuity>& a, const std::vector<Discontinuity>& b) {
   const auto ra = internal::indices_by_kind(a), rb = internal::indices_by_kind(b);
   if (ra[0].size() != rb[0].size() || ra[1].size() != rb[1].size())
@@ -86,11 +88,16 @@ inline void require_matching_discontinuities(const std::vector<Discontinuity>& a
 
 /// A map from one surface (A) onto another (B) with the same sources and sinks, through their streamline
 /// fans: a point of A goes to the point of B with the matched polar coordinates.
+/// \tparam FanA the type of A's fan, a `Streamline_fan`
+/// \tparam FanB the type of B's fan, a `Streamline_fan` (its field sampler and projection types may differ
+///   from A's)
 template <class FanA, class FanB>
 class Surface_map {
  public:
-  /// Both fans must outlive the map. Throws `Invalid_input` if their discontinuities do not match
-  /// (`require_matching_discontinuities`).
+  /// The map from A onto B, with the discontinuities matched by order within their kind, the sectors of
+  /// each matched source paired, and the saddles between them matched.
+  /// \param a A's fan; it must outlive the map \param b B's fan; it must outlive the map
+  /// \throws Invalid_input if their discontinuities do not match (`require_matching_discontinuities`)
   Surface_map(const FanA& a, const FanB& b) : a_(&a), b_(&b) {
     const auto& da = a.discontinuities();
     require_matching_discontinuities(da, b.discontinuities());
@@ -107,9 +114,10 @@ class Surface_map {
                    saddles_.end());
   }
 
-  /// The index on B of discontinuity i of A.
+  /// \param i an index in A's discontinuities \pre `i` is below their number
+  /// \returns the index in B's discontinuities of the one matched with `i`
   int matched(std::size_t i) const { return match_[i]; }
-  /// A's sources whose sectors B does not repeat (their points are unmapped).
+  /// \returns A's sources whose cyclic sequence of sinks B does not repeat (their points are unmapped)
   std::vector<std::size_t> unmatched_sources() const {
     std::vector<std::size_t> out;
     for (std::size_t i = 0; i != sectors_.size(); ++i)
@@ -117,7 +125,10 @@ class Surface_map {
     return out;
   }
 
-  /// The coordinates on B of the point with coordinates c on A (region none if it has no image).
+  /// The coordinates on B that coordinates on A map to: the matched source and sink, the angle scaled
+  /// within the matched sectors, the same progress.
+  /// \param c coordinates in A's fan
+  /// \returns the coordinates in B's fan; region `Fan_region::none` if `c` has no image
   Fan_coordinates map_coordinates(const Fan_coordinates& c) const {
     Fan_coordinates out;
     if (c.region == Fan_region::none || c.source < 0) return out;
@@ -135,8 +146,10 @@ class Surface_map {
     return out;
   }
 
-  /// The image on B of p (near A).
-  Map_image operator()(const internal::Point& p) const {
+  /// Maps a point of A onto B.
+  /// \param p a point on (or near) A
+  /// \returns its coordinates on A and its image on B (nothing where it is unmapped)
+  Map_image operator()(const Point& p) const {
     Map_image m;
     m.coordinates = a_->locate(p);
     if (m.coordinates.region == Fan_region::way)
@@ -148,20 +161,22 @@ class Surface_map {
     return m;
   }
 
-  /// The saddles where A's matched sectors meet (see `saddle_at` in Streamline_fan.h), on A.
-  std::vector<internal::Point> saddles() const {
-    std::vector<internal::Point> out;
+  /// \returns the saddles on A where its matched sectors meet (see `Streamline_fan::saddle_at`), those
+  ///   whose discs map one to one
+  std::vector<Point> saddles() const {
+    std::vector<Point> out;
     for (const Saddle& s : saddles_) out.push_back(s.a);
     return out;
   }
-  /// Points of A within this distance of a saddle map by the saddle's disc (A's sampler radius).
+  /// \returns the radius of the saddles' discs (A's sampler radius): points of A within it of a saddle map
+  ///   by the saddle's disc
   double saddle_radius() const { return saddle_radius_; }
 
  private:
   /// A saddle of A and its match on B (the saddle the matched separatrices run into).
   struct Saddle {
-    internal::Point a, b;
-    internal::Vector normal;  ///< A's normal at a
+    Point a, b;
+    Vector normal;  ///< A's normal at a
     int count = 1;            ///< the separatrices whose estimates were averaged
   };
 
@@ -218,20 +233,20 @@ class Surface_map {
     return std::abs(turned - 2 * M_PI) < 1e-6;
   }
 
-  const Saddle* saddle_near(const internal::Point& p) const {
+  const Saddle* saddle_near(const Point& p) const {
     for (const Saddle& s : saddles_)
       if (CGAL::squared_distance(s.a, p) < saddle_radius_ * saddle_radius_) return &s;
     return nullptr;
   }
 
   /// Near a saddle the polar coordinates do not determine a point well: they are the saddle's for all
-  /// the points around it, up to terms of the square of the distance (on two spheres, two sources and two
-  /// sinks, a point 0.013 from a saddle mapped 1.4% of the radius off). There p maps by the saddle's disc,
+  /// the points around it, up to terms of the square of the distance, so the tracing's noise moves the
+  /// images of points near a saddle far. There p maps by the saddle's disc,
   /// like a discontinuity's inside: the image of the rim point in p's direction, scaled toward B's saddle
   /// by p's distance over the radius. Continuous across the rim, and one-to-one where the rim's image
   /// winds once around B's saddle.
-  std::optional<Surface_point> image_near_saddle(const internal::Point& p, const Fan_coordinates& c, const Saddle& s) const {
-    internal::Vector offset = p - s.a;
+  std::optional<Surface_point> image_near_saddle(const Point& p, const Fan_coordinates& c, const Saddle& s) const {
+    Vector offset = p - s.a;
     offset = offset - s.normal * (offset * s.normal);
     const double r = std::sqrt(offset.squared_length());
     if (!(r > 0)) return b_->projection()(s.b);
@@ -241,7 +256,7 @@ class Surface_map {
   }
 
   /// The image of the point of saddle s's rim in the tangent direction `unit`.
-  std::optional<Surface_point> rim_image(const Saddle& s, const internal::Vector& unit) const {
+  std::optional<Surface_point> rim_image(const Saddle& s, const Vector& unit) const {
     const auto rim = a_->projection()(s.a + unit * saddle_radius_);
     return rim ? image(a_->locate(rim->point)) : std::nullopt;
   }
@@ -301,8 +316,8 @@ class Surface_map {
 
 /// The images of a whole point set, in the order of its range.
 struct Mapped_points {
-  internal::Point_array image;       ///< on the second surface (the point itself where unmapped)
-  internal::Vector_array normal;     ///< the second surface's normal there (zero where unmapped)
+  Point_array image;       ///< on the second surface (the point itself where unmapped)
+  Vector_array normal;     ///< the second surface's normal there (zero where unmapped)
   std::vector<std::uint8_t> mapped;  ///< whether the point has an image
   std::vector<Fan_coordinates> coordinates;  ///< on the first surface
   std::size_t unmapped = 0;  ///< the number of points without an image
@@ -337,14 +352,40 @@ Mapped_points map_in_chunks(const PointRange& points, const NamedParameters& np,
 
 }  // namespace internal
 
-/// Maps every point of `points` (any kernel, through `point_map` in `np`), in parallel; the same at any
-/// thread count. CGAL's `callback` in `np` is called with the share of the points mapped, every few
-/// thousand points; when it returns false the rest stay unmapped (`cancelled`).
+/// Maps every point of `points` by `map`, in parallel; the same at any thread count.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam FanA the type of the map's first fan
+/// \tparam FanB the type of the map's second fan
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param map the map from A onto B
+/// \param points points on (or near) A
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{the points of the elements of `points` (any kernel)}
+///     \cgalParamType{a readable \ref PointMap}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the range's value type}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{called on this thread after every 4,096 points with the share of the points
+///       mapped; returning false leaves the rest unmapped (`Mapped_points::cancelled`)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns per point, in the order of `points`, its image and the normal there, whether it is mapped, and
+///   its coordinates on A
+/// \throws Invalid_input if `points` is empty or has a non-finite coordinate
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FanA, class FanB, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Mapped_points map_points(const Surface_map<FanA, FanB>& map, const PointRange& points,
                          const NamedParameters& np = parameters::default_values()) {
-  return internal::map_in_chunks<ConcurrencyTag>(points, np, [&](const internal::Point& p, Mapped_points& out, std::size_t i) {
+  return internal::map_in_chunks<ConcurrencyTag>(points, np, [&](const Point& p, Mapped_points& out, std::size_t i) {
     const Map_image m = map(p);
     out.coordinates[i] = m.coordinates;
     if (!m.image) return;
@@ -395,6 +436,15 @@ enum class Transfer { nearest, average };
 /// (their weighted mean where they do not span the plane; the nearest sample's where none is that close);
 /// `Transfer::nearest` (any copyable type) takes the nearest sample's.
 /// Unmapped points get `fallback`.
+/// \tparam Value a number, a `std::array` of numbers, or (with `Transfer::nearest`) any copyable type
+/// \param mapped the images of the first surface's points (`map_points`)
+/// \param graph the second surface's graph
+/// \param values one per point of the second surface, in the order of the range `graph` was built from
+/// \param fallback the value of the unmapped points
+/// \param mode how the values are read at an image
+/// \returns one value per point of `mapped`, in its order
+/// \throws Invalid_input if `values` is not one per graph vertex, or `Transfer::average` is asked of values
+///   that are not numbers or arrays of numbers
 template <class Value>
 std::vector<Value> transfer_attribute(const Mapped_points& mapped, const Neighborhood_graph& graph,
                                       const std::vector<Value>& values, const Value& fallback,
@@ -412,7 +462,7 @@ std::vector<Value> transfer_attribute(const Mapped_points& mapped, const Neighbo
     std::vector<std::uint32_t> near;
     for (std::size_t i = begin; i != end; ++i) {
       if (!mapped.mapped[i]) continue;
-      const internal::Point& q = mapped.image[i];
+      const Point& q = mapped.image[i];
       nearest.clear();
       tree.nearest(q, 1, nearest);
       const Value& closest = values[graph.input_index(nearest.front().first)];

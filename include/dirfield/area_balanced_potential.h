@@ -11,14 +11,11 @@
 // their labels only.
 //
 // Why: two samplings of one surface give harmonic potentials that label the same level sets differently,
-// because the conductance near a small source or sink depends on the few samples around it (20k and 30k
-// samples of the sphere: 0.0007 apart at the equator, a latitude error of 0.4% of the radius), while they
+// because the conductance near a small source or sink depends on the few samples around it, while they
 // agree on the area below a level. The plain area share G itself would be that label, but where u barely
-// changes over a large area (a protrusion such as the bunny's ears, away from every source and sink) G
-// steps up within u's noise and the ordering noise becomes position noise; the smoothing bounds that.
-// Measured (test/test_map.cpp): sphere onto sphere, the largest error 0.85% of the radius (1.05% with u, 0.84%
-// with G), with two sources and two sinks 1.4% (9.6% with u, 4.1% with G); on the bunny G made the fan
-// refine without end (more than 100,000 streamlines), b flips 7 triangles against 12 with u.
+// changes over a large area (a protrusion, away from every source and sink) G steps up within u's noise and
+// the ordering noise becomes position noise (a fan measuring progress by G refines there without end); the
+// smoothing bounds that.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_AREA_BALANCED_POTENTIAL_H
@@ -109,12 +106,34 @@ Large_vector<double> area_balanced(const ValueArray& u, std::vector<double> area
 /// The potential `u` (one value per graph vertex, in graph order) relabeled toward the share of the area
 /// below each level: u plus the difference between that share and u, smoothed over `smoothing` in u (see
 /// above); a nondecreasing function of u. Points whose umbrellas have no area (a cloud on a line) count as
-/// much as the others' mean, or all alike if none has any. Named parameter: `normal_agreement_angle`
-/// (default 60 degrees), which neighbors the umbrellas use. Throws `Invalid_input` if the sizes differ, a
-/// value is not finite or `smoothing` is not positive.
+/// much as the others' mean, or all alike if none has any.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam ValueArray a random-access container of numbers with `operator[]`, for which `std::size` and
+///   `std::begin` work (`Large_vector<double>`, `std::vector<float>`, ...)
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph of the points
+/// \param field a field on `graph`: its normals decide the umbrellas
+/// \param u the potential, one value per graph vertex, in graph order
+/// \param smoothing the width of the Gaussian, in units of u
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{the umbrellas (the points' areas) use the neighbors whose normals differ from
+///       the point's by at most this angle, in degrees}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the relabeled potential, per vertex in graph order (0.5 everywhere if `u` is constant)
+/// \throws Invalid_input if the graph, the field and `u` differ in size, a value is not finite,
+///   `smoothing` is not positive or `normal_agreement_angle` is outside (0, 180]
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class ValueArray,
           class NamedParameters = parameters::Default_named_parameters>
-internal::Large_vector<double> area_balanced_potential(const Neighborhood_graph& graph, const Direction_field& field,
+Large_vector<double> area_balanced_potential(const Neighborhood_graph& graph, const Direction_field& field,
                                                        const ValueArray& u, double smoothing = 0.02,
                                                        const NamedParameters& np = parameters::default_values()) {
   const std::size_t n = graph.number_of_vertices();

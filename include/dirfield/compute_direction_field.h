@@ -4,16 +4,17 @@
 //       dirfield::parameters::point_map(pm).normal_map(nm).direction_map(dm)
 //           .discontinuities({dirfield::Discontinuity::source(top, 0.1), dirfield::Discontinuity::sink(bottom, 0.1)}));
 //
-// Steps: normals (`prepare_normals`, or `estimate_normals` if no normal map is given), the neighborhood
-// graph, the guide asked for by `guidance` (`Guidance::none` by default; `harmonic` from the sources and sinks,
+// Steps: the neighborhood graph, the normals (`prepare_normals`, or `estimate_normals` if no normal map is
+// given), the guide asked for by `guidance` (`Guidance::none` by default; `harmonic` from the sources and sinks,
 // `curvature` the principal directions), the initial directions, the wavefront, then `number_of_iterations`
 // relaxation passes (default 10; Gauss-Seidel ones run in the wavefront's conquest order) following the guide.
 // `field_method` picks the last two steps: `Field_method::wavefront_relaxation` (the paper's, default),
 // `multiresolution` (no wavefront on the given points: multiresolution relaxation from the initial
 // directions, see relax_directions.h) or `smoothest` (the exact smoothest field, see smoothest_field.h, with
 // the guide as its soft term; no wavefront, no relaxation). The directions are written through
-// `direction_map` if given; the result keeps the graph and the field for further algorithms. Every named
-// parameter of the steps is accepted.
+// `direction_map` if given; the result keeps the graph and the field for further algorithms. The named
+// parameters of the steps are passed on to them (without a normal map, only `normal_neighbors` reaches the
+// normal estimation).
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_COMPUTE_DIRECTION_FIELD_H
@@ -59,12 +60,156 @@ struct Direction_field_result {
   std::optional<Smoothest_field_result> smoothest;  ///< with Field_method::smoothest
 };
 
-/// Computes a direction field on `points` in one call: the normals (`prepare_normals`, or `estimate_normals`
-/// without a `normal_map`), the neighborhood graph, the guide asked for by `guidance` (default
-/// `Guidance::none`), the initial directions, then the field by `field_method` (default
-/// `Field_method::wavefront_relaxation`: the wavefront, then `number_of_iterations` relaxation passes, 10 by
-/// default). Writes the directions through `direction_map` if given. Every named parameter of the steps is
-/// accepted. Throws `Invalid_input` if both a `guide` and a `guidance` are given, and what the steps throw.
+/// Computes a direction field on `points` in one call: the neighborhood graph (`build_neighborhood_graph`),
+/// the normals (`prepare_normals`, or `estimate_normals` without a `normal_map`), the guide asked for by
+/// `guidance`, the initial directions (`initialize_directions`), then the field by `field_method`: the
+/// wavefront (`propagate_directions`) and relaxation (`relax_directions`), multiresolution relaxation, or
+/// the smoothest field (`smoothest_field`). Writes the directions through `direction_map` if given. The
+/// named parameters are passed on to the steps; the table lists them, see each step for the details.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the input points; their normals and directions are written if maps are given
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{the points of the elements of `points`}
+///     \cgalParamType{a readable \ref PointMap}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the range's value type}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{neighbor_radius, spacing_factor, neighbor_count, minimum_neighbors, maximum_graph_bytes}
+///     \cgalParamDescription{the graph's, as in `build_neighborhood_graph`}
+///     \cgalParamType{as there}
+///     \cgalParamDefault{as there: the radius of 4 average spacings, at least 6 neighbors per point, 4 GiB}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_map}
+///     \cgalParamDescription{the given normals, prepared by `prepare_normals` and written back; without it
+///       normals are estimated by `estimate_normals` into storage of the function's own}
+///     \cgalParamType{a readable and writable \ref NormalMap}
+///     \cgalParamDefault{none: normals are estimated}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{input_normals, normal_estimator, degree_fitting, normal_orientation}
+///     \cgalParamDescription{as in `prepare_normals`; read only with a `normal_map` (without one the
+///       normals are estimated with the defaults of `estimate_normals`); `degree_fitting` is also the
+///       degree of the curvature jets with `Guidance::curvature`}
+///     \cgalParamType{as there}
+///     \cgalParamDefault{`Input_normals::use`, `Normal_estimator::jet`, 2, `Normal_orientation::global`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_neighbors}
+///     \cgalParamDescription{as in `estimate_normals`, with or without a `normal_map`}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{`default_normal_neighbors` (18)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{symmetry_order}
+///     \cgalParamDescription{N, the field's symmetry, as in `make_direction_field`}
+///     \cgalParamType{`int`: 1, 2 or 4}
+///     \cgalParamDefault{1}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guidance}
+///     \cgalParamDescription{the guide to build and follow: none, the principal curvature directions
+///       (`principal_curvatures`) or the gradient of the harmonic potential (`harmonic_guidance`)}
+///     \cgalParamType{`Guidance`}
+///     \cgalParamDefault{`Guidance::none`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guide}
+///     \cgalParamDescription{a guide of the user's, as in `initialize_directions` and `relax_directions`;
+///       not together with a `guidance`}
+///     \cgalParamType{`Guide`, passed by `std::cref`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{the sources and sinks, as in `initialize_directions`; with `Guidance::harmonic`
+///       also the potential's boundary (at least one source and one sink)}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{harmonic_solver}
+///     \cgalParamDescription{with `Guidance::harmonic`, as in `harmonic_guidance`}
+///     \cgalParamType{`Harmonic_solver`}
+///     \cgalParamDefault{`Harmonic_solver::automatic`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{curvature_neighbors}
+///     \cgalParamDescription{with `Guidance::curvature`, as in `principal_curvatures`}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{`default_curvature_neighbors` (40)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{direction_map}
+///     \cgalParamDescription{the user's initial directions (as in `initialize_directions`), and where the
+///       result is written (as in `write_directions`)}
+///     \cgalParamType{a readable and writable \ref DirectionMap}
+///     \cgalParamDefault{none: no initial directions of the user's, nothing written}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{point_is_constrained_map, random_seed}
+///     \cgalParamDescription{as in `initialize_directions`}
+///     \cgalParamType{a \ref ConstraintMap; `unsigned int`}
+///     \cgalParamDefault{every given direction constrained; 0}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{field_method}
+///     \cgalParamDescription{how the field is computed from the initial directions}
+///     \cgalParamType{`Field_method`}
+///     \cgalParamDefault{`Field_method::wavefront_relaxation`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{wavefront_order, direction_estimator}
+///     \cgalParamDescription{the wavefront's, as in `propagate_directions` (also the coarsest level's with
+///       multiresolution relaxation)}
+///     \cgalParamType{`Wavefront_order`; `Direction_estimator`}
+///     \cgalParamDefault{`Wavefront_order::geodesic`; `Direction_estimator::linear_fit`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{transport_directions, normal_agreement_angle}
+///     \cgalParamDescription{as in every step that reads them}
+///     \cgalParamType{`bool`; `double`, in (0, 180]}
+///     \cgalParamDefault{`true`; 60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{number_of_iterations}
+///     \cgalParamDescription{the relaxation passes, as in `relax_directions` (not read with
+///       `Field_method::smoothest`)}
+///     \cgalParamType{`int`}
+///     \cgalParamDefault{10}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{relaxation_order, relaxation_radii, energy_tolerance}
+///     \cgalParamDescription{as in `relax_directions`}
+///     \cgalParamType{as there}
+///     \cgalParamDefault{`Relaxation_order::jacobi` (`Relaxation_order::block_gauss_seidel` with
+///       multiresolution relaxation); the graph's radius for every pass; 0}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{update_order}
+///     \cgalParamDescription{the order of the Gauss-Seidel passes, as in `relax_directions`}
+///     \cgalParamType{as there}
+///     \cgalParamDefault{with `Field_method::wavefront_relaxation`, the wavefront's order of conquest;
+///       otherwise the vertex order}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guide_weight}
+///     \cgalParamDescription{the weight of the guide (the user's or the one `guidance` builds), as in
+///       `relax_directions` and `smoothest_field`}
+///     \cgalParamType{`double`, nonnegative}
+///     \cgalParamDefault{`default_guide_weight` (1)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{multiresolution, coarsest_level_points}
+///     \cgalParamDescription{with `Field_method::wavefront_relaxation`, as in `relax_directions`; with
+///       `Field_method::smoothest`, as in `smoothest_field`; `Field_method::multiresolution` sets
+///       `multiresolution` to true}
+///     \cgalParamType{`bool`; `std::size_t`}
+///     \cgalParamDefault{false and 10,000 for relaxation; true and 2,000 for the smoothest field}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{solver_tolerance, maximum_solver_iterations}
+///     \cgalParamDescription{with `Field_method::smoothest`, as in `smoothest_field`}
+///     \cgalParamType{`double`; `std::size_t`}
+///     \cgalParamDefault{`default_solver_tolerance` (1e-6); 10,000}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{passed to the wavefront, the relaxation and the smoothest field's solve, each
+///       reporting its own progress from 0 to 1; returning false stops that step}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the graph, the field and what each step reported
+/// \throws Invalid_input if both a `guide` and a `guidance` are given, and what the steps throw
+/// \throws Resource_error if the graph would not fit (`build_neighborhood_graph`)
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Direction_field_result compute_direction_field(PointRange& points,
@@ -77,11 +222,11 @@ Direction_field_result compute_direction_field(PointRange& points,
     result.field = make_direction_field(points, result.graph, np);
   } else {
     // No normal map: estimate the normals into a map of our own.
-    std::vector<internal::Vector> normals(points.size(), internal::Vector(0, 0, 0));
+    std::vector<Vector> normals(points.size(), Vector(0, 0, 0));
     std::vector<std::size_t> indices(points.size());
     std::iota(indices.begin(), indices.end(), std::size_t(0));
     const auto point_map = Helper::get_const_point_map(points, np);
-    std::vector<internal::Point> copies;
+    std::vector<Point> copies;
     copies.reserve(points.size());
     for (const auto& element : points) copies.push_back(internal::to_work_point(get(point_map, element)));
     const auto own = parameters::point_map(CGAL::make_property_map(std::as_const(copies)))

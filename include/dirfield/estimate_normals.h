@@ -273,7 +273,7 @@ inline std::size_t first_invalid_normal(const Vector_array& normals) {
 }
 
 /// Re-estimates the invalid entries of `normals`, orienting each like the sum of the valid given normals
-/// among its k nearest points (or, with none, as the spanning tree oriented it).
+/// among its k nearest points (or, with none, as `estimate_normals` oriented it).
 template <class ConcurrencyTag>
 Normal_estimation_result repair_normals(const Point_array& points, const Normal_options& options,
                                         Vector_array& normals) {
@@ -320,36 +320,123 @@ Vector_array read_normals(const PointRange& points, const NP& np) {
 
 }  // namespace internal
 
-/// Estimates an oriented unit normal for every point and writes it through the normal map.
+/// Estimates an oriented unit normal for every point and writes it through the normal map. A point whose
+/// neighbors do not span a plane (equal or collinear points) gets +z, counted in the result's `fallbacks`.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the input points; their normals are written
+/// \param np a sequence of named parameters among the ones listed below
 ///
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{point_map} the points; default: `CGAL::Identity_property_map` \cgalParamNEnd
-///   \cgalParamNBegin{normal_map} where the normals are written (required) \cgalParamNEnd
-///   \cgalParamNBegin{normal_estimator} `Normal_estimator::jet` or `Normal_estimator::pca`; default: jet
-///     \cgalParamNEnd
-///   \cgalParamNBegin{normal_neighbors} k for fitting and orientation; default: 18 \cgalParamNEnd
-///   \cgalParamNBegin{degree_fitting} the jet's degree; default: 2 (1 below 6 points) \cgalParamNEnd
-///   \cgalParamNBegin{normal_orientation} `Normal_orientation::global` or `Normal_orientation::mst`;
-///     default: global \cgalParamNEnd
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{the points of the elements of `points`}
+///     \cgalParamType{a readable \ref PointMap}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the range's value type}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_map}
+///     \cgalParamDescription{where the normals are written (required: a missing one fails to compile)}
+///     \cgalParamType{a writable \ref NormalMap}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_estimator}
+///     \cgalParamDescription{how the normals are fitted: CGAL's jet fitting or its principal component
+///       analysis (a plane)}
+///     \cgalParamType{`Normal_estimator`}
+///     \cgalParamDefault{`Normal_estimator::jet`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_neighbors}
+///     \cgalParamDescription{k, the nearest points each fit and the orientation use (at most the number
+///       of points minus one, at least 2)}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{`default_normal_neighbors` (18)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{degree_fitting}
+///     \cgalParamDescription{the jet's degree (`Normal_estimator::jet` only); a plane where the k + 1
+///       points are fewer than the degree's (d + 1)(d + 2) / 2 coefficients}
+///     \cgalParamType{`int`, 1 to 4}
+///     \cgalParamDefault{2}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_orientation}
+///     \cgalParamDescription{how the normals are oriented: all signs at once, or CGAL's spanning-tree
+///       propagation}
+///     \cgalParamType{`Normal_orientation`}
+///     \cgalParamDefault{`Normal_orientation::global`}
+///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
 ///
-/// Throws `Invalid_input` for fewer than 3 points, a non-finite coordinate, or points of which none has a
-/// tangent plane (all equal, or all on one line).
+/// \returns what the estimation did: the normals fitted, the fallbacks, the parts oriented on their own
+/// \throws Invalid_input if `points` is empty, has a non-finite coordinate or fewer than 3 points, or no
+///   point has a tangent plane (all equal, or all on one line)
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Normal_estimation_result estimate_normals(PointRange& points, const NamedParameters& np = parameters::default_values()) {
-  const internal::Point_array work = internal::copy_points(points, np);
-  internal::Vector_array normals;
+  const Point_array work = internal::copy_points(points, np);
+  Vector_array normals;
   const Normal_estimation_result result =
       internal::estimate_normals<ConcurrencyTag>(work, internal::Normal_options::from(np), normals);
   internal::write_normals(points, np, normals);
   return result;
 }
 
-/// Makes sure every point has a valid normal, following the `input_normals` policy (default:
-/// `Input_normals::use`): with `use`, throws `Invalid_input` naming the first zero or non-finite normal;
-/// with `estimate`, calls `estimate_normals`; with `repair`, re-estimates only the bad normals.
-/// Valid given normals are normalized in place. Takes the named parameters of `estimate_normals`.
+/// Makes sure every point has a valid normal, following the `input_normals` policy: with `use`, checks the
+/// given normals; with `estimate`, calls `estimate_normals`; with `repair`, re-estimates only the zero or
+/// non-finite normals, each oriented like the valid given normals among its nearest points. Valid given
+/// normals are normalized in place.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the input points with their normals; the normals are written back
+/// \param np a sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{normal_map}
+///     \cgalParamDescription{the given normals, and where the prepared ones are written (required: a
+///       missing one fails to compile)}
+///     \cgalParamType{a readable and writable \ref NormalMap}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{input_normals}
+///     \cgalParamDescription{the policy}
+///     \cgalParamType{`Input_normals`}
+///     \cgalParamDefault{`Input_normals::use`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{the points (read with `Input_normals::estimate`, and with
+///       `Input_normals::repair` where a normal is bad)}
+///     \cgalParamType{a readable \ref PointMap}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the range's value type}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_estimator}
+///     \cgalParamDescription{as in `estimate_normals`, where normals are estimated}
+///     \cgalParamType{`Normal_estimator`}
+///     \cgalParamDefault{`Normal_estimator::jet`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_neighbors}
+///     \cgalParamDescription{as in `estimate_normals`, where normals are estimated; also the nearest points
+///       a repaired normal takes its orientation from}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{`default_normal_neighbors` (18)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{degree_fitting}
+///     \cgalParamDescription{as in `estimate_normals`, where normals are estimated}
+///     \cgalParamType{`int`, 1 to 4}
+///     \cgalParamDefault{2}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_orientation}
+///     \cgalParamDescription{as in `estimate_normals`, where normals are estimated}
+///     \cgalParamType{`Normal_orientation`}
+///     \cgalParamDefault{`Normal_orientation::global`}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns what estimating or repairing did (all counts zero with `Input_normals::use`)
+/// \throws Invalid_input with `Input_normals::use`, naming the first zero or non-finite normal; otherwise
+///   what `estimate_normals` throws
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Normal_estimation_result prepare_normals(PointRange& points, const NamedParameters& np = parameters::default_values()) {
@@ -357,7 +444,7 @@ Normal_estimation_result prepare_normals(PointRange& points, const NamedParamete
   const Input_normals policy = value_or(np, internal_np::input_normals, Input_normals::use);
   if (policy == Input_normals::estimate) return estimate_normals<ConcurrencyTag>(points, np);
 
-  internal::Vector_array normals = internal::read_normals(points, np);
+  Vector_array normals = internal::read_normals(points, np);
   Normal_estimation_result result;
   const std::size_t bad = internal::first_invalid_normal(normals);
   if (bad != normals.size()) {
@@ -366,7 +453,7 @@ Normal_estimation_result prepare_normals(PointRange& points, const NamedParamete
     result = internal::repair_normals<ConcurrencyTag>(internal::copy_points(points, np),
                                                       internal::Normal_options::from(np), normals);
   }
-  for (internal::Vector& normal : normals) normal = normal / std::sqrt(normal.squared_length());
+  for (Vector& normal : normals) normal = normal / std::sqrt(normal.squared_length());
   internal::write_normals(points, np, normals);
   return result;
 }

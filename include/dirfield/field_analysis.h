@@ -37,7 +37,7 @@ namespace dirfield {
 
 /// A singularity of the field, found by `find_singularities`: where it lies and its index.
 struct Singularity {
-  internal::Point position;                   ///< where it lies: the centroid of the points that see it
+  Point position;                   ///< where it lies: the centroid of the points that see it
   double index = 0;                           ///< a multiple of 1/N
   Neighborhood_graph::Vertex vertex = 0;      ///< its point nearest that position
   std::vector<Neighborhood_graph::Vertex> vertices;  ///< the adjacent points whose rings see it
@@ -91,8 +91,33 @@ double smoothness_energy(const Neighborhood_graph& graph, const Direction_field&
 
 }  // namespace internal
 
-/// The smoothness energy in [0, 2]. Named parameters: `transport_directions` (default true),
-/// `normal_agreement_angle` (default 60 degrees).
+/// The smoothness energy: the weighted mean, over the directed vertices' neighbor pairs whose normals agree,
+/// of 1 - cos(N theta), theta the angle between the vertex's direction and its neighbor's brought into its
+/// tangent plane; the weights are exp(-|p_i - p|^2 / h^2), h the graph's radius.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{transport_directions}
+///     \cgalParamDescription{how a neighbor's direction is brought into the vertex's tangent plane: by the
+///       smallest rotation between the normals (`true`) or by projection (`false`)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`true`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{neighbors whose normals differ by more than this angle, in degrees, are left out}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \pre `field.size() == graph.number_of_vertices()`
+/// \returns the energy, in [0, 2]: 0 for a parallel field (0 if no pair counts)
+/// \throws Invalid_input if `normal_agreement_angle` is outside (0, 180]
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 double smoothness_energy(const Neighborhood_graph& graph, const Direction_field& field,
@@ -103,7 +128,35 @@ double smoothness_energy(const Neighborhood_graph& graph, const Direction_field&
                                                      parameters::value_or(np, internal_np::transport_directions, true));
 }
 
-/// The field's singularities. Named parameters as `smoothness_energy`.
+/// The field's singularities: the points around whose umbrella ring the field turns are grouped, and each
+/// group's index is measured again on a wider loop of points around it (see the header comment). Points on
+/// the border of the cloud are not tested.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{transport_directions}
+///     \cgalParamDescription{how a neighbor's direction is brought into the tangent plane of the point the
+///       turning is measured at: by the smallest rotation between the normals (`true`) or by projection
+///       (`false`)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`true`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{the umbrellas and loops use the neighbors whose normals differ by at most this
+///       angle, in degrees}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \pre `field.size() == graph.number_of_vertices()`
+/// \returns the singularities with a nonzero index, in the order of their first vertex
+/// \throws Invalid_input if `normal_agreement_angle` is outside (0, 180]
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, const Direction_field& field,
@@ -225,7 +278,7 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
       z += graph.point(v).z();
     }
     const double m = double(s.vertices.size());
-    s.position = internal::Point(x / m, y / m, z / m);
+    s.position = Point(x / m, y / m, z / m);
     const auto distance = [&](Vertex v) { return std::sqrt(CGAL::squared_distance(graph.point(v), s.position)); };
     double extent = 0;
     for (const Vertex v : s.vertices) extent = std::max(extent, distance(v));
@@ -244,7 +297,10 @@ std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, con
 
 /// The discrepancy between the field and a guide: the mean over points with a guide direction, weighted by
 /// its confidence, of 1 - cos(N theta) (theta the angle between the field and the guide; for a line guide and
-/// a vector field, between the field and the nearer of the guide's two directions); in [0, 2].
+/// a vector field, between the field and the nearer of the guide's two directions).
+/// \param field the field \param guide a guide on the same vertices
+/// \pre `guide.direction.size() == field.size()`, and `guide.confidence` is empty or as long
+/// \returns the discrepancy, in [0, 2] (0 if no directed vertex has a guide direction)
 inline double guide_discrepancy(const Direction_field& field, const Guide& guide) {
   double sum = 0, total = 0;
   const int N = field.symmetry();
@@ -263,21 +319,29 @@ inline double guide_discrepancy(const Direction_field& field, const Guide& guide
   return total > 0 ? std::max(0., sum / total) : 0;  // rounding can leave -1e-16 for a perfect fit
 }
 
-/// The sum of the singularities' indices.
+/// \param singularities singularities, for instance those of `find_singularities`
+/// \returns the sum of their indices (2 - 2g on a closed surface of genus g, Poincare-Hopf, when the sampling
+///   resolves the field)
 inline double index_sum(const std::vector<Singularity>& singularities) {
   double sum = 0;
   for (const Singularity& s : singularities) sum += s.index;
   return sum;
 }
 
-/// Whether s lies within `margin` of one of the discontinuities' spheres (it is one of the user's).
+/// Whether a singularity is one of the user's: whether it lies within a margin of a discontinuity's sphere.
+/// \param s the singularity \param discontinuities the user's sources and sinks
+/// \param margin the distance beyond a sphere's radius that still counts
+/// \returns whether `s.position` lies within `radius + margin` of a discontinuity's center
 inline bool at_discontinuity(const Singularity& s, const std::vector<Discontinuity>& discontinuities, double margin) {
   for (const Discontinuity& d : discontinuities)
     if (std::sqrt(CGAL::squared_distance(s.position, d.center)) <= d.radius + margin) return true;
   return false;
 }
 
-/// The singularities that are not at a discontinuity.
+/// The singularities that are not the user's.
+/// \param singularities the singularities \param discontinuities the user's sources and sinks
+/// \param margin as in `at_discontinuity`
+/// \returns the number of singularities not `at_discontinuity`
 inline std::size_t count_spurious(const std::vector<Singularity>& singularities,
                                   const std::vector<Discontinuity>& discontinuities, double margin) {
   return std::size_t(std::count_if(singularities.begin(), singularities.end(), [&](const Singularity& s) {

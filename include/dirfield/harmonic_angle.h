@@ -38,8 +38,8 @@ namespace dirfield {
 /// What `harmonic_angle` returns: per vertex the angle theta conjugate to the harmonic potential, and the
 /// cut it jumps across.
 struct Harmonic_angle {
-  internal::Large_vector<double> theta;      ///< per vertex: in [0, 2 pi); 0 where it is not solved
-  internal::Large_vector<double> theta_low;  ///< per vertex: what `theta` rounded off (double-double)
+  Large_vector<double> theta;      ///< per vertex: in [0, 2 pi); 0 where it is not solved
+  Large_vector<double> theta_low;  ///< per vertex: what `theta` rounded off (double-double)
   std::vector<std::uint8_t> solved;          ///< per vertex: 1 where theta is defined (the cut's component)
   std::vector<Neighborhood_graph::Vertex> cut;  ///< the cut's vertices, from the source's center to the sink's
   std::size_t crossing_edges = 0;            ///< graph edges across the cut (they carry the 2 pi jump)
@@ -307,9 +307,39 @@ Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_fiel
 
 /// The angle theta conjugate to the potential of `harmonic_guidance` (on the same graph and field, with the
 /// same named parameters): harmonic on the graph's Laplacian except across a cut from the source's center to
-/// the sink's, where it jumps by 2 pi. Named parameters: `discontinuities` (exactly one
-/// source and one sink), `normal_agreement_angle`, `harmonic_solver`. Throws `Invalid_input` unless there is
-/// one source and one sink, or if no path of the Laplacian joins them.
+/// the sink's, where it jumps by 2 pi. It is solved on the component of the Laplacian that joins the source
+/// to the sink, and measured counter-clockwise about the normal from the source's reference direction.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`: its normals decide the umbrellas (the field's
+///   directions are not used)
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{exactly one source and one sink (in either order)}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none (an error)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{the umbrellas (the Laplacian's weights) and the cut use the neighbors whose
+///       normals differ from the point's by at most this angle, in degrees}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{harmonic_solver}
+///     \cgalParamDescription{how the Laplace system is solved, as in `harmonic_guidance`}
+///     \cgalParamType{`Harmonic_solver`}
+///     \cgalParamDefault{`Harmonic_solver::automatic`}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns per vertex theta (0 where it is not solved) and its low part, the cut and how the solve went
+/// \throws Invalid_input if the graph and the field differ in size, the discontinuities are not one source
+///   and one sink, no component or path of the Laplacian joins them, `normal_agreement_angle` is outside
+///   (0, 180], or the Laplacian cannot be factored
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_angle harmonic_angle(const Neighborhood_graph& graph, const Direction_field& field,

@@ -67,10 +67,10 @@ enum class Harmonic_solver { automatic, direct, iterative };
 /// gradient as a guide, and how the solve went.
 struct Harmonic_guidance {
   /// per vertex: 0 on the sources' rims, 1 on the sinks', the logarithm of the distance inside them
-  internal::Large_vector<double> potential;
+  Large_vector<double> potential;
   /// per vertex: what `potential` rounded off, the potential being `potential + potential_low` in double-double
   /// (in a limb far from every source and sink it varies below a double's resolution)
-  internal::Large_vector<double> potential_low;
+  Large_vector<double> potential_low;
   Guide guide;                               ///< the potential's normalized tangential gradient (symmetry 1)
   std::size_t boundary_points = 0;           ///< points inside a source or a sink
   std::size_t components_without_boundary = 0;  ///< components with no source and no sink (u = 0.5, no direction)
@@ -391,10 +391,42 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
 
 /// The harmonic potential u (L u = 0 outside the discontinuities, L the umbrellas' cotangent Laplacian; 0 on the
 /// sources' rims and 1 on the sinks', continued inside as the logarithm of the distance to the center) and its
-/// normalized tangential gradient as a vector `Guide`. Named
-/// parameters: `discontinuities`, `harmonic_solver` (default `Harmonic_solver::automatic`) and
-/// `normal_agreement_angle` (default 60 degrees). Throws `Invalid_input` if the graph and the field differ
-/// in size, if no point lies inside a source or none inside a sink, or if the Laplacian cannot be factored.
+/// normalized tangential gradient as a vector `Guide`. Components of the Laplacian with no source and no
+/// sink get u = 0.5 and no direction.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`: its normals decide the umbrellas and the
+///   gradient's tangent planes (the field's directions are not used)
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{the sources (u = 0 on their rims) and sinks (u = 1); at least one of each must
+///       contain a point}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none (an error)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{harmonic_solver}
+///     \cgalParamDescription{how the Laplace system is solved: sparse Cholesky, conjugate gradients
+///       (tolerance 1e-10, at most 20,000 iterations), or the first up to 4,000,000 unknowns and the second
+///       above; conjugate gradients also where the factorization fails}
+///     \cgalParamType{`Harmonic_solver`}
+///     \cgalParamDefault{`Harmonic_solver::automatic`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{the umbrellas (the Laplacian's weights) and the gradient's fits use the
+///       neighbors whose normals differ from the point's by at most this angle, in degrees}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the potential (in double-double: the value and its low part), its gradient as a guide and how
+///   the solve went
+/// \throws Invalid_input if the graph and the field differ in size, no point lies inside a source or none
+///   inside a sink, `normal_agreement_angle` is outside (0, 180], or the Laplacian cannot be factored
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direction_field& field,
@@ -404,7 +436,7 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
       parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
   const double min_cos = internal::normal_agreement_cos(np);
   Harmonic_guidance result;
-  const internal::Large_vector<double> weight =
+  const Large_vector<double> weight =
       internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, result.open_umbrellas);
   const internal::Harmonic_solution u = internal::solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, result);
   result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos);

@@ -1,8 +1,8 @@
 // dirfield: a map between two surfaces with one source and one sink each, through their harmonic polar
 // coordinates (beyond the paper; Surface_map.h is the paper's, through streamline fans).
 //
-//   dirfield::Harmonic_chart a = dirfield::harmonic_chart(graph_a, field_a, harmonic_a, np.discontinuities(ds_a));
-//   dirfield::Harmonic_chart b = dirfield::harmonic_chart(graph_b, field_b, harmonic_b, np.discontinuities(ds_b));
+//   dirfield::Harmonic_chart a = dirfield::harmonic_chart(graph_a, field_a, np.discontinuities(ds_a));
+//   dirfield::Harmonic_chart b = dirfield::harmonic_chart(graph_b, field_b, np.discontinuities(ds_b));
 //   dirfield::Mapped_points m = dirfield::map_points(a, b, points_near_a);
 //
 // A surface's chart sends every sample to a point of the unit sphere, its canonical point: the height
@@ -51,11 +51,14 @@ class Harmonic_chart {
   using Vertex = Neighborhood_graph::Vertex;  ///< a sample: a vertex of the graph the chart was built on
   using Face = std::array<Vertex, 3>;          ///< a triangle of samples
 
-  /// From the samples of `graph` with the normals of `field`, and per vertex (graph order) t (0 at the source,
-  /// 1 at the sink, nondecreasing along the potential) and theta in [0, 2 pi). Throws `Invalid_input` if the
-  /// sizes differ or a value is not finite.
-  Harmonic_chart(const Neighborhood_graph& graph, const Direction_field& field, const internal::Large_vector<double>& t,
-                 const internal::Large_vector<double>& theta)
+  /// The chart of the samples of `graph` with the normals of `field` and the given coordinates; it keeps
+  /// copies of them all.
+  /// \param graph the samples \param field a field on `graph` (its normals are interpolated by `point_at`)
+  /// \param t per vertex (graph order): 0 at the source, 1 at the sink, nondecreasing along the potential
+  /// \param theta per vertex (graph order): the angle, in [0, 2 pi)
+  /// \throws Invalid_input if the sizes differ or a value is not finite
+  Harmonic_chart(const Neighborhood_graph& graph, const Direction_field& field, const Large_vector<double>& t,
+                 const Large_vector<double>& theta)
       : points_(graph.points()), normals_(field.normals()), t_(t), theta_(theta) {
     const std::size_t n = points_.size();
     if (field.size() != n || t.size() != n || theta.size() != n)
@@ -70,27 +73,36 @@ class Harmonic_chart {
     tree_ = std::make_unique<internal::Point_tree>(points_, CGAL::Sequential_tag());
   }
 
-  /// The canonical point (on the unit sphere) of coordinates (t, theta).
-  static internal::Point canonical_point(double t, double theta) {
+  /// The canonical point of given coordinates.
+  /// \param t the height coordinate (clamped to [0, 1]) \param theta the angle
+  /// \returns the point of the unit sphere at height z = 1 - 2 t and longitude `theta`
+  static Point canonical_point(double t, double theta) {
     const double z = std::clamp(1 - 2 * t, -1., 1.), ring = std::sqrt(std::max(0., 1 - z * z));
     return {ring * std::cos(theta), ring * std::sin(theta), z};
   }
 
-  std::size_t size() const { return points_.size(); }  ///< the number of samples
-  const internal::Point& canonical(Vertex v) const { return canonical_[v]; }  ///< vertex v's canonical point
-  double t(Vertex v) const { return t_[v]; }                                   ///< vertex v's t
-  double theta(Vertex v) const { return theta_[v]; }                           ///< vertex v's theta
-  /// The triangles of the samples (graph vertices), counter-clockwise about the canonical sphere's outward
-  /// normal: the convex hull of the canonical points, lifted.
+  std::size_t size() const { return points_.size(); }  ///< \returns the number of samples
+  /// \param v a sample \pre `v < size()` \returns the canonical point of `v`
+  const Point& canonical(Vertex v) const { return canonical_[v]; }
+  /// \param v a sample \pre `v < size()` \returns the coordinate t of `v`
+  double t(Vertex v) const { return t_[v]; }
+  /// \param v a sample \pre `v < size()` \returns the coordinate theta of `v`
+  double theta(Vertex v) const { return theta_[v]; }
+  /// \returns the triangles of the samples (graph vertices), counter-clockwise about the canonical sphere's
+  ///   outward normal: the convex hull of the canonical points, lifted (none if the canonical points do not
+  ///   span space)
   const std::vector<Face>& faces() const { return faces_; }
 
-  /// The point of the lifted triangulation whose canonical point is `c` (projected onto the sphere from its
-  /// center), with the normal interpolated there; nothing if `c` is the center.
-  std::optional<Surface_point> point_at(const internal::Point& c) const {
+  /// The inverse of `canonical_at`.
+  /// \param c a point, projected onto the unit sphere from its center
+  /// \returns the point of the lifted triangulation whose canonical point is `c`, with the normal
+  ///   interpolated there; nothing if `c` is the center, there are no faces, or the ray through `c` misses
+  ///   the hull (a chart whose canonical points do not surround the center)
+  std::optional<Surface_point> point_at(const Point& c) const {
     const auto located = locate(c - CGAL::ORIGIN);
     if (!located) return std::nullopt;
     const auto& [face, weight] = *located;
-    internal::Vector position(0, 0, 0), normal(0, 0, 0);
+    Vector position(0, 0, 0), normal(0, 0, 0);
     for (int k = 0; k != 3; ++k) {
       position = position + (points_[faces_[face][k]] - CGAL::ORIGIN) * weight[k];
       normal = normal + normals_[faces_[face][k]] * weight[k];
@@ -99,15 +111,18 @@ class Harmonic_chart {
     return Surface_point{CGAL::ORIGIN + position, length > 0 ? normal / length : normal};
   }
 
-  /// The canonical point of the point of the lifted triangulation nearest p, among the triangles around p's
-  /// nearest samples (p's own canonical point if it is a sample).
-  internal::Point canonical_at(const internal::Point& p) const {
+  /// A point's canonical point.
+  /// \param p a point on (or near) the surface
+  /// \returns the canonical point of the point of the lifted triangulation nearest `p`, among the triangles
+  ///   around its 12 nearest samples (the canonical point of `p` itself if it is a sample, of its nearest
+  ///   sample if none of those triangles has an image; the center if the chart has no samples)
+  Point canonical_at(const Point& p) const {
     std::vector<std::pair<std::uint32_t, double>> nearest;
     tree_->nearest(p, 12, nearest);
     if (nearest.empty()) return CGAL::ORIGIN;
     if (!(nearest.front().second > 0)) return canonical_[nearest.front().first];
     double best = std::numeric_limits<double>::infinity();
-    internal::Vector c = canonical_[nearest.front().first] - CGAL::ORIGIN;
+    Vector c = canonical_[nearest.front().first] - CGAL::ORIGIN;
     for (const auto& [v, d2] : nearest)
       for (std::size_t i = first_face_[v]; i != first_face_[v + 1]; ++i) {
         const Face& f = faces_[vertex_faces_[i]];
@@ -115,7 +130,7 @@ class Harmonic_chart {
         double sum = 0;
         for (double& x : w) sum += x = std::max(x, 0.);
         if (!(sum > 0)) continue;
-        internal::Vector foot(0, 0, 0), image(0, 0, 0);
+        Vector foot(0, 0, 0), image(0, 0, 0);
         for (int k = 0; k != 3; ++k) {
           foot = foot + (points_[f[k]] - CGAL::ORIGIN) * (w[k] / sum);
           image = image + (canonical_[f[k]] - CGAL::ORIGIN) * (w[k] / sum);
@@ -175,10 +190,10 @@ class Harmonic_chart {
   // from a face of the hull vertex nearest q across edges q lies beyond, decided by exact orientation tests
   // (slivers abound where the coordinates are compressed) and chosen in turn among the candidates, which makes
   // the walk end on any triangulation; nothing if it does not end within its bound.
-  std::optional<std::pair<std::uint32_t, std::array<double, 3>>> locate(const internal::Vector& q) const {
+  std::optional<std::pair<std::uint32_t, std::array<double, 3>>> locate(const Vector& q) const {
     using Exact = CGAL::Exact_predicates_inexact_constructions_kernel;
     if (faces_.empty() || !(q.squared_length() > 0)) return std::nullopt;
-    const auto exact = [](const internal::Point& p) { return Exact::Point_3(p.x(), p.y(), p.z()); };
+    const auto exact = [](const Point& p) { return Exact::Point_3(p.x(), p.y(), p.z()); };
     const Exact::Point_3 origin(0, 0, 0), target = exact(CGAL::ORIGIN + q);
     std::vector<std::pair<std::uint32_t, double>> nearest;
     start_->nearest(CGAL::ORIGIN + q / std::sqrt(q.squared_length()), 1, nearest);
@@ -202,7 +217,7 @@ class Harmonic_chart {
   }
 
   // q's barycentric weights in face i (the ray's intersection with its plane), from the triple products.
-  std::array<double, 3> weights(std::uint32_t i, const internal::Vector& q) const {
+  std::array<double, 3> weights(std::uint32_t i, const Vector& q) const {
     std::array<double, 3> d;
     for (int k = 0; k != 3; ++k)
       d[k] = std::max(0., CGAL::cross_product(canonical_[faces_[i][(k + 1) % 3]] - CGAL::ORIGIN,
@@ -213,19 +228,19 @@ class Harmonic_chart {
   }
 
   // p's barycentric weights in the triangle (a, b, c), p projected onto its plane.
-  static std::array<double, 3> barycentric(const internal::Point& p, const internal::Point& a, const internal::Point& b,
-                                           const internal::Point& c) {
-    const internal::Vector n = CGAL::cross_product(b - a, c - a);
+  static std::array<double, 3> barycentric(const Point& p, const Point& a, const Point& b,
+                                           const Point& c) {
+    const Vector n = CGAL::cross_product(b - a, c - a);
     const double area = n.squared_length();
     if (!(area > 0)) return {-1, -1, -1};
     return {CGAL::cross_product(c - b, p - b) * n / area, CGAL::cross_product(a - c, p - c) * n / area,
             CGAL::cross_product(b - a, p - a) * n / area};
   }
 
-  internal::Point_array points_;
-  internal::Vector_array normals_;
-  internal::Large_vector<double> t_, theta_;
-  internal::Point_array canonical_;
+  Point_array points_;
+  Vector_array normals_;
+  Large_vector<double> t_, theta_;
+  Point_array canonical_;
   std::vector<Face> faces_;
   std::vector<std::array<std::uint32_t, 3>> neighbors_;
   std::vector<std::size_t> first_face_;
@@ -235,8 +250,35 @@ class Harmonic_chart {
 
 /// A surface's chart from the samples of `graph` with the normals of `field`: t and theta of `harmonic_polar`
 /// (the area-balanced potential and the harmonic angle, on one Laplacian built once); the field's directions
-/// are not used. Named parameters: `discontinuities` (exactly one source and one sink),
-/// `normal_agreement_angle`, `harmonic_solver`. Throws what `harmonic_polar` throws.
+/// are not used.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph` (its normals are used)
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{exactly one source and one sink (in either order): they go to the north and
+///       the south pole}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none (an error)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{as in `harmonic_polar`}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{harmonic_solver}
+///     \cgalParamDescription{as in `harmonic_polar`}
+///     \cgalParamType{`Harmonic_solver`}
+///     \cgalParamDefault{`Harmonic_solver::automatic`}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the chart
+/// \throws Invalid_input what `harmonic_polar` throws
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_chart harmonic_chart(const Neighborhood_graph& graph, const Direction_field& field,
@@ -245,17 +287,42 @@ Harmonic_chart harmonic_chart(const Neighborhood_graph& graph, const Direction_f
   return Harmonic_chart(graph, field, polar.t, polar.angle.theta);
 }
 
-/// Maps every point of `points` (any kernel, through `point_map` in `np`), near the surface of chart `a`, onto
-/// the surface of chart `b`: its canonical point on `a`, then the point of `b` with that canonical point
-/// (`Harmonic_chart::point_at`). The coordinates are a's (region `Fan_region::way`, source and sink 0 and 1
-/// in the chart's own numbering, theta and t at the canonical point). CGAL's `callback` in `np` is asked every
-/// few thousand points; when it returns false the rest stay unmapped (`cancelled`).
+/// Maps every point of `points`, near the surface of chart `a`, onto the surface of chart `b`: its canonical
+/// point on `a`, then the point of `b` with that canonical point (`Harmonic_chart::point_at`). In parallel;
+/// the same at any thread count.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param a the chart of the surface the points are near \param b the chart of the surface they map onto
+/// \param points the points
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{the points of the elements of `points` (any kernel)}
+///     \cgalParamType{a readable \ref PointMap}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the range's value type}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{called on this thread after every 4,096 points with the share of the points
+///       mapped; returning false leaves the rest unmapped (`Mapped_points::cancelled`)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns per point, in the order of `points`, its image and the normal there, whether it is mapped, and
+///   its coordinates on `a` (region `Fan_region::way`, source 0 and sink 1 in the chart's own numbering,
+///   theta and t of its canonical point)
+/// \throws Invalid_input if `points` is empty or has a non-finite coordinate
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Mapped_points map_points(const Harmonic_chart& a, const Harmonic_chart& b, const PointRange& points,
                          const NamedParameters& np = parameters::default_values()) {
-  return internal::map_in_chunks<ConcurrencyTag>(points, np, [&](const internal::Point& p, Mapped_points& out, std::size_t i) {
-    const internal::Point c = a.canonical_at(p);
+  return internal::map_in_chunks<ConcurrencyTag>(points, np, [&](const Point& p, Mapped_points& out, std::size_t i) {
+    const Point c = a.canonical_at(p);
     Fan_coordinates& coordinates = out.coordinates[i];
     coordinates.region = Fan_region::way;
     coordinates.source = 0;

@@ -26,7 +26,7 @@ namespace dirfield {
 struct Harmonic_polar {
   Harmonic_guidance potential;      ///< u, its low parts, the solve's figures, and (if asked) its gradient as a guide
   Harmonic_angle angle;             ///< theta in [0, 2 pi), conjugate to u
-  internal::Large_vector<double> t; ///< the area-balanced potential: 0 at the source, 1 at the sink
+  Large_vector<double> t; ///< the area-balanced potential: 0 at the source, 1 at the sink
 };
 
 namespace internal {
@@ -54,10 +54,39 @@ Harmonic_polar harmonic_coordinates(const Neighborhood_graph& graph, const Direc
 
 }  // namespace internal
 
-/// The harmonic polar coordinates of the samples of `graph` about one source and one sink (see above), with
-/// the potential's normalized gradient as `potential.guide` (zero inside the discs). Named parameters:
-/// `discontinuities` (exactly one source and one sink), `normal_agreement_angle`, `harmonic_solver`. Throws
-/// what `harmonic_guidance` and `harmonic_angle` throw.
+/// The harmonic polar coordinates of the samples of `graph` about one source and one sink, on one umbrella
+/// Laplacian built once: the potential u of `harmonic_guidance`, with its normalized gradient as
+/// `potential.guide` (zero inside the discs); theta, the conjugate angle of `harmonic_angle`; and t, u's
+/// `area_balanced_potential` with a smoothing of 0.02.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph` (its normals are used)
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{exactly one source and one sink (in either order)}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none (an error)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{the umbrellas (the Laplacian's weights and the points' areas), the gradient's
+///       fits and the cut use the neighbors whose normals differ from the point's by at most this angle, in
+///       degrees}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{harmonic_solver}
+///     \cgalParamDescription{how the Laplace systems are solved, as in `harmonic_guidance`}
+///     \cgalParamType{`Harmonic_solver`}
+///     \cgalParamDefault{`Harmonic_solver::automatic`}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns u with its gradient, theta and t, per vertex in graph order
+/// \throws Invalid_input what `harmonic_guidance` and `harmonic_angle` throw
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Harmonic_polar harmonic_polar(const Neighborhood_graph& graph, const Direction_field& field,

@@ -73,15 +73,62 @@ inline Graph_components agreeing_components(const Neighborhood_graph& graph, con
 /// Gives `field` the directions the wavefront grows from, in this order: the points inside the
 /// `discontinuities` (constrained unless the discontinuity is free), the user's directions (`direction_map`;
 /// constrained where `point_is_constrained_map` says so, by default all), the `guide`'s direction at every
-/// point with none yet, and a random direction at a random vertex (`random_seed`, default 0) of every
-/// component still without one. Throws `Invalid_input` for inputs of different sizes, a discontinuity that
-/// contains no point, or a user direction that is not finite or is parallel to its normal.
+/// point with none yet, and a random direction at a random vertex of every component still without one
+/// (components over neighbors whose normals agree). Directions given earlier in this order are overwritten
+/// by later ones only where a later source gives one; the random ones are not constrained.
+///
+/// \tparam PointRange a model of \ref PointRange
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the range `graph` was built from
+/// \param graph the neighborhood graph of `points`
+/// \param field a field on `graph`; it gets the directions and constraints
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{the sources and sinks: every point inside one (the one with the nearest center
+///       if several) gets the direction away from (toward) its center, projected onto its tangent plane}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{direction_map}
+///     \cgalParamDescription{the user's directions (a zero vector: none), projected onto the tangent planes}
+///     \cgalParamType{a readable \ref DirectionMap}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{point_is_constrained_map}
+///     \cgalParamDescription{which of the user's directions are constrained}
+///     \cgalParamType{a \ref ConstraintMap}
+///     \cgalParamDefault{all of them}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guide}
+///     \cgalParamDescription{its direction goes to every point with none yet (not for a line guide and a
+///       vector field: a line cannot orient a vector)}
+///     \cgalParamType{`Guide`, passed by `std::cref`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{random_seed}
+///     \cgalParamDescription{the seed of the random vertices and directions}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{0}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{the components are those of the graph restricted to neighbors whose normals
+///       differ by at most this angle, in degrees}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns how many points each source of directions directed, and every directed vertex
+/// \throws Invalid_input if `points`, `graph` and `field` (or the guide) differ in size, a discontinuity
+///   contains no point, a user direction is not finite or is parallel to its normal, or
+///   `normal_agreement_angle` is outside (0, 180]
 template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
 Initialization_result initialize_directions(const PointRange& points, const Neighborhood_graph& graph,
                                             Direction_field& field,
                                             const NamedParameters& np = parameters::default_values()) {
   using Vertex = Neighborhood_graph::Vertex;
-  using internal::Vector;
   const std::size_t n = graph.number_of_vertices();
   if (points.size() != n || field.size() != n)
     throw Invalid_input("initialize_directions: the points, the graph and the field differ in size");

@@ -5,8 +5,8 @@
 // M streamlines leave the discontinuity at equal angles (from its reference direction, as the polar
 // coordinates measure them, see polar_parameterization.h): each starts on the circle of 1.01 times its radius
 // around the center's projection and runs away from the center (forward from a source, backward from a
-// sink), with the named parameters of `trace_streamline` (give `discontinuities` to stop at the others). The K distances are equally spaced between the
-// radius and the shortest streamline's reach, exclusive; contour k joins, in angle order, the points of the
+// sink), with the named parameters of `trace_streamline` (give `discontinuities` to stop at the others).
+// The K distances are equally spaced between the radius and the shortest streamline's reach, exclusive; contour k joins, in angle order, the points of the
 // M streamlines at distance r_k from the center (along the way): a closed polyline, or open pieces where a
 // streamline ended short of r_k.
 //
@@ -27,7 +27,7 @@ namespace dirfield {
 
 /// A polyline on the surface, open or closed.
 struct Polyline {
-  std::vector<internal::Point> points;  ///< its vertices, in order
+  std::vector<Point> points;  ///< its vertices, in order
   bool closed = false;  ///< the last point joins the first
 };
 
@@ -42,8 +42,37 @@ struct Iso_contours {
 /// The iso-contours around `center` (the paper's Figure 5): `angles` (M, at least 3) streamlines leaving it at
 /// equal angles and running away from its center, traced with the named parameters of `trace_streamline`,
 /// and the contours at `distances` (K, at least 1) distances equally spaced between its radius and the
-/// shortest streamline's reach. Throws `Invalid_input` if M or K is too small or if the circle the
-/// streamlines start from leaves the surface.
+/// shortest streamline's reach (the longest's, where even the shortest barely leaves the circle).
+///
+/// \tparam FieldSampler a model of \ref FieldSampler
+/// \tparam SurfaceProjection a model of \ref SurfaceProjection
+/// \tparam NamedParameters a sequence of named parameters
+/// \param sample the field \param project the projection onto the surface
+/// \param center the source or sink the contours go around
+/// \param angles M, the number of streamlines, at least 3
+/// \param distances K, the number of contours, at least 1
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{step_length, integrator, maximum_length}
+///     \cgalParamDescription{as in `trace_streamline` (the streamlines run away from the center: `backward`
+///       is not read)}
+///     \cgalParamType{as there}
+///     \cgalParamDefault{`sample.radius() / 4`; `Integrator::euler`; `10000 * step_length`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{the streamlines stop where they enter one of them (give the others, to stop
+///       there)}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the M streamlines in angle order, the K distances and per distance its contour: one closed
+///   polyline, or open pieces where streamlines end short of it
+/// \throws Invalid_input if M or K is too small, the center is not near the surface or its reference
+///   direction is normal to it, the circle the streamlines start from leaves the surface, or
+///   `trace_streamline` throws
 template <class FieldSampler, class SurfaceProjection, class NamedParameters = parameters::Default_named_parameters>
 Iso_contours iso_contours(const FieldSampler& sample, const SurfaceProjection& project, const Discontinuity& center,
                           std::size_t angles, std::size_t distances,
@@ -82,7 +111,7 @@ Iso_contours iso_contours(const FieldSampler& sample, const SurfaceProjection& p
         continue;
       }
       const std::size_t j = std::size_t(it - s.arc_length.begin());
-      internal::Point p = s.points[j];
+      Point p = s.points[j];
       if (j > 0 && s.arc_length[j] > s.arc_length[j - 1]) {  // between points j - 1 and j
         const double u = (target - s.arc_length[j - 1]) / (s.arc_length[j] - s.arc_length[j - 1]);
         p = s.points[j - 1] + (s.points[j] - s.points[j - 1]) * u;

@@ -57,7 +57,7 @@ struct Polar_coordinates {
   std::vector<int> source, sink;                   ///< per vertex: the discontinuities reached, or -1
   ///@}
   ///@{
-  internal::Large_vector<float> r, theta, t;       ///< per vertex (graph order); 0 where there is none
+  Large_vector<float> r, theta, t;       ///< per vertex (graph order); 0 where there is none
   ///@}
   ///@{
   std::size_t without_source = 0, without_sink = 0;  ///< vertices whose streamline reached no source (no sink)
@@ -65,18 +65,68 @@ struct Polar_coordinates {
   std::size_t traced_points = 0;  ///< vertices whose own streamlines were traced
   bool cancelled = false;         ///< the callback stopped it (the vertices not reached have no source nor sink)
 
-  /// Whether vertex v's streamline reached a source (r, theta and t are 0 where not).
+  /// \param v a vertex \pre `v < source.size()`
+  /// \returns whether the streamline of `v` reached a source (r, theta and t are 0 where not)
   bool has_source(std::size_t v) const { return source[v] >= 0; }
-  /// Whether vertex v's streamline reached a sink (t is 0 where not).
+  /// \param v a vertex \pre `v < sink.size()`
+  /// \returns whether the streamline of `v` reached a sink (t is 0 where not)
   bool has_sink(std::size_t v) const { return sink[v] >= 0; }
 };
 
 
 /// Polar coordinates around the sources and sinks for every graph vertex: the streamlines traced backward and
 /// forward from it (with the named parameters of `trace_streamline`, `discontinuities` among them) give the
-/// source and the sink it joins, r, theta and t. `polar_method` (default `Polar_method::reuse_streamlines`)
-/// and `reuse_tolerance` (default 0.1 degree) decide which vertices trace their own streamlines; `callback`
-/// reports the progress and can stop it. The results are the same at any thread count.
+/// source and the sink it joins, r, theta and t. Vertices inside a discontinuity's sphere get their own
+/// straight distance and angle. The results are the same at any thread count.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam FieldSampler a model of \ref FieldSampler
+/// \tparam SurfaceProjection a model of \ref SurfaceProjection
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the vertices to parameterize (their points; the field need not live on this graph)
+/// \param sample the field \param project the projection onto the surface
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{the sources and sinks the streamlines run between; the angles are measured
+///       from each source's reference direction in the tangent plane at its center's projection}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none (every vertex is then without source and sink)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{polar_method}
+///     \cgalParamDescription{which vertices trace their own streamlines: every one, or only those not
+///       close to a streamline already traced}
+///     \cgalParamType{`Polar_method`}
+///     \cgalParamDefault{`Polar_method::reuse_streamlines`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{reuse_tolerance}
+///     \cgalParamDescription{with `Polar_method::reuse_streamlines`, the angle in degrees by which taking a
+///       nearby streamline's values may move a vertex's theta where the streamlines spread like rays: a
+///       vertex within tan(tolerance) times its distance to the nearer center of a streamline (and within
+///       an eighth of `sample.radius()`) takes its values}
+///     \cgalParamType{`double`, in [0, 45)}
+///     \cgalParamDefault{0.1}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{step_length, integrator, maximum_length}
+///     \cgalParamDescription{as in `trace_streamline` (`backward` is not read: each vertex traces both
+///       ways)}
+///     \cgalParamType{as there}
+///     \cgalParamDefault{`sample.radius() / 4`; `Integrator::euler`; `10000 * step_length`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{with `Polar_method::reuse_streamlines`, called on this thread before every
+///       batch of 256 traced vertices with the share of the vertices passed; returning false stops
+///       (`cancelled`: the vertices not reached have no source nor sink)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns per vertex (graph order) the source and sink reached and r, theta and t (0 where there is none)
+/// \throws Invalid_input if a discontinuity's center is not near the surface or its reference direction is
+///   normal to it, `reuse_tolerance` is outside [0, 45), or `trace_streamline` throws
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class FieldSampler, class SurfaceProjection,
           class NamedParameters = parameters::Default_named_parameters>
 Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const FieldSampler& sample,
@@ -99,10 +149,10 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
   struct Half {
     int discontinuity = -1;
     double length = 0;
-    internal::Point entry = CGAL::ORIGIN;  // initialized: a default Point_3 is not (copies warned)
+    Point entry = CGAL::ORIGIN;  // initialized: a default Point_3 is not (copies warned)
     Streamline line;
   };
-  const auto half = [&](const internal::Point& p, Discontinuity::Kind kind) {
+  const auto half = [&](const Point& p, Discontinuity::Kind kind) {
     Half h;
     for (std::size_t i = 0; i != discontinuities.size(); ++i)
       if (discontinuities[i].kind == kind &&
@@ -136,7 +186,7 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
   if (method == Polar_method::trace_every_point) {
     internal::for_each_block<ConcurrencyTag>(n, 64, [&](std::size_t, std::size_t begin, std::size_t end) {
       for (std::size_t v = begin; v != end; ++v) {
-        const internal::Point& p = graph.point(Neighborhood_graph::Vertex(v));
+        const Point& p = graph.point(Neighborhood_graph::Vertex(v));
         const Half source = half(p, Discontinuity::Kind::source), sink = half(p, Discontinuity::Kind::sink);
         assign(v, source, sink, source.length, sink.length);
       }
@@ -169,7 +219,7 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
       halves.assign(seeds.size(), {});
       internal::for_each_block<ConcurrencyTag>(seeds.size(), 8, [&](std::size_t, std::size_t begin, std::size_t end) {
         for (std::size_t i = begin; i != end; ++i) {
-          const internal::Point& p = graph.point(Neighborhood_graph::Vertex(seeds[i]));
+          const Point& p = graph.point(Neighborhood_graph::Vertex(seeds[i]));
           halves[i] = {half(p, Discontinuity::Kind::source), half(p, Discontinuity::Kind::sink)};
         }
       });
@@ -183,8 +233,8 @@ Polar_coordinates polar_parameterization(const Neighborhood_graph& graph, const 
         for (const double direction : {-1., 1.}) {
           const Streamline& line = direction < 0 ? source.line : sink.line;
           for (std::size_t k = 0; k + 1 < line.points.size(); ++k) {
-            const internal::Point &a = line.points[k], &b = line.points[k + 1];
-            const internal::Vector ab = b - a;
+            const Point &a = line.points[k], &b = line.points[k + 1];
+            const Vector ab = b - a;
             const double length2 = ab.squared_length();
             if (!(length2 > 0)) continue;
             const double s_a = line.arc_length[k], length = std::sqrt(length2);

@@ -1,6 +1,6 @@
 // dirfield: principal curvatures and directions, from CGAL's jet fitting.
 //
-// `principal_curvatures(graph, field, np)` fits, at every point, a degree-2 jet (`CGAL::Monge_via_jet_fitting`,
+// `principal_curvatures(graph, field, np)` fits, at every point, a jet (`CGAL::Monge_via_jet_fitting` of degree
 // `degree_fitting`, default 2) to its `curvature_neighbors` nearest points (default 40: on noisy patches too
 // few points make the sagitta smaller than the noise and the curvature signs flip),
 // with the Monge frame made to agree with the point's normal. Result per vertex (graph order): k1 >= k2 (positive
@@ -31,15 +31,16 @@ namespace dirfield {
 /// from jet fitting, and the anisotropy confidence.
 struct Principal_curvatures {
   ///@{
-  internal::Large_vector<double> k1, k2;  ///< k1 >= k2; positive where the surface bends toward the normal
+  Large_vector<double> k1, k2;  ///< k1 >= k2; positive where the surface bends toward the normal
   ///@}
   ///@{
-  internal::Vector_array d1, d2;          ///< unit, tangent: the directions of k1 and k2
+  Vector_array d1, d2;          ///< unit, tangent: the directions of k1 and k2
   ///@}
   /// (|k_a| - |k_b|) / (|k_a| + |k_b|) in [0, 1], k_a the curvature of larger magnitude: 0 at umbilics.
-  internal::Large_vector<float> confidence;
+  Large_vector<float> confidence;
 
-  /// The line field of the direction of larger curvature magnitude, with the anisotropy as confidence.
+  /// \returns the line guide (symmetry 2) of the direction of larger curvature magnitude, with the
+  ///   anisotropy as confidence
   Guide guide() const {
     Guide g;
     g.symmetry = 2;
@@ -55,14 +56,38 @@ constexpr unsigned default_curvature_neighbors = 40;
 
 /// The principal curvatures and directions at every vertex, from a jet (`CGAL::Monge_via_jet_fitting` of
 /// degree `degree_fitting`, default 2) fitted to its `curvature_neighbors` (default 40) nearest points, with
-/// the Monge frame made to agree with the vertex's normal. Throws `Invalid_input` for a degree outside 2 to
-/// 4 or fewer points than the jet needs.
+/// the Monge frame made to agree with the vertex's normal. Where the fit fails (the points do not span a
+/// plane) the curvatures, the directions and the confidence are zero.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph of the points \param field a field on `graph` (its normals orient the jets)
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{degree_fitting}
+///     \cgalParamDescription{the jet's degree}
+///     \cgalParamType{`int`: 2, 3 or 4}
+///     \cgalParamDefault{2}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{curvature_neighbors}
+///     \cgalParamDescription{the number of nearest points, the vertex itself included, each jet is fitted to
+///       (at least the jet's (d + 1)(d + 2) / 2 coefficients, at most the number of points): too few on a
+///       noisy patch make the sagitta smaller than the noise and the curvature signs flip}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{`default_curvature_neighbors` (40)}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \pre `field.size() == graph.number_of_vertices()`
+/// \returns per vertex (graph order) k1 >= k2, their directions and the anisotropy confidence
+/// \throws Invalid_input for a degree outside 2 to 4, or fewer points than the jet needs
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Principal_curvatures principal_curvatures(const Neighborhood_graph& graph, const Direction_field& field,
                                           const NamedParameters& np = parameters::default_values()) {
   using Vertex = Neighborhood_graph::Vertex;
-  using internal::Vector;
   const std::size_t n = graph.number_of_vertices();
   const unsigned degree = unsigned(parameters::value_or(np, CGAL::internal_np::degree_fitting, 2));
   unsigned k = unsigned(parameters::value_or(np, internal_np::curvature_neighbors, default_curvature_neighbors));
@@ -81,7 +106,7 @@ Principal_curvatures principal_curvatures(const Neighborhood_graph& graph, const
   const internal::Point_tree tree(graph.points(), ConcurrencyTag());
   internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     std::vector<std::pair<std::uint32_t, double>> near;
-    std::vector<internal::Point> patch;
+    std::vector<Point> patch;
     for (std::size_t i = begin; i != end; ++i) {
       const auto v = Vertex(i);
       near.clear();

@@ -42,8 +42,8 @@ struct Propagation_result {
   std::size_t deferrals = 0;  ///< times a vertex's estimate vanished and it was put back
   std::size_t fallbacks = 0;  ///< vertices never resolved, given their nearest neighbor's direction
   bool cancelled = false;     ///< the callback asked to stop (the remaining vertices got fallbacks)
-  internal::Large_vector<double> dist;  ///< per vertex: Eq. 1's distance to the nearest seed
-  internal::Index_array order;          ///< per vertex: when it was directed, 0 for the first seed
+  Large_vector<double> dist;  ///< per vertex: Eq. 1's distance to the nearest seed
+  Index_array order;          ///< per vertex: when it was directed, 0 for the first seed
 };
 
 /// The order in which the wavefront takes border points (named parameter `wavefront_order`).
@@ -154,20 +154,56 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 
 }  // namespace internal
 
-/// The wavefront itself is sequential; with `CGAL::Parallel_tag` its preparation (weights, Dijkstra's
-/// distances and their smoothing) runs in parallel. The result does not depend on the tag.
+/// The wavefront: gives every undirected vertex a direction from its directed neighbors, in the order in
+/// which the front reaches it from the initially directed ones. A vertex whose estimate vanishes is deferred
+/// until one more neighbor is directed; one never resolved gets its nearest directed neighbor's direction
+/// (a fallback). The wavefront itself is sequential; with a parallel tag its preparation (weights,
+/// Dijkstra's distances and their smoothing) runs in parallel.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`, with its initial directions; the others are set
+/// \param np an optional sequence of named parameters among the ones listed below
+///
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{wavefront_order} `Wavefront_order::geodesic` or `Wavefront_order::graph_distance`
-///     (Eq. 1); default: geodesic \cgalParamNEnd
-///   \cgalParamNBegin{direction_estimator} `Direction_estimator::linear_fit` or
-///     `Direction_estimator::average` (Eq. 2); default: linear_fit \cgalParamNEnd
-///   \cgalParamNBegin{transport_directions} bring neighbors' directions into the tangent plane by the
-///     smallest rotation between the normals (true) or by the paper's projection (false); default: true \cgalParamNEnd
-///   \cgalParamNBegin{normal_agreement_angle} neighbors whose normals differ by more (degrees) are not
-///     averaged; default: 60 \cgalParamNEnd
-///   \cgalParamNBegin{callback} `std::function<bool(double)>` called with the progress in [0, 1]; returning
-///     false stops (the rest get fallbacks) \cgalParamNEnd
+///   \cgalParamNBegin{wavefront_order}
+///     \cgalParamDescription{the order in which border vertices are taken: by Eq. 1's graph distance, or by
+///       that distance smoothed by a local first-order fit, which follows the geodesic distance more closely}
+///     \cgalParamType{`Wavefront_order`}
+///     \cgalParamDefault{`Wavefront_order::geodesic`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{direction_estimator}
+///     \cgalParamDescription{how a vertex's direction is computed from its directed neighbors: Eq. 2's
+///       weighted average (`Direction_estimator::average`) or a weighted first-order fit evaluated at the
+///       vertex (`Direction_estimator::linear_fit`), which removes the front's lag}
+///     \cgalParamType{`Direction_estimator`}
+///     \cgalParamDefault{`Direction_estimator::linear_fit`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{transport_directions}
+///     \cgalParamDescription{how neighbors' directions are brought into the tangent plane: by the smallest
+///       rotation between the normals (`true`) or by the paper's projection (`false`)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`true`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{neighbors whose normals differ by more than this angle, in degrees, are not
+///       averaged}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{called on this thread after every hundredth of the vertices is directed, with
+///       the share directed; returning false stops the front (the remaining vertices get fallbacks)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
+///
+/// \returns the counts of seeds, resolved vertices, deferrals and fallbacks, and per vertex its distance to
+///   the nearest seed and its order of conquest
+/// \throws Invalid_input if the graph and the field differ in size or `normal_agreement_angle` is outside
+///   (0, 180]
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Propagation_result propagate_directions(const Neighborhood_graph& graph, Direction_field& field,
@@ -197,7 +233,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   auto compute_weights = [&] {
     weights = internal::edge_weights<ConcurrencyTag>(graph, field, graph.radius(), min_cos);
   };
-  internal::Large_vector<double> key;  // the border's: the smoothed distance (geodesic order) or the distance
+  Large_vector<double> key;  // the border's: the smoothed distance (geodesic order) or the distance
   if (geodesic_order) {
     // Dijkstra is sequential: the weights are computed beside it.
     internal::run_beside<ConcurrencyTag>([&] { result.dist = internal::seed_distances(graph, is_seed); }, compute_weights);
@@ -207,7 +243,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
     result.dist.assign(n, infinity);
     key.assign(n, infinity);
   }
-  internal::Index_array index_in_heap;
+  Index_array index_in_heap;
   internal::Vertex_heap border = internal::make_vertex_heap(key, index_in_heap);
   auto relax = [&](Vertex u) {
     for (const Vertex w : graph.neighbors(u)) {
@@ -240,7 +276,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
       settled[u] = 1;
       relax(u);
     }
-    const internal::Vector d =
+    const Vector d =
         internal::estimate_direction(graph, field, weights, u, options, [](Vertex) { return true; }).direction;
     if (d == CGAL::NULL_VECTOR) {
       deferred[u] = 1;
@@ -267,7 +303,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   for (Vertex v = 0; v != n; ++v) {
     if (field.is_directed(v)) continue;
     double best = infinity;
-    internal::Vector d(0, 0, 0);
+    Vector d(0, 0, 0);
     for (const Vertex w : graph.neighbors(v))
       if (field.is_directed(w) && graph.edge_length(v, w) < best) {
         best = graph.edge_length(v, w);

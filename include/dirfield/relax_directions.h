@@ -12,8 +12,8 @@
 //  - `Relaxation_order::block_gauss_seidel` (the default with `multiresolution`): Gauss-Seidel in the vertex
 //    order within fixed blocks of 4,096 consecutive vertices (compact patches: the graph's vertices are in
 //    spatial order), Jacobi between blocks, without the self term; in parallel, deterministic at any thread
-//    count (the blocks are fixed, not the threads'). A pass gains about as much as two Jacobi passes: on
-//    1M bunny samples, 5 multiresolution passes per level end 0.8% above the exact optimum, 4.7% with Jacobi.
+//    count (the blocks are fixed, not the threads'). A pass gains more than a Jacobi pass: within a block
+//    each update already sees its neighbors' new directions.
 // Options: the number of passes (`number_of_iterations`, default 10); the radius of each pass
 // (`relaxation_radii`, a std::vector<double>: the paper's growing h; a pass's neighbors are the graph's
 // within that radius; default: the graph's radius for every pass); a stop tolerance on the relative change of
@@ -26,14 +26,14 @@
 // many passes. Then a hierarchy of coarser subsets is built first (internal/Field_hierarchy.h, down to
 // `coarsest_level_points`, default 10,000), each with its own graph and the constrained points' directions:
 // the coarsest level (the given graph itself if it is that small) gets the wavefront if some of its points
-// have no direction yet, and is relaxed to convergence (up to 100 passes, energy tolerance 1e-4); each
+// have no direction yet, and is relaxed to convergence (energy tolerance 1e-4, within 100 passes or
+// `number_of_iterations` if that is more); each
 // level's field is prolonged to the next finer one and relaxed there for `number_of_iterations` passes (every
 // level in the `relaxation_order`, by default block Gauss-Seidel), and the passes asked for then run on the
 // given graph. So the fine-level wavefront is not needed: the initial directions are enough. Constraints hold
 // at every level. Not combined with `relaxation_radii`.
 // Why 10,000: a coarser level resolves small sources and sinks with a handful of points, too weak to hold
-// the field; on a 30k sphere with caps of radius 0.1, a 2,000-point coarsest level left two spurious
-// singularities and an energy 35% above the optimum (at 10,000: 0.7% below the exact solve).
+// the field: the coarse field then has spurious singularities that the finer levels do not remove.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_RELAX_DIRECTIONS_H
@@ -72,13 +72,101 @@ struct Relaxation_result {
   std::size_t levels = 1;       ///< levels relaxed (with `multiresolution`: the coarser ones plus the given graph)
 };
 
-/// Relaxation: `number_of_iterations` passes (default 10) that recompute every unconstrained vertex from its
-/// neighbors whose normals agree, weighted by exp(-|p_i - p|^2 / h^2), in the `relaxation_order` (default
-/// `Relaxation_order::jacobi`, with `multiresolution` `Relaxation_order::block_gauss_seidel`). Further named
-/// parameters: `update_order`, `relaxation_radii`, `energy_tolerance`, `guide` and `guide_weight`,
-/// `multiresolution`, and `callback`, called after each pass.
-/// Constrained vertices never change. Throws `Invalid_input` for inputs of different sizes or a parameter out
-/// of its range.
+/// Relaxation: passes that recompute every unconstrained vertex from its neighbors whose normals agree,
+/// weighted by exp(-|p_i - p|^2 / h^2) (Eq. 2, as an average), after a multiresolution start if asked (see
+/// the header comment). Constrained vertices never change.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`; its unconstrained directions are relaxed
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{number_of_iterations}
+///     \cgalParamDescription{the number of passes (with `multiresolution`, also on each coarser level)}
+///     \cgalParamType{`int`, nonnegative}
+///     \cgalParamDefault{10}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{relaxation_order}
+///     \cgalParamDescription{the order of the updates in a pass: every vertex from the previous pass's field,
+///       in parallel (`jacobi`); in place in `update_order`, sequentially (`gauss_seidel`); or in place
+///       within fixed blocks of vertices, the blocks in parallel (`block_gauss_seidel`)}
+///     \cgalParamType{`Relaxation_order`}
+///     \cgalParamDefault{`Relaxation_order::jacobi`; `Relaxation_order::block_gauss_seidel` with
+///       `multiresolution`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{update_order}
+///     \cgalParamDescription{the order of the `gauss_seidel` passes, for instance the wavefront's order of
+///       conquest}
+///     \cgalParamType{a range listing every vertex once (checked by its size), passed by `std::cref`}
+///     \cgalParamDefault{the vertex order}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{relaxation_radii}
+///     \cgalParamDescription{the radius h of each pass, the last repeated for the passes beyond (the paper's
+///       growing h): a pass's neighbors are the graph's within its radius; not with `multiresolution`}
+///     \cgalParamType{`std::vector<double>`, each positive and finite}
+///     \cgalParamDefault{empty: the graph's radius for every pass}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{energy_tolerance}
+///     \cgalParamDescription{relaxation stops (`converged`) once a pass changes the smoothness energy by at
+///       most this share of it; 0 runs every pass}
+///     \cgalParamType{`double`}
+///     \cgalParamDefault{0}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guide}
+///     \cgalParamDescription{a guide whose direction every update adds with weight `guide_weight` times its
+///       confidence times the vertex's total neighbor weight}
+///     \cgalParamType{`Guide`, one direction per vertex, passed by `std::cref`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guide_weight}
+///     \cgalParamDescription{the guide's weight: 0 is pure smoothness, a large weight follows the guide}
+///     \cgalParamType{`double`, nonnegative and finite}
+///     \cgalParamDefault{`default_guide_weight` (1)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{multiresolution}
+///     \cgalParamDescription{whether to relax a hierarchy of coarser subsets first, each prolonged to the
+///       next finer one}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`false`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{coarsest_level_points}
+///     \cgalParamDescription{with `multiresolution`: coarser levels are built until one has at most this many
+///       points}
+///     \cgalParamType{`std::size_t`}
+///     \cgalParamDefault{10,000}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{direction_estimator, wavefront_order}
+///     \cgalParamDescription{with `multiresolution`, the wavefront's (as in `propagate_directions`) on the
+///       coarsest level, where some of its points have no direction}
+///     \cgalParamType{`Direction_estimator`; `Wavefront_order`}
+///     \cgalParamDefault{`Direction_estimator::linear_fit`; `Wavefront_order::geodesic`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{transport_directions}
+///     \cgalParamDescription{how neighbors' directions are brought into the tangent plane: by the smallest
+///       rotation between the normals (`true`) or by the paper's projection (`false`)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`true`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{neighbors whose normals differ by more than this angle, in degrees, are not
+///       averaged}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{called on this thread after each pass on the given graph with the share of the
+///       passes run; returning false stops (`cancelled`)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the passes run, the smoothness energy along the way, and whether the tolerance or the callback
+///   stopped it
+/// \throws Invalid_input if the graph, the field (or the guide, or `update_order`) differ in size, or a
+///   parameter is out of its range (`relaxation_radii` with `multiresolution` included)
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,
@@ -195,7 +283,7 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   };
   const auto all = [](Vertex) { return true; };
   const std::size_t blocks = (n + internal::energy_block - 1) / internal::energy_block;
-  internal::Vector_array previous;
+  Vector_array previous;
   for (std::size_t pass = 0; pass != passes; ++pass) {
     weights_for_pass(pass);
     if (relaxation_order != Relaxation_order::gauss_seidel) {
@@ -204,7 +292,7 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
       // sums, the energy of the old one (for blocks: of the field as the sweep sees it).
       internal::Energy_sums sums(blocks);
       previous = field.directions();
-      internal::Vector_array& current = field.directions();
+      Vector_array& current = field.directions();
       const auto update = [&](std::size_t b, std::size_t begin, std::size_t end, const auto& direction_of, double self_weight) {
         for (std::size_t v = begin; v != end; ++v) {
           const internal::Estimate e =
@@ -215,10 +303,10 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
       };
       internal::for_each_block<ConcurrencyTag>(n, internal::energy_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
         // (The direction source is chosen here, once per block, not per edge.)
-        const auto in_block = [&](Vertex w) -> const internal::Vector& {
+        const auto in_block = [&](Vertex w) -> const Vector& {
           return w - begin < end - begin ? current[w] : previous[w];  // unsigned: one comparison
         };
-        const auto old = [&](Vertex w) -> const internal::Vector& { return previous[w]; };
+        const auto old = [&](Vertex w) -> const Vector& { return previous[w]; };
         if (relaxation_order == Relaxation_order::block_gauss_seidel)
           update(b, begin, end, in_block, 0.);
         else
@@ -230,7 +318,7 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
       for (const Vertex v : update_order) {
         if (field.is_constrained(v)) continue;
         // No self term here: the update is then the exact minimizer of v's share of the energy.
-        const internal::Vector d = internal::estimate_direction(graph, field, weights, v, options, all).direction;
+        const Vector d = internal::estimate_direction(graph, field, weights, v, options, all).direction;
         if (d != CGAL::NULL_VECTOR) field.directions()[v] = d;
       }
     }

@@ -12,15 +12,15 @@
 // all z is a lower bound of the energy of every unit field with these constraints (`lower_bound`, without a
 // guide), and the normalized minimizer is the reference optimum for the wavefront and relaxation. It is not
 // the minimum over unit fields (normalizing moves it off the quadratic minimum): relaxation can end slightly
-// below it (4% below on a 10k-point sphere, 0.2% above at 100k).
+// below it.
 //
 // Solver (internal/Smoothness_system.h): conjugate gradients on the Hermitian system, matrix-free over the
 // graph's arrays, preconditioned by a multigrid V-cycle over the hierarchy of internal/Field_hierarchy.h
 // (coarsest level: `coarsest_level_points`, default 2,000, solved by Eigen's sparse LDLT), with nested
-// iteration: each level's solution prolonged to the next finer one as its starting guess. On a 100k-point
-// sphere that takes 9 iterations on the given graph (Jacobi preconditioning alone: 331), on 1M points 10.
-// Stops at a relative residual of `solver_tolerance` (default 1e-6: the energy then agrees with a 1e-9 solve
-// to 6 digits) or after `maximum_solver_iterations` (default 10,000; `converged` says which). With
+// iteration: each level's solution prolonged to the next finer one as its starting guess. The iterations on
+// the given graph then hardly grow with its size, where Jacobi preconditioning alone would need many times
+// more. Stops at a relative residual of `solver_tolerance` (default 1e-6: a tighter tolerance no longer
+// changes the energy in the digits that matter) or after `maximum_solver_iterations` (default 10,000; `converged` says which). With
 // `multiresolution(false)` the whole system is solved by the sparse LDLT (small inputs only).
 //
 // A component of the graph (over edges of nonzero weight) with no constraint and no guide has the zero
@@ -71,17 +71,77 @@ struct Smoothest_field_result {
 /// The default relative residual of the exact solve.
 constexpr double default_solver_tolerance = 1e-6;
 
+/// The exact smoothest field: replaces the unconstrained directions by the normalized minimizer of the
+/// quadratic smoothness energy over the graph, with the constrained vertices fixed and the guide, if any, as
+/// a soft term (see the header comment). A component with no constraint and no guide gets the eigenvector
+/// of the least eigenvalue.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`; its unconstrained directions are replaced
+/// \param np an optional sequence of named parameters among the ones listed below
+///
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{guide} a `Guide`: the soft feature term; default: none \cgalParamNEnd
-///   \cgalParamNBegin{guide_weight} its weight; default: 1 \cgalParamNEnd
-///   \cgalParamNBegin{normal_agreement_angle} as in relaxation; default: 60 degrees \cgalParamNEnd
-///   \cgalParamNBegin{solver_tolerance} relative residual; default: 1e-6 \cgalParamNEnd
-///   \cgalParamNBegin{maximum_solver_iterations} per level; default: 10,000 \cgalParamNEnd
-///   \cgalParamNBegin{multiresolution} nested iteration over coarser levels; default: true \cgalParamNEnd
-///   \cgalParamNBegin{coarsest_level_points} default: 2000 \cgalParamNEnd
-///   \cgalParamNBegin{callback} `std::function<bool(double)>`, called during the finest level's solve with
-///     its progress in [0, 1]; returning false stops it (`cancelled`) \cgalParamNEnd
+///   \cgalParamNBegin{guide}
+///     \cgalParamDescription{the soft feature term a_v |z_v - g_v|^2, a_v its weight}
+///     \cgalParamType{`Guide`, one direction per vertex, passed by `std::cref`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{guide_weight}
+///     \cgalParamDescription{a_v is this weight times the guide's confidence times v's total neighbor weight,
+///       as in relaxation}
+///     \cgalParamType{`double`, nonnegative and finite}
+///     \cgalParamDefault{`default_guide_weight` (1)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_agreement_angle}
+///     \cgalParamDescription{neighbors whose normals differ by more than this angle, in degrees, get no
+///       weight}
+///     \cgalParamType{`double`, in (0, 180]}
+///     \cgalParamDefault{60}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{solver_tolerance}
+///     \cgalParamDescription{the relative residual at which the conjugate gradients stop}
+///     \cgalParamType{`double`, in (0, 1)}
+///     \cgalParamDefault{`default_solver_tolerance` (1e-6)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{maximum_solver_iterations}
+///     \cgalParamDescription{the conjugate-gradient iterations at most, per level (`converged` says whether
+///       the given graph's solve reaches the tolerance within them)}
+///     \cgalParamType{`std::size_t`}
+///     \cgalParamDefault{10,000}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{multiresolution}
+///     \cgalParamDescription{whether to solve by nested iteration over coarser levels, with a multigrid
+///       preconditioner; `false` solves the whole system by a sparse LDLT factorization (small inputs only)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`true`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{coarsest_level_points}
+///     \cgalParamDescription{coarser levels are built until one has at most this many points; that one is
+///       solved directly}
+///     \cgalParamType{`std::size_t`}
+///     \cgalParamDefault{2,000}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{transport_directions}
+///     \cgalParamDescription{as in `smoothness_energy`, for the result's `energy` only (the minimization
+///       transports by the smallest rotation between the normals)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`true`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{called on this thread during the given graph's solves with their progress in
+///       [0, 1]; returning false stops them (`cancelled`: the field is the last iterate's)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
+///
+/// \returns the energy reached, its lower bound, and how the solve went
+/// \throws Invalid_input if the graph, the field (or the guide) differ in size, or a parameter is out of its
+///   range
+/// \throws std::runtime_error if the coarsest level's (with `multiresolution(false)`, the whole) system
+///   cannot be factored
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Smoothest_field_result smoothest_field(const Neighborhood_graph& graph, Direction_field& field,

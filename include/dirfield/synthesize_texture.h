@@ -1,7 +1,7 @@
 // dirfield: texture synthesis on a point set, oriented by its direction field (the paper's "Texture
 // synthesis", after Turk 2001 and Wei and Levoy 2001).
 //
-//   dirfield::IO::Image exemplar = dirfield::IO::read_exemplar("/usr/share/gimp/2.0/patterns/Wood/pine.pat");
+//   dirfield::IO::Image exemplar = dirfield::IO::read_exemplar("pine.pat");  // a GIMP pattern, or a PNG
 //   dirfield::Texture_result texture = dirfield::synthesize_texture(graph, field, exemplar,
 //       dirfield::parameters::texel_spacing(0.002).random_seed(7));
 //
@@ -19,8 +19,8 @@
 // center pixel. Random draws come from (`random_seed`, pass, vertex): the same at any thread count.
 //
 // The first pass visits the vertices in order of their shortest-path distance from a seed in each
-// connected component, as the paper does, with two differences, both because otherwise stripes did not
-// form (measured on a plane): the seed is a patch, the vertices within N/2 texels of a random vertex,
+// connected component, as the paper does, with two differences, both because otherwise stripes do not
+// form: the seed is a patch, the vertices within N/2 texels of a random vertex,
 // copied from the window of a random pixel; and a cell counts only if its closest point is colored already
 // (Wei and Levoy's causal neighborhood), not if merely some colored point lies within 2 spacings. The
 // vertices that do not see one another choose in parallel (`internal::texture_levels`), each seeing what
@@ -35,9 +35,9 @@
 //    grid in that tree (Wei and Levoy's search of the whole exemplar, approximate); then
 //    `refinement_passes` (default 2) passes after Wei and Levoy's multi-pass method, in which every vertex
 //    chooses again with all its neighbors colored by the previous pass (in parallel). With
-//    `refinement_passes(0)` it makes one pass, as the exhaustive search: on the bunny with wood1.pat cut
-//    to 64 x 64 (benchmark/texture) its exemplar analysis and pass took a 21st of the exhaustive pass, at
-//    0.75 of its matching error (the default: a 12th, at 0.66).
+//    `refinement_passes(0)` it makes one pass, as the exhaustive search does: a small fraction of the
+//    exhaustive pass's time (the refinement passes add some), at a lower matching error
+//    (benchmark/texture compares them).
 // `texture_matching_error` measures a result independently of how it was made: per vertex, the best match,
 // over every exemplar window, of its whole grid.
 //
@@ -48,7 +48,7 @@
 #define DIRFIELD_SYNTHESIZE_TEXTURE_H
 
 #include <dirfield/Direction_field.h>
-#include <dirfield/IO/PNG.h>
+#include <dirfield/IO/Image.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/Exemplar_torus.h>
@@ -79,7 +79,7 @@ enum class Texture_search { exhaustive, accelerated };
 struct Texture_result {
   std::vector<std::array<std::uint8_t, 3>> color;  ///< per vertex (graph order)
   std::vector<std::uint32_t> source;               ///< per vertex: the exemplar pixel, y * width + x
-  internal::Vector_array axis;                     ///< per vertex: the grid's x axis (unit, tangent)
+  Vector_array axis;                     ///< per vertex: the grid's x axis (unit, tangent)
   std::vector<float> matching_error;               ///< per vertex: E of its final choice, in its final grid
   int neighborhood = 0;                            ///< N
   double texel_spacing = 0;                        ///< the spacing of the grid cells used, in world units
@@ -94,7 +94,7 @@ struct Texture_result {
   double search_seconds = 0;    ///< wall-clock: the passes
   bool cancelled = false;       ///< the callback stopped it: the last pass done (its unreached vertices: pixel 0)
 
-  /// The mean of `matching_error` over the vertices (0 if there are none).
+  /// \returns the mean of `matching_error` over the vertices (0 if there are none)
   double mean_matching_error() const {
     double sum = 0;
     for (float e : matching_error) sum += double(e);
@@ -103,21 +103,19 @@ struct Texture_result {
 };
 
 /// The default texel spacing, in average spacings of the points: about four points per cell. At one
-/// spacing the cells outnumber the points and share them, and the grids blur the texture: stripes of
-/// 4 texels on 20k plane samples matched the exemplar with a mean error of 0.040 there, 0.021 at two.
+/// spacing the cells outnumber the points and share them, and the grids blur the texture: thin stripes
+/// then match the exemplar much worse.
 constexpr double default_texel_spacings = 2;
 
 /// The accelerated search's first pass searches the whole exemplar for a vertex whose k-coherence candidates
 /// all match worse than `search_threshold_factor` times the exemplar's typical match error (how closely its
 /// windows match one another) and worse than `search_variance_share` times its color variance (half the
-/// error between unrelated windows). Measured on the bunny with GIMP's patterns cut to 64 x 64: pine's mean
-/// matching error fell from 0.00281 to 0.00192 (exhaustive: 0.00207); over 6 seeds, without the variance
-/// bound, by 30% on average and leopard's rose by 3%; wood1's stayed (no vertex searched). The variance
-/// bound is for exemplars whose windows repeat exactly (typical error 0), such as stripes: there a misfit
-/// comes from the field (stripes parting on the sphere), and searching it broke the stripes' spacing (the
-/// sphere test's correlation across them -0.62 -> -0.18 without the bound, -0.32 at 0.3 of the variance,
-/// -0.55 at 0.5). Searching at every vertex (tried with mean-filled grids, one seed) lowered pine's error
-/// further but raised leopard's by 70%: the best fit of the half grid seen so far is not that of the whole.
+/// error between unrelated windows). The search lowers the matching error where k-coherence alone can only
+/// continue the patches around a vertex, and exemplars whose windows all match well search nowhere. The
+/// variance bound is for exemplars whose windows repeat exactly (typical error 0), such as stripes: there
+/// a misfit comes from the field (stripes parting where the field spreads), and searching it would break
+/// the stripes' spacing. The search is not made at every vertex: the best fit of the half grid seen so far
+/// is not that of the whole, and some exemplars match worse for it.
 constexpr double search_threshold_factor = 4;
 /// The second bound of that search, a share of the exemplar's color variance (see `search_threshold_factor`).
 constexpr double search_variance_share = 0.5;
@@ -126,22 +124,80 @@ constexpr double search_variance_share = 0.5;
 /// the exhaustive search costs a pass over all pixels per point.
 constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
 
-/// Synthesizes the texture; see the header comment for the method and the named parameters:
+/// Synthesizes a texture on the graph's vertices from an exemplar, oriented by the field (see the header
+/// comment for the method).
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph the graph \param field a field on `graph`: its directions orient the grids
+/// \param exemplar the texture to copy, a torus (it wraps around at its edges)
+/// \param np an optional sequence of named parameters among the ones listed below
+///
 /// \cgalNamedParamsBegin
-///   \cgalParamNBegin{texture_neighborhood} N, odd, 3 to 31; default 7 \cgalParamNEnd
-///   \cgalParamNBegin{texel_spacing} the grid spacing; default `default_texel_spacings` average spacings \cgalParamNEnd
-///   \cgalParamNBegin{texture_direction} which of the field's N directions is the texture's x axis; default 0 \cgalParamNEnd
-///   \cgalParamNBegin{texture_search} `Texture_search::accelerated` (default) or `exhaustive` \cgalParamNEnd
-///   \cgalParamNBegin{refinement_passes} default 2 with the accelerated search, 0 with the exhaustive one \cgalParamNEnd
-///   \cgalParamNBegin{coherence_candidates} similar windows per k-coherence candidate; default 4 \cgalParamNEnd
-///   \cgalParamNBegin{pca_candidates} windows nearest the grid added where no k-coherence candidate fits; default 4 \cgalParamNEnd
-///   \cgalParamNBegin{color_deviation} sigma of the likelihood, in the color range; default 0.02 \cgalParamNEnd
-///   \cgalParamNBegin{random_seed} default 0 \cgalParamNEnd
-///   \cgalParamNBegin{callback} `std::function<bool(double)>` called with the progress in [0, 1] during the
-///     passes; returning false stops the synthesis (`cancelled`) \cgalParamNEnd
+///   \cgalParamNBegin{texture_neighborhood}
+///     \cgalParamDescription{N: each vertex's grid has N x N cells}
+///     \cgalParamType{`int`, odd, 3 to 31}
+///     \cgalParamDefault{7}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{texel_spacing}
+///     \cgalParamDescription{the spacing of the grid cells, in world units (0: the default)}
+///     \cgalParamType{`double`, positive and finite}
+///     \cgalParamDefault{`default_texel_spacings` (2) average spacings of the points}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{texture_direction}
+///     \cgalParamDescription{which of the field's N directions is the grids' x axis (0: the representative,
+///       combed along the visiting order)}
+///     \cgalParamType{`int`, 0 to the field's symmetry minus 1}
+///     \cgalParamDefault{0}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{texture_search}
+///     \cgalParamDescription{how the exemplar is searched: every window (the paper's), or k-coherence
+///       candidates and a search of PCA-reduced windows}
+///     \cgalParamType{`Texture_search`}
+///     \cgalParamDefault{`Texture_search::accelerated`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{refinement_passes}
+///     \cgalParamDescription{the passes after the first, each vertex choosing again with all its neighbors
+///       colored}
+///     \cgalParamType{`int`, 0 to 100}
+///     \cgalParamDefault{2 with `Texture_search::accelerated`, 0 with `Texture_search::exhaustive`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{coherence_candidates}
+///     \cgalParamDescription{with `Texture_search::accelerated`: the windows most like each k-coherence
+///       candidate that are candidates too}
+///     \cgalParamType{`int`, 0 to 64}
+///     \cgalParamDefault{4}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{pca_candidates}
+///     \cgalParamDescription{with `Texture_search::accelerated`: in the first pass, where no k-coherence
+///       candidate fits, the windows nearest the grid added as candidates}
+///     \cgalParamType{`int`, 0 to 64}
+///     \cgalParamDefault{4}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{color_deviation}
+///     \cgalParamDescription{sigma: a vertex draws a window with likelihood exp(-(E - E_min) / (2 sigma^2)),
+///       E the mean squared difference of colors in [0, 1]}
+///     \cgalParamType{`double`, in (0, 1]}
+///     \cgalParamDefault{0.02}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{random_seed}
+///     \cgalParamDescription{the seed of every random draw (each from the seed, the pass and the vertex)}
+///     \cgalParamType{`unsigned int`}
+///     \cgalParamDefault{0}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{callback}
+///     \cgalParamDescription{called on this thread during the passes with the progress over all of them, in
+///       [0, 1]; returning false stops the synthesis (`cancelled`)}
+///     \cgalParamType{`std::function<bool(double)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
-/// Throws `Invalid_input` for an empty exemplar or one above `maximum_exemplar_pixels`, a field of another
-/// size than the graph, or a parameter out of its range.
+///
+/// \returns per vertex (graph order) its color, its exemplar pixel, its grid's axis and matching error,
+///   and statistics of the run
+/// \throws Invalid_input if the exemplar is empty or above `maximum_exemplar_pixels`, the field has another
+///   size than the graph, or a parameter is out of its range
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class NamedParameters = parameters::Default_named_parameters>
 Texture_result synthesize_texture(const Neighborhood_graph& graph, const Direction_field& field, const IO::Image& exemplar,
                                   const NamedParameters& np = parameters::default_values()) {
@@ -219,9 +275,9 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
 
   // The first pass, in order: each seed patch is a copy of the window at a random pixel, laid out in its
   // center's grid (a single seed point would give its first neighbors grids of one color, and the texture
-  // can lock into that color); then each vertex sees the ones before it. By levels (texture_levels; on
-  // the bunny 1,148 of 33 vertices on average): the exhaustive search took 1.10 s there, not 1.75 s as
-  // vertex by vertex, each search split over the threads.
+  // can lock into that color); then each vertex sees the ones before it. By levels (texture_levels): the
+  // vertices of a level choose in parallel, which is faster than vertex by vertex with each search split
+  // over the threads.
   result.source.assign(n, internal::no_cell);
   result.matching_error.assign(n, 0.f);
   const auto make_scratch = [&] { return internal::Choice_scratch(torus.pixels()); };
@@ -299,6 +355,13 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
 /// Per vertex, min over every exemplar window of E for the vertex's whole grid (every neighbor colored as in
 /// `texture`, the center left out): 0 where the neighborhood is a copy of part of the exemplar. The grids
 /// are those of `texture` (its axes, spacing and N). Costs one exhaustive search per vertex.
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
+/// \param graph the graph \param field the field the texture was synthesized with
+/// \param exemplar the exemplar it was synthesized from \param texture the result of `synthesize_texture`
+/// \returns per vertex (graph order) the error of its best match (0 for a vertex whose grid has no
+///   colored cell)
+/// \throws Invalid_input if the texture, the field and the graph differ in size, or the exemplar is empty
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag>
 std::vector<float> texture_matching_error(const Neighborhood_graph& graph, const Direction_field& field,
                                           const IO::Image& exemplar, const Texture_result& texture) {

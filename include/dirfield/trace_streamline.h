@@ -5,10 +5,7 @@
 //   dirfield::Streamline s = dirfield::trace_streamline(sample, project, start,
 //       dirfield::parameters::step_length(e).integrator(dirfield::Integrator::rk4).discontinuities(ds));
 //
-// The field comes from a model of FieldSampler: `Field_sampler` (Field_sampler.h), or anything with
-//   Vector operator()(const Point& x, const Vector& n, const Vector& along) const;  // unit, or zero
-//   int symmetry() const;    // N
-//   double radius() const;   // the field's scale, for the default step
+// The field comes from a model of FieldSampler (its page is in Field_sampler.h), such as `Field_sampler`.
 // From the projection of `start`, steps of length e (`step_length`, default a quarter of the sampler's
 // radius) along the field (`backward(true)`: against it), each projected back onto the surface by the
 // SurfaceProjection (see Surface_projection.h): `Integrator::euler` (the paper: x' = P(x + e v(x))) or
@@ -45,7 +42,9 @@ enum class Integrator { euler, rk4 };
 /// Why a streamline ended.
 enum class Streamline_end { discontinuity, left_surface, singularity, closed_loop, maximum_length };
 
-/// Why a streamline ended, in words ("left the surface"), for messages.
+/// Why a streamline ended, in words, for messages.
+/// \param end the reason
+/// \returns a static string such as "left the surface"
 inline const char* to_string(Streamline_end end) {
   switch (end) {
     case Streamline_end::discontinuity: return "discontinuity";
@@ -60,23 +59,70 @@ inline const char* to_string(Streamline_end end) {
 /// A streamline traced on the surface by `trace_streamline`: a polyline with the surface normals at its
 /// points, and why it ended.
 struct Streamline {
-  std::vector<internal::Point> points;    ///< on the surface, the projected start first
-  std::vector<internal::Vector> normals;  ///< the surface normals there
+  std::vector<Point> points;    ///< on the surface, the projected start first
+  std::vector<Vector> normals;  ///< the surface normals there
   std::vector<double> arc_length;         ///< from the start, along the polyline
   Streamline_end end = Streamline_end::left_surface;  ///< why tracing ended
   int discontinuity = -1;                 ///< with Streamline_end::discontinuity: its index in `discontinuities`
 
-  /// The length of the polyline (0 if it is empty).
+  /// \returns the length of the polyline (0 if it is empty)
   double length() const { return arc_length.empty() ? 0 : arc_length.back(); }
 };
 
-/// `start`: a point of any CGAL kernel (converted to double precision).
+/// Traces the streamline of the field from `start_point`, steps along the field each projected back onto
+/// the surface. For a line or cross field each step follows the one of the N directions nearest the
+/// direction of travel. Tracing ends where the streamline enters one of the `discontinuities`, leaves the
+/// surface (the projection finds no samples), meets a singularity (the field vanishes or turns by more than
+/// 90 degrees in one step), closes a loop (back within half a step of its start after going two steps away;
+/// the start is appended) or reaches `maximum_length`.
+///
+/// \tparam FieldSampler a model of \ref FieldSampler
+/// \tparam SurfaceProjection a model of \ref SurfaceProjection
+/// \tparam StartPoint a `Point_3` of any CGAL kernel (converted to double precision)
+/// \tparam NamedParameters a sequence of named parameters
+/// \param sample the field
+/// \param project the projection onto the surface
+/// \param start_point where to start; the streamline starts at its projection
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{step_length}
+///     \cgalParamDescription{e, the length of a step before its projection}
+///     \cgalParamType{`double`, positive and finite}
+///     \cgalParamDefault{`sample.radius() / 4`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{integrator}
+///     \cgalParamDescription{the scheme of a step: the paper's Euler step or the classical fourth-order
+///       Runge-Kutta scheme, every stage projected}
+///     \cgalParamType{`Integrator`}
+///     \cgalParamDefault{`Integrator::euler`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{backward}
+///     \cgalParamDescription{whether to travel against the field (for a vector field; a line or cross field
+///       has no sign)}
+///     \cgalParamType{`bool`}
+///     \cgalParamDefault{`false`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{maximum_length}
+///     \cgalParamDescription{tracing ends once the streamline is this long}
+///     \cgalParamType{`double`, nonnegative}
+///     \cgalParamDefault{10,000 steps: `10000 * step_length`}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{discontinuities}
+///     \cgalParamDescription{tracing ends where the streamline enters the sphere of one of them (a sphere
+///       the start lies in once the streamline has left it)}
+///     \cgalParamType{`std::vector<Discontinuity>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the streamline and why it ended; an empty streamline (ending with
+///   `Streamline_end::left_surface`) if `start_point` is not near the surface
+/// \throws Invalid_input if `step_length` is not positive and finite or `maximum_length` is negative
 template <class FieldSampler, class SurfaceProjection, class StartPoint,
           class NamedParameters = parameters::Default_named_parameters>
 Streamline trace_streamline(const FieldSampler& sample, const SurfaceProjection& project, const StartPoint& start_point,
                             const NamedParameters& np = parameters::default_values()) {
-  using internal::Point;
-  using internal::Vector;
   const double e = parameters::value_or(np, internal_np::step_length, sample.radius() / 4);
   const Integrator integrator = parameters::value_or(np, internal_np::integrator, Integrator::euler);
   const double sign = parameters::value_or(np, internal_np::backward, false) ? -1. : 1.;
@@ -86,7 +132,7 @@ Streamline trace_streamline(const FieldSampler& sample, const SurfaceProjection&
   if (!(e > 0) || !std::isfinite(e)) throw Invalid_input("trace_streamline: step_length must be positive");
   if (!(maximum >= 0)) throw Invalid_input("trace_streamline: maximum_length must not be negative");
 
-  const internal::Point start = internal::to_work_point(start_point);
+  const Point start = internal::to_work_point(start_point);
   Streamline line;
   const auto inside = [&](const Point& p, std::size_t i) {
     return CGAL::squared_distance(p, discontinuities[i].center) <= discontinuities[i].radius * discontinuities[i].radius;

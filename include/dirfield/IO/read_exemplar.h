@@ -1,6 +1,6 @@
 // dirfield: texture exemplars, from PNG files or GIMP pattern files (.pat).
 //
-// A GIMP pattern (the format of /usr/share/gimp/2.0/patterns/ in Debian's gimp-data) is a big-endian header
+// A GIMP pattern (the format of the patterns GIMP installs) is a big-endian header
 // of 32-bit words: header size, version (1), width, height, bytes per pixel (1 gray, 2 gray and alpha,
 // 3 RGB, 4 RGBA), the magic "GPAT", then a NUL-terminated UTF-8 name filling the header; the pixels follow,
 // row by row from the top. Alpha is dropped and gray is spread to RGB.
@@ -27,7 +27,12 @@ namespace IO {
 /// The largest side `read_GIMP_pattern` accepts (GIMP's own limit is 10,000).
 constexpr std::uint32_t maximum_pattern_side = 10000;
 
-/// Reads a GIMP pattern file; throws `IO_error` naming the file and the problem.
+/// Reads a GIMP pattern file (alpha is dropped, gray is spread to RGB).
+/// \param filename the file
+/// \returns the image
+/// \throws IO_error naming the file and the problem: it cannot be opened, has no GPAT magic, another
+///   version than 1, a side of 0 or above `maximum_pattern_side`, 0 or more than 4 bytes per pixel, an
+///   impossible header size, or too few pixels
 inline Image read_GIMP_pattern(const std::string& filename) {
   std::ifstream in(filename, std::ios::binary);
   if (!in) throw IO_error(filename + ": cannot open");
@@ -56,7 +61,10 @@ inline Image read_GIMP_pattern(const std::string& filename) {
   return image;
 }
 
-/// Reads an exemplar by its extension: .pat (GIMP pattern) or .png; throws `IO_error` otherwise.
+/// Reads an exemplar by its extension (in any case): .pat (`read_GIMP_pattern`) or .png (`read_PNG`).
+/// \param filename the file
+/// \returns the image
+/// \throws IO_error for another extension, or what the reader throws
 inline Image read_exemplar(const std::string& filename) {
   const auto dot = filename.find_last_of('.');
   std::string extension = dot == std::string::npos ? "" : filename.substr(dot + 1);

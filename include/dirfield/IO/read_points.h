@@ -5,8 +5,8 @@
 // The format comes from the file's extension. For OFF files only the vertices are read.
 //
 // CGAL's readers accept some bad files silently (a truncated OFF, a binary PLY holding NaN) and print their
-// own messages on std::cerr; here every problem becomes one `IO_error` naming the file ("bunny.off: the
-// header declares 37706 vertices but the file holds 1200"), and CGAL's message is folded into it.
+// own messages on std::cerr; here every problem becomes one `IO_error` naming the file ("scan.off: the
+// header declares 1000 points but the file holds 800 (truncated?)"), and CGAL's message is folded into it.
 // Normals are passed through as read; `prepare_normals` checks them.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -46,8 +46,8 @@ struct Point_file_info {
 
 namespace internal {
 
-using dirfield::internal::Point;
-using dirfield::internal::Vector;
+using dirfield::Point;
+using dirfield::Vector;
 
 /// The format, and what the header (where the format has one) says.
 struct Point_file_header {
@@ -211,9 +211,33 @@ inline std::vector<std::pair<Point, Vector>> read_checked(const std::string& fil
 
 /// Reads the points of `filename`, and their normals if the file has them (otherwise the normals are left
 /// as the value type's default). Each element is default-constructed, filled through the maps of `np`
-/// (`point_map`, and `normal_map` if given) and written to `output`, in file order.
-/// Throws `IO_error`: a missing file, an unknown extension, a malformed or truncated file, no points, or a
-/// non-finite coordinate.
+/// (`point_map`, and `normal_map` if given) and written to `output`, in file order. The format comes from
+/// the extension (in any case): .ply, .off (the vertices), .xyz or .pwn.
+///
+/// \tparam OutputIteratorValueType the element type written to `output`, the key type of the maps
+/// \tparam OutputIterator an output iterator of `OutputIteratorValueType`
+/// \tparam NamedParameters a sequence of named parameters
+/// \param filename the file
+/// \param output where the elements go
+/// \param np a sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{where each element's point is written (converted to the map's point type)}
+///     \cgalParamType{a writable \ref PointMap of `OutputIteratorValueType`}
+///     \cgalParamDefault{`CGAL::Identity_property_map<OutputIteratorValueType>` (the elements are points)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_map}
+///     \cgalParamDescription{where each element's normal is written, if the file has normals}
+///     \cgalParamType{a writable \ref NormalMap of `OutputIteratorValueType`}
+///     \cgalParamDefault{none: the normals are not read}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the format, the number of points read, and whether the file has normals
+/// \throws IO_error naming the file: it is missing or unreadable, has an unknown extension, is malformed or
+///   truncated (a header count the file does not hold included), has no points, or has a non-finite
+///   coordinate
 template <class OutputIteratorValueType, class OutputIterator, class NamedParameters>
 Point_file_info read_points(const std::string& filename, OutputIterator output, const NamedParameters& np) {
   using Helper = dirfield::internal::Np_helper<std::vector<OutputIteratorValueType>, NamedParameters>;
@@ -235,14 +259,43 @@ Point_file_info read_points(const std::string& filename, OutputIterator output, 
   return {header.format, read.size(), header.has_normals};
 }
 
-/// The same, with the element type deduced from `output` (the value type of the output iterator).
+/// Reads the points of `filename`, as the overload above, with the element type deduced from `output` (the
+/// value type of the output iterator, through `CGAL::value_type_traits`: a back inserter's container's).
+///
+/// \tparam OutputIterator an output iterator
+/// \tparam NamedParameters a sequence of named parameters
+/// \param filename the file
+/// \param output where the elements go
+/// \param np an optional sequence of named parameters among the ones listed below
+///
+/// \cgalNamedParamsBegin
+///   \cgalParamNBegin{point_map}
+///     \cgalParamDescription{where each element's point is written}
+///     \cgalParamType{a writable \ref PointMap of the element type}
+///     \cgalParamDefault{`CGAL::Identity_property_map` of the element type (the elements are points)}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{normal_map}
+///     \cgalParamDescription{where each element's normal is written, if the file has normals}
+///     \cgalParamType{a writable \ref NormalMap of the element type}
+///     \cgalParamDefault{none: the normals are not read}
+///   \cgalParamNEnd
+/// \cgalNamedParamsEnd
+///
+/// \returns the format, the number of points read, and whether the file has normals
+/// \throws IO_error as the overload above
 template <class OutputIterator, class NamedParameters = parameters::Default_named_parameters>
 Point_file_info read_points(const std::string& filename, OutputIterator output,
                             const NamedParameters& np = parameters::default_values()) {
   return read_points<typename CGAL::value_type_traits<OutputIterator>::type>(filename, output, np);
 }
 
-/// Reads `filename` into a `CGAL::Point_set_3`, adding a normal map if the file has normals.
+/// Reads `filename` into a `CGAL::Point_set_3`, adding a normal map if the file has normals. The points are
+/// appended to those the set has.
+/// \tparam P the point set's point type, a `Point_3` of a CGAL kernel
+/// \tparam V the point set's vector type, a `Vector_3` of a CGAL kernel
+/// \param filename the file \param point_set the point set
+/// \returns the format, the number of points read, and whether the file has normals
+/// \throws IO_error as `read_points`
 template <class P, class V>
 Point_file_info read_point_set(const std::string& filename, CGAL::Point_set_3<P, V>& point_set) {
   using FT = typename CGAL::Kernel_traits<P>::Kernel::FT;

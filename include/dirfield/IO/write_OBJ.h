@@ -1,5 +1,6 @@
 // dirfield: polylines as a Wavefront OBJ file (`v x y z` lines, then one `l i j ...` line per polyline,
-// 1-based; a closed polyline repeats its first vertex), readable by MeshLab and Blender. The file appears
+// 1-based; a closed polyline repeats its first vertex), which CloudCompare and Blender read as lines (MeshLab
+// reads only the vertices). The file appears
 // whole or not at all; a non-finite coordinate is an error.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -20,12 +21,16 @@ namespace IO {
 
 /// A polyline to write: its points, and whether the last joins the first.
 struct OBJ_polyline {
-  const std::vector<dirfield::internal::Point>* points;  ///< not owned: must outlive the write
+  const std::vector<dirfield::Point>* points;  ///< not owned: must outlive the write
   bool closed = false;                                  ///< the last point joins the first
 };
 
-/// Writes `polylines` to `filename` as OBJ lines (polylines of fewer than 2 points get no `l` line), whole
-/// or not at all. Throws `Invalid_input` for a non-finite point, `IO_error` if the file cannot be written.
+/// Writes polylines as OBJ lines (a polyline of fewer than 2 points gets its vertices but no `l` line),
+/// whole or not at all.
+/// \param filename the file
+/// \param polylines the polylines \pre each one's `points` is not null
+/// \throws Invalid_input for a non-finite point
+/// \throws IO_error if the file cannot be written
 inline void write_OBJ_polylines(const std::string& filename, const std::vector<OBJ_polyline>& polylines) {
   dirfield::internal::Atomic_file file(filename, std::ios::out);
   std::ostream& out = file.stream();

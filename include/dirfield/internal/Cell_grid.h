@@ -1,5 +1,5 @@
 // Internal: points binned in cubes, for many searches of one fixed radius (the radius graph's, the texture
-// grids'): about twice as fast there as the kd-tree's ball queries.
+// grids'): faster there than the kd-tree's ball queries, which descend the tree for every ball.
 //
 // The cubes' side is the radius, a little more so that rounding never puts two points within the radius two
 // cubes apart; a ball's points are then in the 27 cubes around its center's. The points are stored in the
@@ -102,7 +102,7 @@ class Cell_grid {
     out.resize(kept + runs.points());
     for (int r = 0; r != runs.count; ++r)
       for (std::uint32_t k = runs.begin[std::size_t(r)]; k != runs.end[std::size_t(r)]; ++k) {
-        out[kept] = index_[k];  // without a branch: about a quarter of the points are kept
+        out[kept] = index_[k];  // without a branch: whether a scanned point is kept is unpredictable
         kept += CGAL::squared_distance(center, points_[k]) <= r2;
       }
     out.resize(kept);

@@ -3,8 +3,8 @@
 // normal-agreement angle: near thin gaps (fingers, an ear close to the head) Euclidean neighbors lie on
 // another sheet of the surface and must not be averaged. Computed once and stored in one byte per edge
 // (`Weight8`: relative error at most 2^-8 within h): the weights are the largest array of the field's passes
-// after the graph itself, 35 bytes per point at 35 neighbors (70 in 16 bits: one byte is what brings the
-// pipelines on a million points under 250 bytes per point).
+// after the graph itself, one byte per neighbor, half of what 16 bits would take, and that keeps the
+// pipelines' memory per point small.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_EDGE_WEIGHTS_H

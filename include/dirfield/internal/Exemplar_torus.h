@@ -11,7 +11,7 @@
 #ifndef DIRFIELD_INTERNAL_EXEMPLAR_TORUS_H
 #define DIRFIELD_INTERNAL_EXEMPLAR_TORUS_H
 
-#include <dirfield/IO/PNG.h>
+#include <dirfield/IO/Image.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/parallel.h>
 

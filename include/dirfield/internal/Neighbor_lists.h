@@ -2,14 +2,15 @@
 //
 // The graph's vertices are in spatial (Hilbert) order, so nearly all neighbors of a vertex lie within 32,767
 // positions of it. Such a vertex ("narrow") stores its list as the 16-bit differences w - v; the others
-// ("wide": about 5% of the vertices on a million points at 35 neighbors, though only 1% of the edges are that
-// long) store theirs as 32-bit vertices in a second array. 35 neighbors then take about 74 bytes per point instead of
-// 140, and iterating a list reads half the memory. A list is decoded by its iterator, which yields vertices.
+// ("wide": a few vertices, with a neighbor that far in the order) store theirs as 32-bit vertices in a
+// second array. The lists then take about half the memory of 32-bit lists, and iterating a list reads half
+// the memory. A list is decoded by its iterator, which yields vertices.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_NEIGHBOR_LISTS_H
 #define DIRFIELD_INTERNAL_NEIGHBOR_LISTS_H
 
+#include <dirfield/Neighbor_range.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/kernel.h>
 
@@ -25,63 +26,8 @@ class Neighbor_lists {
  public:
   using Vertex = std::uint32_t;
 
-  /// A position in one vertex's list: a random-access iterator yielding vertices (by value).
-  class iterator {
-   public:
-    using iterator_category = std::random_access_iterator_tag;
-    using value_type = Vertex;
-    using difference_type = std::ptrdiff_t;
-    using pointer = void;
-    using reference = Vertex;
-
-    iterator() = default;
-    iterator(const std::int16_t* deltas, const Vertex* wide, Vertex base, difference_type i)
-        : deltas_(deltas), wide_(wide), base_(base), i_(i) {}
-    // (Unsigned wrap-around adds a negative difference.)
-    Vertex operator*() const { return wide_ ? wide_[i_] : base_ + Vertex(std::int32_t(deltas_[i_])); }
-    Vertex operator[](difference_type k) const { return *(*this + k); }
-    iterator& operator++() { ++i_; return *this; }
-    iterator operator++(int) { iterator old = *this; ++i_; return old; }
-    iterator& operator--() { --i_; return *this; }
-    iterator operator--(int) { iterator old = *this; --i_; return old; }
-    iterator& operator+=(difference_type k) { i_ += k; return *this; }
-    iterator& operator-=(difference_type k) { i_ -= k; return *this; }
-    friend iterator operator+(iterator it, difference_type k) { return it += k; }
-    friend iterator operator+(difference_type k, iterator it) { return it += k; }
-    friend iterator operator-(iterator it, difference_type k) { return it -= k; }
-    friend difference_type operator-(const iterator& a, const iterator& b) { return a.i_ - b.i_; }
-    friend bool operator==(const iterator& a, const iterator& b) { return a.i_ == b.i_; }
-    friend bool operator!=(const iterator& a, const iterator& b) { return a.i_ != b.i_; }
-    friend bool operator<(const iterator& a, const iterator& b) { return a.i_ < b.i_; }
-    friend bool operator>(const iterator& a, const iterator& b) { return a.i_ > b.i_; }
-    friend bool operator<=(const iterator& a, const iterator& b) { return a.i_ <= b.i_; }
-    friend bool operator>=(const iterator& a, const iterator& b) { return a.i_ >= b.i_; }
-
-   private:
-    const std::int16_t* deltas_ = nullptr;  // the narrow list's first difference, or null
-    const Vertex* wide_ = nullptr;          // the wide list's first vertex, or null
-    Vertex base_ = 0;                       // the list's vertex
-    difference_type i_ = 0;
-  };
-
-  /// The neighbors of one vertex: a sorted range of vertices.
-  class Range {
-   public:
-    Range(iterator b, iterator e) : begin_(b), end_(e) {}
-    /// The first neighbor.
-    iterator begin() const { return begin_; }
-    /// Past the last neighbor.
-    iterator end() const { return end_; }
-    /// The number of neighbors.
-    std::size_t size() const { return std::size_t(end_ - begin_); }
-    /// Whether there is no neighbor.
-    bool empty() const { return begin_ == end_; }
-    /// The i-th neighbor, in sorted order.
-    Vertex operator[](std::size_t i) const { return begin_[std::ptrdiff_t(i)]; }
-
-   private:
-    iterator begin_, end_;
-  };
+  using iterator = Neighbor_iterator;
+  using Range = Neighbor_range;
 
   /// Empty lists whose first vertex will be `first_vertex` (a block of a larger graph's lists, see `append`).
   explicit Neighbor_lists(Vertex first_vertex = 0) { clear(first_vertex); }

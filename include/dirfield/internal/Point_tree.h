@@ -94,7 +94,7 @@ class Point_tree {
  private:
   /// At most this many points of one position go into the tree (its bucket size): CGAL's sliding midpoint
   /// cannot split equal points and peels them off one at a time, a recursion as deep as their number, so
-  /// 10,000 copies of one point overflowed the stack (scanners write invalid returns as (0, 0, 0)). The
+  /// many copies of one point would overflow the stack (scanners write invalid returns as (0, 0, 0)). The
   /// others are reported with the first.
   static constexpr std::size_t max_copies = 24;
 
@@ -150,7 +150,7 @@ class Point_tree {
   Point_pmap map_;
   Index_array ids_;
   std::unordered_map<std::uint32_t, std::vector<std::uint32_t>> copies_;  // per tree point: the equal ones left out
-  Tree tree_{Splitter(24), Traits(map_)};  // buckets of 24: faster build and radius search than 10
+  Tree tree_{Splitter(24), Traits(map_)};  // buckets of 24: shallower, faster to build and search than CGAL's 10
 };
 
 }  // namespace internal

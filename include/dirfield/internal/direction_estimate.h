@@ -8,7 +8,7 @@
 //    the neighbors' centroid towards the vertex itself (x = 0). In the wavefront all directed neighbors lie
 //    behind the front, so their average is the field at their centroid, off the vertex; the fit corrects
 //    that, along each principal axis of the neighbors' positions as far as one standard deviation of them
-//    (a full extrapolation, repeated over the front, amplifies errors: on the sphere test it diverged).
+//    (a full extrapolation, repeated over the front, amplifies errors until the front diverges).
 // The result's N-th root is the direction; a vanishing sum means "no direction yet".
 //
 // SPDX-License-Identifier: GPL-3.0-or-later

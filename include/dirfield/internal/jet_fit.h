@@ -2,7 +2,7 @@
 //
 // `CGAL::Monge_via_jet_fitting` divides by the patch's mean extent in its PCA plane and hands the matrix to
 // Eigen's SVD: for equal points that extent is zero, the matrix is NaN, and Eigen 3.4's JacobiSVD reads out
-// of bounds (AddressSanitizer caught it on 30 equal points). A patch whose points do not span a plane
+// of bounds. A patch whose points do not span a plane
 // (equal, or on one line) has no jet anyway, so `fit_jet` returns nothing for it.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later

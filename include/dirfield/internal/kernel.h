@@ -7,8 +7,8 @@
 #define DIRFIELD_INTERNAL_KERNEL_H
 
 #include <dirfield/errors.h>
-#include <dirfield/internal/Large_allocator.h>
 #include <dirfield/parameters.h>
+#include <dirfield/types.h>
 
 #include <CGAL/Kernel_traits.h>
 #include <CGAL/Simple_cartesian.h>
@@ -23,13 +23,15 @@
 namespace dirfield {
 namespace internal {
 
-using Work_kernel = CGAL::Simple_cartesian<double>;
-using Point = Work_kernel::Point_3;
-using Vector = Work_kernel::Vector_3;
-/// Per-point and per-edge arrays (see Large_allocator.h).
-using Point_array = Large_vector<Point>;
-using Vector_array = Large_vector<Vector>;
-using Index_array = Large_vector<std::uint32_t>;
+// The public working types (types.h), under the names the internals use.
+using dirfield::Index_array;
+using dirfield::Large_allocator;
+using dirfield::Large_vector;
+using dirfield::Point;
+using dirfield::Point_array;
+using dirfield::Vector;
+using dirfield::Vector_array;
+using dirfield::Work_kernel;
 
 template <class P>
 Point to_work_point(const P& p) {

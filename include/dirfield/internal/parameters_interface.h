@@ -64,3 +64,6 @@ DIRFIELD_add_named_parameter(refinement_passes_t, refinement_passes, refinement_
 DIRFIELD_add_named_parameter(coherence_candidates_t, coherence_candidates, coherence_candidates)
 DIRFIELD_add_named_parameter(pca_candidates_t, pca_candidates, pca_candidates)
 DIRFIELD_add_named_parameter(color_deviation_t, color_deviation, color_deviation)
+
+// writing files
+DIRFIELD_add_named_parameter(float_coordinates_t, float_coordinates, float_coordinates)

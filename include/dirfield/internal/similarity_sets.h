@@ -28,16 +28,14 @@ namespace internal {
 
 constexpr int reduced_dimension = 16;
 /// The kd-tree searches' epsilon: each window found is within (1 + epsilon) times the distance of the true
-/// k-th nearest; in 16 dimensions an exact search visits nearly every window (3 times slower on 64 x 64).
-/// The search of the whole exemplar for a grid takes 1; the similarity sets take 2, twice as fast (0.027 ->
-/// 0.014 s on 64 x 64, 0.17 -> 0.08 s on 128 x 128), their squared distances on wood1 on average 2.5% above
-/// the true nearest's (0.3% at 1), and no worse textures: on the bunny, over 4 seeds, the mean matching
-/// error of wood1, pine, leopard, bark and leaves changed by -2.2, -1.4, +0.4, +3.1 and +1.4%.
+/// k-th nearest; in 16 dimensions an exact search visits nearly every window. The search of the whole
+/// exemplar for a grid takes 1; the similarity sets take 2, which is faster still and finds windows only
+/// slightly farther than the true nearest, with no worse textures.
 constexpr double search_approximation = 1;
 constexpr double set_approximation = 2;
 
-/// A pixel's window in PCA coordinates. (In float: they come from a product in float; in double the
-/// kd-tree found the same windows on wood1 and pine, with twice the memory to read.)
+/// A pixel's window in PCA coordinates. (In float: they come from a product in float, and double would
+/// double the memory the searches read without finding other windows.)
 struct Reduced_window {
   std::array<float, reduced_dimension> coordinates;
   std::uint32_t pixel;
@@ -51,8 +49,8 @@ struct Reduced_window_coordinates {
 
 /// At most this many pixels of a window that repeats exactly (stripes, flat areas) go into the kd-tree:
 /// CGAL's sliding midpoint cannot split equal points and peels them off one by one, so building and
-/// searching the tree grew with the square of the repeats (192 x 192 stripes of 4 distinct windows: 5.3 s).
-/// The searches then find the first of them only, as the tree of every pixel kept finding the same few.
+/// searching the tree would grow with the square of the repeats. The searches then find the first of them
+/// only, as a tree of every pixel would keep finding the same few.
 constexpr std::size_t max_repeats_in_tree = 128;
 
 /// The exemplar's windows in PCA coordinates (the window space's leading `reduced_dimension` directions),
@@ -106,8 +104,8 @@ class Window_pca {
   /// (called for c = 0, 1, ... in turn), or none where that is null. With empty cells this is the most
   /// likely window given the assigned ones (least squares over them, each coordinate's variance the
   /// eigenvalue's, the rest of the variance taken as noise). Filling the empty cells with the mean window's
-  /// colors instead draws a half-filled grid toward flat windows: on the bunny, over 6 seeds, leopard's
-  /// matching error rose by 11% with the search that way, by 3% this way.
+  /// colors instead would draw a half-filled grid toward flat windows, and textures with contrast would
+  /// match worse.
   template <class Color_of>
   Reduced_window project(Color_of color_of) const {
     const Eigen::Index kept = basis_.cols();

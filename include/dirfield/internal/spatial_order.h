@@ -1,5 +1,5 @@
 // Internal: the spatial (Hilbert) order in which dirfield stores points. Neighbor queries issued in this
-// order touch the tree's nodes and the points in cache order, several times faster than in input order, and
+// order touch the tree's nodes and the points in cache order, much faster than in input order, and
 // every later pass over the graph gains the same locality.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
@@ -23,8 +23,8 @@ namespace internal {
 /// The indices of `points` in Hilbert order (median policy), and, if `sorted` is given, the points in that
 /// order. Deterministic: CGAL shuffles with a fixed seed, and the parallel sort splits the range exactly as
 /// the sequential one does. The points are sorted along with their indices, so that each comparison finds
-/// its point at hand: 25% faster on 1M points than sorting the indices alone, and the same order (the sort
-/// makes the same comparisons).
+/// its point at hand instead of behind an index, and the order is the same (the sort makes the same
+/// comparisons).
 template <class ConcurrencyTag>
 Index_array hilbert_order(const Point_array& points, Point_array* sorted = nullptr) {
   using Indexed = std::pair<Point, std::uint32_t>;

@@ -49,7 +49,7 @@ inline std::size_t draw_window(const float* errors, std::size_t count, double si
   const float lowest = *std::min_element(errors, errors + count);
   const float scale = float(1 / (2 * sigma * sigma)), negligible = 40;  // e^-40: below double's resolution of the sum
   weights.resize(count);
-  // In Eigen's vector operations: std::exp in a loop does not vectorize (7 ns a window; Eigen's 1.7).
+  // In Eigen's vector operations: std::exp in a loop does not vectorize, Eigen's exp does.
   Eigen::Map<Eigen::ArrayXf> x(weights.data(), Eigen::Index(count));
   x = (Eigen::Map<const Eigen::ArrayXf>(errors, Eigen::Index(count)) - lowest) * scale;
   x = (x < negligible).select((-x.min(negligible)).exp(), 0.f);

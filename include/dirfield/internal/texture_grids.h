@@ -151,7 +151,7 @@ struct Texture_grids {
 
 /// One thread's builder of grids: flattens a vertex's candidate neighbors (as `Flattening` does, in float
 /// and in vector operations), puts them in buckets by their rounded position, and gives each cell the
-/// closest. On the bunny the grids came out the same as flattened one by one in double.
+/// closest; in float what `Flattening` computes in double, point by point.
 class Grid_builder {
  public:
   explicit Grid_builder(int size)
@@ -275,9 +275,9 @@ Texture_grids texture_grids(const Neighborhood_graph& graph, const Point_tree& t
   Texture_grids grids;
   grids.size = size;
   grids.cells.assign(n * cells, no_cell);
-  // In spacings: every vertex within 2 of a cell (`full`), or within 1 (`first`, tried first: a 7 x 7 grid
-  // then flattens 30% fewer points, and a cell's closest is nearly always within 1; on the bunny 15% of
-  // the grids, near its holes, need the full reach).
+  // In spacings: every vertex within 2 of a cell (`full`), or within 1 (`first`, tried first: it flattens
+  // fewer points, and a cell's closest is nearly always within 1; grids near holes in the sampling need the
+  // full reach).
   const double full = r * std::sqrt(2.) + 2, first = full - 1;
   std::optional<Cell_grid> first_cells, full_cells;  // faster than the kd-tree for these searches of one radius
   if (Cell_grid::usable(graph.points(), first * spacing))  // then also at the full reach
