@@ -6,7 +6,7 @@
 #     scripts/fuzz.sh; --docs: doxygen, for scripts/docs.sh
 set -euo pipefail
 packages=(build-essential cmake libcgal-dev libeigen3-dev libboost-graph-dev libtbb-dev catch2 libbenchmark-dev
-          libpng-dev ccache)
+          libpng-dev ccache python3-meshio)
 case "${1:-}" in
   --bench) packages+=(gnuplot-nox) ;;
   --fuzz) packages+=(clang libclang-rt-14-dev) ;;

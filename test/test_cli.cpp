@@ -433,6 +433,33 @@ TEST_CASE("cli: texture from a PNG exemplar, and its errors", "[cli][texture]") 
     REQUIRE((c[0] % 10 == 0 && c[0] < 240 && c[1] % 12 == 0 && c[1] < 240 && c[2] == 255));
   }
   CHECK_THAT(slurp(dir + "/texture.json"), Catch::Matchers::Contains("\"texture_random_choices\": 1,"));
+
+  // The picture shows the texture: with the shading divided out (every exemplar color has blue 255, so a
+  // pixel's blue is 255 times its shade), a pixel's red and green are those of a point's color, up to the
+  // blending of neighboring splats. A picture in the default gray would be (255, 255) everywhere.
+  REQUIRE(run("render " + dir + "/texture.ply " + dir + "/texture.png --size 300,300", dir).exit_code == 0);
+  const dirfield::IO::Image picture = dirfield::IO::read_PNG(dir + "/texture.png");
+  std::vector<std::array<int, 2>> file_colors;
+  for (std::size_t i = 0; i != 4000; ++i) {
+    const auto* c = reinterpret_cast<const std::uint8_t*>(ply.data() + header.size() + i * row + row - 3);
+    file_colors.push_back({c[0], c[1]});
+  }
+  std::size_t covered = 0, matched = 0;
+  for (int y = 0; y != picture.height; ++y)
+    for (int x = 0; x != picture.width; ++x) {
+      const std::uint8_t* px = picture.pixel(x, y);
+      if ((px[0] == 255 && px[1] == 255 && px[2] == 255) || px[2] < 64) continue;  // background, deep shade
+      ++covered;
+      const double r = px[0] * 255. / px[2], g = px[1] * 255. / px[2];
+      for (const auto& c : file_colors)
+        if (std::abs(r - c[0]) <= 12 && std::abs(g - c[1]) <= 12) {
+          ++matched;
+          break;
+        }
+    }
+  INFO("pixels " << covered << ", with a point's color " << matched);
+  REQUIRE(covered > 20000);
+  CHECK(matched >= 0.95 * double(covered));
   CHECK(run("texture " + in + " " + png + " " + dir + "/exhaustive.ply --exhaustive --neighborhood 3", dir).exit_code == 0);
 
   for (const auto& [options, code, message] : std::vector<std::tuple<std::string, int, std::string>>{

@@ -4,6 +4,7 @@
 
 #include <dirfield/IO/read_points.h>
 #include <dirfield/IO/write_PLY.h>
+#include <dirfield/render_points.h>
 
 #include <CGAL/IO/PLY.h>
 #include <CGAL/property_map.h>
@@ -221,4 +222,36 @@ TEST_CASE("IO: a failed write leaves no file behind", "[io][errors]") {
   std::string content;
   kept >> content;
   CHECK(content == "old");
+}
+
+TEST_CASE("render: blended splats show a smooth function on a sphere without steps between splats", "[io][render]") {
+  // 4,000 samples of the unit sphere colored by their height, 400 pixels wide: splats about 10 pixels
+  // across. Hard-edged discs change color by a splat's worth at every disc's edge; blended splats change it
+  // gradually. Counted on horizontally adjacent pixels inside 0.8 of the disc's radius (no silhouette).
+  std::vector<dirfield::Point> points;
+  std::vector<dirfield::Vector> normals;
+  std::vector<double> height;
+  for (const auto& [p, n] : test::sphere_samples(4000, 5)) {
+    points.emplace_back(p.x(), p.y(), p.z());
+    normals.emplace_back(n.x(), n.y(), n.z());
+    height.push_back(p.y());
+  }
+  const std::vector<dirfield::Color> colors = dirfield::colors_of(height);
+  dirfield::Render_options options;
+  options.width = options.height = 400;
+  const dirfield::IO::Image image = dirfield::render_points(points, normals, options, &colors);
+  std::size_t pairs = 0, steps = 0;
+  const double center = 200, radius = 0.92 * 200;
+  for (int y = 0; y != image.height; ++y)
+    for (int x = 0; x + 1 != image.width; ++x) {
+      if (std::hypot(x - center, y - center) > 0.8 * radius) continue;
+      const std::uint8_t *a = image.pixel(x, y), *b = image.pixel(x + 1, y);
+      int jump = 0;
+      for (int c = 0; c != 3; ++c) jump = std::max(jump, std::abs(int(a[c]) - int(b[c])));
+      ++pairs;
+      if (jump > 4) ++steps;
+    }
+  INFO("adjacent pixel pairs " << pairs << ", of which steps above 4 levels " << steps);
+  REQUIRE(pairs > 60000);
+  CHECK(double(steps) <= 0.01 * double(pairs));
 }

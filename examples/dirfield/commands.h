@@ -17,12 +17,13 @@ const Command& polar_command();
 const Command& map_command();
 const Command& streamlines_command();
 const Command& texture_command();
+const Command& export_command();
 
 /// Every command, in the order of the program's overview.
 inline const std::vector<const Command*>& all_commands() {
   static const std::vector<const Command*> all = {&info_command(),  &normals_command(),     &field_command(),
                                                   &polar_command(), &map_command(),         &streamlines_command(),
-                                                  &texture_command(), &render_command()};
+                                                  &texture_command(), &render_command(), &export_command()};
   return all;
 }
 }  // namespace cli

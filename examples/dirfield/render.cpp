@@ -1,47 +1,19 @@
-// dirfield render IN.ply OUT.png: a picture of a point set, colored by a property, with its field as streaks.
+// dirfield render IN.ply OUT.png: a picture of a point set in its own colors or colored by a property, with
+// its field as streaks.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "commands.h"
+#include "point_set.h"
 
 #include <dirfield/IO/PNG.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/render_points.h>
 
-#include <CGAL/IO/PLY.h>
-#include <CGAL/Point_set_3.h>
-#include <CGAL/Point_set_3/IO.h>
-
-#include <fstream>
 #include <iostream>
 #include <optional>
-#include <sstream>
 
 namespace cli {
 namespace {
-
-using Point_set = CGAL::Point_set_3<Point, Vector>;
-
-/// A scalar property of any PLY number type, as doubles.
-std::optional<std::vector<double>> scalar_property(const Point_set& points, const std::string& name) {
-  std::optional<std::vector<double>> out;
-  auto try_type = [&](auto sample) {
-    using T = decltype(sample);
-    if (out) return;
-    auto [map, found] = points.property_map<T>(name);
-    if (!found) return;
-    out.emplace();
-    for (auto i : points) out->push_back(double(map[i]));
-  };
-  try_type(float());
-  try_type(double());
-  try_type((unsigned char)(0));
-  try_type((signed char)(0));
-  try_type(int());
-  try_type((unsigned int)(0));
-  try_type(short());
-  try_type((unsigned short)(0));
-  return out;
-}
 
 std::pair<double, double> two_numbers(const std::string& option, const std::string& text) {
   const std::size_t comma = text.find(',');
@@ -66,38 +38,32 @@ int run_render(const Arguments& args) {
   report.stage("read");
   const std::string in = args.positional[0];
   Point_set points;
-  if (dirfield::IO::internal::lowercase_extension(in) == "ply") {
-    dirfield::IO::internal::Point_file_header header;
-    dirfield::IO::internal::read_checked(in, header);  // the same checks as every reader: a clear error
-    std::ifstream stream(in, std::ios::binary);
-    dirfield::IO::internal::Cerr_capture quiet;
-    if (!CGAL::IO::read_PLY(stream, points)) throw dirfield::IO_error(in + ": malformed PLY file");
-  } else {
-    dirfield::IO::read_point_set(in, points);
-  }
+  read_point_set_with_properties(in, points);
   if (!points.has_normal_map()) {
     report.stage("normals");
     points.add_normal_map();
     dirfield::estimate_normals(points, points.parameters());
   }
-  std::vector<dirfield::internal::Point> p;
-  std::vector<dirfield::internal::Vector> n;
+  std::vector<dirfield::Point> p;
+  std::vector<dirfield::Vector> n;
   for (auto i : points) {
     p.push_back(dirfield::internal::to_work_point(points.point(i)));
     n.push_back(dirfield::internal::to_work_vector(points.normal(i)));
   }
+  // The colors: a scalar asked for, else the file's own (a texture), else none (light gray).
   std::optional<std::vector<dirfield::Color>> colors;
   if (args.has("color-by")) {
-    const auto values = scalar_property(points, args.text("color-by"));
+    const auto values = scalar_values(points, args.text("color-by"));
     if (!values) throw dirfield::Invalid_input(in + ": no property '" + args.text("color-by") + "' to color by");
     colors = dirfield::colors_of(*values);
+  } else {
+    colors = point_colors(points);
   }
-  std::optional<std::vector<dirfield::internal::Vector>> directions;
-  const auto dx = scalar_property(points, "dx"), dy = scalar_property(points, "dy"), dz = scalar_property(points, "dz");
-  if (dx && dy && dz) {
-    directions.emplace();
-    for (std::size_t i = 0; i != dx->size(); ++i) directions->emplace_back((*dx)[i], (*dy)[i], (*dz)[i]);
-  }
+  // The streaks: as asked, else unless the picture shows the file's own colors.
+  const std::string streaks = args.text("streaks", args.has("color-by") || !colors ? "yes" : "no");
+  if (streaks != "yes" && streaks != "no") throw Usage_error("--streaks: expected yes or no, got '" + streaks + "'");
+  std::optional<std::vector<dirfield::Vector>> directions;
+  if (streaks == "yes") directions = field_directions(points);
   report.stage("render");
   const dirfield::IO::Image image = dirfield::render_points(p, n, options, colors ? &*colors : nullptr,
                                                             directions ? &*directions : nullptr, int(symmetry));
@@ -117,8 +83,10 @@ const Command& render_command() {
       "render",
       {"IN", "OUT.png"},
       "Draws a point set as shaded splats, with its field (dx dy dz) as streaks, headless, to a PNG.\n"
+      "Colors: a scalar property (--color-by), else the file's red green blue, else light gray.\n"
       "+y is up; the view is orthographic.",
       {{"color-by", "PROPERTY", "color by a scalar property of IN (e.g. dist)"},
+       {"streaks", "yes|no", "draw the field (default: yes, but no when showing the file's own colors)"},
        {"view", "AZIMUTH,ELEVATION", "camera angles in degrees (default 0,0: looking along -z)"},
        {"size", "W,H", "image size in pixels (default 900,900)"},
        {"symmetry", "N", "draw the field as 1, 2 or 4 directions (default 1)"}},

@@ -68,7 +68,7 @@ const Command& streamlines_command() {
       {"IN", "OUT.obj"},
       "Streamlines and iso-contours around every source and sink: computes the field (as 'field' does),\n"
       "traces M streamlines leaving each discontinuity at equal angles, and joins their points of equal\n"
-      "distance into K contours. Writes them as OBJ polylines ('l' lines), for MeshLab or Blender.",
+      "distance into K contours. Writes them as OBJ polylines ('l' lines), for CloudCompare or Blender (MeshLab skips them).",
       options,
       run_streamlines_command};
   return command;
