@@ -22,4 +22,17 @@ if(DIRFIELD_TESTS_WITHOUT_DATA)
   catch_discover_tests(dirfield_tests TEST_SPEC "~[data]~[slow]" EXTRA_ARGS --warn NoTests)
 else()
   catch_discover_tests(dirfield_tests EXTRA_ARGS --warn NoTests)
+  # Every command of the program on the bunny gives the outputs listed in output_hashes.txt, to the bit:
+  # a change meant to keep the behaviour (a restructuring) must keep them; one that changes an output
+  # updates the list (scripts/output-hashes.sh DIRFIELD DATA > test/output_hashes.txt) in the same commit.
+  add_test(NAME cli_output_hashes
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/output-hashes.sh $<TARGET_FILE:dirfield_cli> ${DIRFIELD_DATA_DIR}
+                   --check ${CMAKE_CURRENT_SOURCE_DIR}/output_hashes.txt)
+endif()
+
+# The viewer-friendly PLY of `dirfield export`, read back by an independent reader (Debian's python3-meshio).
+find_program(DIRFIELD_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(DIRFIELD_SYSTEM_PYTHON)
+  add_test(NAME cli_export_read_back_by_meshio
+           COMMAND ${DIRFIELD_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/viewer_export.py $<TARGET_FILE:dirfield_cli>)
 endif()
