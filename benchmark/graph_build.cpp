@@ -8,7 +8,7 @@
 #include "bench_common.h"
 
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Point_tree.h>
 
 #include <dirfield_data.h>
 

@@ -6,7 +6,7 @@
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/field_analysis.h>
 #include <dirfield/initial_directions.h>
-#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/field/Edge_weights.h>
 #include <dirfield/propagate_directions.h>
 #include <dirfield/relax_directions.h>
 

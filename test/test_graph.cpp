@@ -3,7 +3,7 @@
 #include "support.h"
 
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Point_tree.h>
 
 #include <CGAL/compute_average_spacing.h>
 #include <CGAL/IO/read_points.h>
@@ -77,7 +77,7 @@ TEST_CASE("radius graph: on 30k points the lists equal a brute-force search and 
   const auto graph = dirfield::build_neighborhood_graph(points, params::neighbor_radius(0.06).minimum_neighbors(0));
   CHECK(test::neighbor_sets(graph) == brute_force_radius(points, 0.06));
   // Reserved from sampled degrees (the mean plus 3 standard errors): within 5% of the edges. Fewer than
-  // 32,768 vertices: every list is in 16 bits (internal/Neighbor_lists.h).
+  // 32,768 vertices: every list is in 16 bits (internal/search/Neighbor_lists.h).
   const double n = double(graph.number_of_vertices());
   const double exact = n * (sizeof(test::Point) + sizeof(std::uint32_t)) + 2 * (n + 1) * sizeof(std::uint32_t) +
                        double(graph.number_of_edges()) * sizeof(std::int16_t);
@@ -156,7 +156,7 @@ TEST_CASE("graph: neighbor lists read back exactly in 16 and 32 bits", "[graph]"
   CHECK(bytes_per_edge < 2.2);
 }
 
-// The search bins points in cubes of side h (internal/Cell_grid.h), or takes the kd-tree where the extent
+// The search bins points in cubes of side h (internal/search/Cell_grid.h), or takes the kd-tree where the extent
 // spans more than 2^20 of them; both must give the exact lists, on a cube's faces too.
 TEST_CASE("radius graph: exact on a lattice at spacing h, on a plane, and with a radius tiny against the extent", "[graph]") {
   std::vector<test::Point> lattice;  // distances of exactly h, and points on the cubes' faces

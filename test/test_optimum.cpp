@@ -10,7 +10,7 @@
 #include <dirfield/relax_directions.h>
 #include <dirfield/smoothest_field.h>
 
-#include <dirfield/internal/Smoothness_system.h>
+#include <dirfield/internal/solvers/Smoothness_system.h>
 
 #include <CGAL/property_map.h>
 

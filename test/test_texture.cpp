@@ -4,7 +4,7 @@
 #include "field_support.h"
 
 #include <dirfield/IO/read_exemplar.h>
-#include <dirfield/internal/similarity_sets.h>
+#include <dirfield/internal/texture/similarity_sets.h>
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/synthesize_texture.h>
 

@@ -15,7 +15,7 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
 #include <dirfield/internal/kernel.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/tangent.h>
 #include <dirfield/parameters.h>
 
 #include <cmath>

@@ -24,10 +24,10 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Linear_fit.h>
-#include <dirfield/internal/Sample_search.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/fitting/Linear_fit.h>
+#include <dirfield/internal/search/Sample_search.h>
+#include <dirfield/internal/fitting/tangent.h>
 #include <dirfield/parameters.h>
 
 #include <cmath>

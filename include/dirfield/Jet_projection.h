@@ -20,8 +20,8 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/Surface_projection.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Sample_search.h>
-#include <dirfield/internal/jet_fit.h>
+#include <dirfield/internal/search/Sample_search.h>
+#include <dirfield/internal/fitting/jet_fit.h>
 #include <dirfield/parameters.h>
 
 #include <array>

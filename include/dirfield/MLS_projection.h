@@ -23,8 +23,8 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/Surface_projection.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Sample_search.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/search/Sample_search.h>
+#include <dirfield/internal/fitting/tangent.h>
 #include <dirfield/parameters.h>
 
 #include <Eigen/Dense>

@@ -6,7 +6,7 @@
 //
 // The graph stores its own copy of the points, in double precision and in spatial (Hilbert) order: vertex v
 // is the user's point `input_index(v)`. Edge lengths are computed from these points, exactly, rather than
-// stored; with neighbor lists in 16 bits where they fit (internal/Neighbor_lists.h) that keeps the graph at
+// stored; with neighbor lists in 16 bits where they fit (internal/search/Neighbor_lists.h) that keeps the graph at
 // about 2 bytes per neighbor plus 36 bytes per point. Neighbor lists are sorted by vertex. Construction is
 // parallel with TBB and gives the same arrays at any thread count.
 //
@@ -15,12 +15,12 @@
 #define DIRFIELD_NEIGHBORHOOD_GRAPH_H
 
 #include <dirfield/errors.h>
-#include <dirfield/internal/Cell_grid.h>
-#include <dirfield/internal/Neighbor_lists.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Cell_grid.h>
+#include <dirfield/internal/search/Neighbor_lists.h>
+#include <dirfield/internal/search/Point_tree.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/spatial_order.h>
+#include <dirfield/internal/search/spatial_order.h>
 #include <dirfield/parameters.h>
 
 #include <CGAL/tags.h>
@@ -195,7 +195,7 @@ struct Degree_estimate {
 
 /// The radius-h neighbors of every point, excluding itself, sorted.
 /// A neighbor is q with squared_distance(p, q) <= h*h, a test symmetric in p and q, so the graph is symmetric.
-/// The candidates come from `grid`'s cubes (internal/Cell_grid.h: faster than the kd-tree's ball queries for
+/// The candidates come from `grid`'s cubes (internal/search/Cell_grid.h: faster than the kd-tree's ball queries for
 /// many searches of one radius), or from `tree` where there is no grid (h tiny against the extent); the
 /// lists are the same.
 /// The points are searched in blocks, a group of blocks at a time in parallel, each block encoding its own
@@ -392,7 +392,7 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
   estimate.mean = sum / m;
   estimate.upper = estimate.mean + 3 * std::sqrt(std::max(0., sum2 / m - estimate.mean * estimate.mean) / m);
   const double edges = estimate.upper * double(n);
-  const double bytes = edges * sizeof(std::int16_t);  // (a few lists take 32 bits: internal/Neighbor_lists.h)
+  const double bytes = edges * sizeof(std::int16_t);  // (a few lists take 32 bits: internal/search/Neighbor_lists.h)
   if (bytes > max_bytes || edges >= double(std::numeric_limits<std::uint32_t>::max()))
     throw Resource_error("neighborhood radius " + std::to_string(h) + " gives about " +
                          std::to_string(std::llround(estimate.mean)) + " neighbors per point; the graph of " +

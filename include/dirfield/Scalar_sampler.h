@@ -19,9 +19,9 @@
 
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Quadratic_fit.h>
-#include <dirfield/internal/Sample_search.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/Quadratic_fit.h>
+#include <dirfield/internal/search/Sample_search.h>
+#include <dirfield/internal/fitting/tangent.h>
 #include <dirfield/parameters.h>
 
 #include <cmath>

@@ -47,8 +47,8 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Surface_projection.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Point_tree.h>
-#include <dirfield/internal/Polar_frame.h>
+#include <dirfield/internal/search/Point_tree.h>
+#include <dirfield/internal/field/Polar_frame.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 #include <dirfield/trace_streamline.h>

@@ -39,8 +39,8 @@
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/Streamline_fan.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Linear_fit.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/fitting/Linear_fit.h>
+#include <dirfield/internal/search/Point_tree.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/internal/parallel.h>
 

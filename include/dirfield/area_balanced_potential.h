@@ -4,7 +4,7 @@
 //   const auto progress = dirfield::area_balanced_potential(graph, field, harmonic.potential);
 //
 // With G(u) the share of the cloud's area where the potential is below u (each point counting its area: a
-// third of each triangle of its umbrella, internal/local_triangulation.h), the result at a point is
+// third of each triangle of its umbrella, internal/surface/local_triangulation.h), the result at a point is
 // b(u) = u + (G - id) * K(u), the difference between the area share and the potential smoothed by a Gaussian
 // K of width `smoothing` in u (0.02, with u running from 0 to 1 between the sources and the sinks). b
 // grows with u (G - id has slope >= -1, and so has its smoothing), so it keeps u's level sets and changes
@@ -24,8 +24,8 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/umbrella_laplacian.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/surface/umbrella_laplacian.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 

@@ -2,8 +2,8 @@
 //
 // `estimate_normals` computes a unit normal per point with CGAL's jet fitting (`CGAL::Monge_via_jet_fitting`
 // over each point and its k nearest neighbors, as `CGAL::jet_estimate_normals` does, but giving +z where
-// they do not span a plane: internal/jet_fit.h), or CGAL's PCA, and orients them all at once
-// (internal/orient_normals.h): a consistency energy over all neighbor pairs, whose kernel tells the two
+// they do not span a plane: internal/fitting/jet_fit.h), or CGAL's PCA, and orients them all at once
+// (internal/normals/orient_normals.h): a consistency energy over all neighbor pairs, whose kernel tells the two
 // facing sides of a thin part from one sheet, maximized by a hierarchy of clusters; each connected part
 // outward by the volume it encloses; and regions of closed parts that their winding number shows inside
 // out turned. CGAL's spanning-tree propagation (`CGAL::mst_orient_normals`) stays available.
@@ -19,12 +19,12 @@
 #define DIRFIELD_ESTIMATE_NORMALS_H
 
 #include <dirfield/errors.h>
-#include <dirfield/internal/Point_tree.h>
-#include <dirfield/internal/jet_fit.h>
+#include <dirfield/internal/search/Point_tree.h>
+#include <dirfield/internal/fitting/jet_fit.h>
 #include <dirfield/internal/kernel.h>
-#include <dirfield/internal/orient_normals.h>
+#include <dirfield/internal/normals/orient_normals.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/spatial_order.h>
+#include <dirfield/internal/search/spatial_order.h>
 #include <dirfield/parameters.h>
 
 #include <CGAL/mst_orient_normals.h>

@@ -21,10 +21,10 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Planar_fit.h>
-#include <dirfield/internal/direction_estimate.h>
-#include <dirfield/internal/local_triangulation.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/fitting/Planar_fit.h>
+#include <dirfield/internal/field/direction_estimate.h>
+#include <dirfield/internal/surface/local_triangulation.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 

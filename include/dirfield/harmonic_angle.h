@@ -7,7 +7,7 @@
 // On a surface of genus 0 with one source and one sink, u and its conjugate theta are the two coordinates of a
 // conformal map onto a cylinder: the level lines of theta are u's gradient lines, the streamlines the paper traces
 // one by one, and theta is the angle at which they leave the source. theta is harmonic everywhere but across a
-// cut from the source's center to the sink's, where it jumps by 2 pi (internal/harmonic_cut.h), so it is one
+// cut from the source's center to the sink's, where it jumps by 2 pi (internal/surface/harmonic_cut.h), so it is one
 // sparse solve with the same Laplacian as u: no streamline is traced. As u is continued inside the discs as the
 // logarithm of the distance (harmonic_guidance.h), theta is prescribed there as the angle about the center
 // (about the sink's up to a constant, the one that lets no net flux of theta leave the source), so that the
@@ -27,8 +27,8 @@
 #define DIRFIELD_HARMONIC_ANGLE_H
 
 #include <dirfield/harmonic_guidance.h>
-#include <dirfield/internal/Polar_frame.h>
-#include <dirfield/internal/harmonic_cut.h>
+#include <dirfield/internal/field/Polar_frame.h>
+#include <dirfield/internal/surface/harmonic_cut.h>
 
 #include <cmath>
 #include <vector>

@@ -4,12 +4,12 @@
 // `harmonic_guidance(graph, field, np)` solves for the potential u that is harmonic, L u = 0, outside the
 // sources and sinks, 0 on the sources' rims and 1 on the sinks', and returns u with its normalized tangential
 // gradient as a `Guide`. L is the umbrellas' cotangent Laplacian with nonnegative weights
-// (internal/umbrella_laplacian.h), so the discrete maximum principle holds: u has no interior extremum.
+// (internal/surface/umbrella_laplacian.h), so the discrete maximum principle holds: u has no interior extremum.
 //
 // In a limb far from every source and sink (a leg, an arm, an ear) u is exponentially flat: its variation
 // across the limb's tip falls below a double's resolution of u itself, the solve's rounding becomes its
 // gradient, and singularities appear where the continuous gradient has none. The solution is therefore
-// refined in double-double arithmetic (internal/Double_double.h): the residual is computed in 32 digits and
+// refined in double-double arithmetic (internal/solvers/Double_double.h): the residual is computed in 32 digits and
 // the correction solved with the same factorization until it stops changing u, and the gradient is taken
 // from differences of those values. A harmonic function on a sphere with one source and one sink (an
 // annulus) has no critical point at all, so what the rounding hid is all there is.
@@ -41,12 +41,12 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Double_double.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Quadratic_fit.h>
-#include <dirfield/internal/local_triangulation.h>
+#include <dirfield/internal/solvers/Double_double.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/fitting/Quadratic_fit.h>
+#include <dirfield/internal/surface/local_triangulation.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/umbrella_laplacian.h>
+#include <dirfield/internal/surface/umbrella_laplacian.h>
 #include <dirfield/parameters.h>
 
 #include <Eigen/IterativeLinearSolvers>

@@ -28,7 +28,7 @@
 #include <dirfield/Surface_map.h>
 #include <dirfield/Surface_projection.h>
 #include <dirfield/harmonic_polar.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Point_tree.h>
 
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

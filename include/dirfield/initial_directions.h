@@ -21,7 +21,7 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/field/Edge_weights.h>
 #include <dirfield/parameters.h>
 
 #include <cstdint>

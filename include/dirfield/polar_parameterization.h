@@ -33,7 +33,7 @@
 #include <dirfield/Discontinuity.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Polar_frame.h>
+#include <dirfield/internal/field/Polar_frame.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 #include <dirfield/trace_streamline.h>

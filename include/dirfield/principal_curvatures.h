@@ -15,10 +15,10 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Point_tree.h>
-#include <dirfield/internal/jet_fit.h>
+#include <dirfield/internal/search/Point_tree.h>
+#include <dirfield/internal/fitting/jet_fit.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/tangent.h>
 #include <dirfield/parameters.h>
 
 #include <cmath>

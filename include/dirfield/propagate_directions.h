@@ -21,9 +21,9 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Planar_fit.h>
-#include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/fitting/Planar_fit.h>
+#include <dirfield/internal/field/direction_estimate.h>
 #include <dirfield/parameters.h>
 
 #include <boost/graph/detail/d_ary_heap.hpp>

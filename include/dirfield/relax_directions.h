@@ -23,7 +23,7 @@
 //
 // Multiresolution (`multiresolution(true)`, beyond the paper): relaxation is local, each pass spreads
 // information one neighborhood further, so on large clouds the field's coarse shape settles only after very
-// many passes. Then a hierarchy of coarser subsets is built first (internal/Field_hierarchy.h, down to
+// many passes. Then a hierarchy of coarser subsets is built first (internal/field/Field_hierarchy.h, down to
 // `coarsest_level_points`, default 10,000), each with its own graph and the constrained points' directions:
 // the coarsest level (the given graph itself if it is that small) gets the wavefront if some of its points
 // have no direction yet, and is relaxed to convergence (energy tolerance 1e-4, within 100 passes or
@@ -42,9 +42,9 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/field_analysis.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Field_hierarchy.h>
-#include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/field/Field_hierarchy.h>
+#include <dirfield/internal/field/direction_estimate.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 #include <dirfield/propagate_directions.h>

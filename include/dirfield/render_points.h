@@ -2,7 +2,7 @@
 //
 // `render_points(points, normals, options, colors, directions, symmetry)` draws every point as a shaded disc
 // (splat) in its tangent plane, blended with its neighbors by Gaussian weights so that the surface reads as
-// continuous (internal/splat_raster.h), and the field as short streaks drawn on a regular screen
+// continuous (internal/render/splat_raster.h), and the field as short streaks drawn on a regular screen
 // grid over the visible surface: dark at the head and light at the tail for a vector field (N = 1), plain
 // for line fields, crossed for cross fields. The camera is orthographic, looking at the bounding box from
 // the given azimuth (about the +y axis) and elevation; +y is up. The result is an RGB image
@@ -17,7 +17,7 @@
 #include <dirfield/IO/Image.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/splat_raster.h>
+#include <dirfield/internal/render/splat_raster.h>
 #include <dirfield/internal/kernel.h>
 
 #include <algorithm>

@@ -14,8 +14,8 @@
 // the minimum over unit fields (normalizing moves it off the quadratic minimum): relaxation can end slightly
 // below it.
 //
-// Solver (internal/Smoothness_system.h): conjugate gradients on the Hermitian system, matrix-free over the
-// graph's arrays, preconditioned by a multigrid V-cycle over the hierarchy of internal/Field_hierarchy.h
+// Solver (internal/solvers/Smoothness_system.h): conjugate gradients on the Hermitian system, matrix-free over the
+// graph's arrays, preconditioned by a multigrid V-cycle over the hierarchy of internal/field/Field_hierarchy.h
 // (coarsest level: `coarsest_level_points`, default 2,000, solved by Eigen's sparse LDLT), with nested
 // iteration: each level's solution prolonged to the next finer one as its starting guess. The iterations on
 // the given graph then hardly grow with its size, where Jacobi preconditioning alone would need many times
@@ -25,7 +25,7 @@
 //
 // A component of the graph (over edges of nonzero weight) with no constraint and no guide has the zero
 // minimizer; it gets instead the minimizer over fields of a fixed total size, the eigenvector of the least
-// eigenvalue (Knoeppel et al. 2013; internal/least_eigenvector.h), counted in `unconstrained_components`.
+// eigenvalue (Knoeppel et al. 2013; internal/solvers/least_eigenvector.h), counted in `unconstrained_components`.
 // Points where the minimizer vanishes (an isolated zero, a singularity falling on a point) keep their
 // directions (`vanishing`); one that has none takes its neighbors' mean (transported), or its frame's first
 // axis where that vanishes too.
@@ -38,11 +38,11 @@
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/field_analysis.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Field_hierarchy.h>
-#include <dirfield/internal/Smoothness_system.h>
-#include <dirfield/internal/direction_estimate.h>
-#include <dirfield/internal/least_eigenvector.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/field/Field_hierarchy.h>
+#include <dirfield/internal/solvers/Smoothness_system.h>
+#include <dirfield/internal/field/direction_estimate.h>
+#include <dirfield/internal/solvers/least_eigenvector.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 

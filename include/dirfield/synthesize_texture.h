@@ -51,12 +51,12 @@
 #include <dirfield/IO/Image.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Exemplar_torus.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/texture/Exemplar_torus.h>
+#include <dirfield/internal/search/Point_tree.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/similarity_sets.h>
-#include <dirfield/internal/texture_choice.h>
-#include <dirfield/internal/texture_grids.h>
+#include <dirfield/internal/texture/similarity_sets.h>
+#include <dirfield/internal/texture/texture_choice.h>
+#include <dirfield/internal/texture/texture_grids.h>
 #include <dirfield/parameters.h>
 
 #include <algorithm>

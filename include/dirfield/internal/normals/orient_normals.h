@@ -1,11 +1,11 @@
 // Internal: a globally consistent orientation of unoriented normals, the default of estimate_normals.
 //
 // Three steps, in the points' spatial order:
-//  1. the consistency energy of internal/orientation_hierarchy.h, maximized by its cluster hierarchy: the
+//  1. the consistency energy of internal/normals/orientation_hierarchy.h, maximized by its cluster hierarchy: the
 //     relative signs, up to one sign per connected part of the k-nearest graph;
 //  2. each part's sign by the divergence theorem (its normals' flux of the position is three times the
 //     volume it encloses, positive when they point out), or, for an open and nearly flat part, up;
-//  3. the winding-number test on closed parts (internal/winding_number.h): on a closed surface with outward
+//  3. the winding-number test on closed parts (internal/normals/winding_number.h): on a closed surface with outward
 //     normals the principal-value winding number is 1/2 at every sample, -1/2 where a region is inside
 //     out. The local energy can be misled where two sheets nearly touch (a tail against a leg), closer
 //     than the sampling, and flip a whole limb; the winding number sees the limb inside out.
@@ -15,9 +15,9 @@
 #define DIRFIELD_INTERNAL_ORIENT_NORMALS_H
 
 #include <dirfield/internal/kernel.h>
-#include <dirfield/internal/orientation_hierarchy.h>
+#include <dirfield/internal/normals/orientation_hierarchy.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/winding_number.h>
+#include <dirfield/internal/normals/winding_number.h>
 
 #include <algorithm>
 #include <cmath>

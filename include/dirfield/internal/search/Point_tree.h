@@ -5,7 +5,7 @@
 #ifndef DIRFIELD_INTERNAL_POINT_TREE_H
 #define DIRFIELD_INTERNAL_POINT_TREE_H
 
-#include <dirfield/internal/equal_items.h>
+#include <dirfield/internal/search/equal_items.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/internal/parallel.h>
 

@@ -7,7 +7,7 @@
 
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/errors.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Point_tree.h>
 
 #include <cmath>
 #include <string>

@@ -5,7 +5,7 @@
 #ifndef DIRFIELD_INTERNAL_LINEAR_FIT_H
 #define DIRFIELD_INTERNAL_LINEAR_FIT_H
 
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/tangent.h>
 
 #include <optional>
 

@@ -9,10 +9,10 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Cell_grid.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Cell_grid.h>
+#include <dirfield/internal/search/Point_tree.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/tangent.h>
 #include <dirfield/propagate_directions.h>
 
 #include <Eigen/Core>

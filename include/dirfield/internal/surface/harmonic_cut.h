@@ -17,8 +17,8 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/local_triangulation.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/surface/local_triangulation.h>
+#include <dirfield/internal/fitting/tangent.h>
 
 #include <algorithm>
 #include <array>

@@ -5,9 +5,9 @@
 #ifndef DIRFIELD_INTERNAL_TEXTURE_CHOICE_H
 #define DIRFIELD_INTERNAL_TEXTURE_CHOICE_H
 
-#include <dirfield/internal/Exemplar_torus.h>
-#include <dirfield/internal/similarity_sets.h>
-#include <dirfield/internal/texture_grids.h>
+#include <dirfield/internal/texture/Exemplar_torus.h>
+#include <dirfield/internal/texture/similarity_sets.h>
+#include <dirfield/internal/texture/texture_grids.h>
 
 #include <Eigen/Core>
 

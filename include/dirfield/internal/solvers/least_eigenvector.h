@@ -11,7 +11,7 @@
 #ifndef DIRFIELD_INTERNAL_LEAST_EIGENVECTOR_H
 #define DIRFIELD_INTERNAL_LEAST_EIGENVECTOR_H
 
-#include <dirfield/internal/Smoothness_system.h>
+#include <dirfield/internal/solvers/Smoothness_system.h>
 
 #include <cmath>
 #include <functional>

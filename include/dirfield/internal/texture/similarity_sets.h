@@ -6,8 +6,8 @@
 #ifndef DIRFIELD_INTERNAL_SIMILARITY_SETS_H
 #define DIRFIELD_INTERNAL_SIMILARITY_SETS_H
 
-#include <dirfield/internal/Exemplar_torus.h>
-#include <dirfield/internal/equal_items.h>
+#include <dirfield/internal/texture/Exemplar_torus.h>
+#include <dirfield/internal/search/equal_items.h>
 #include <dirfield/internal/parallel.h>
 
 #include <CGAL/Kd_tree.h>

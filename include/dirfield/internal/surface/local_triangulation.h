@@ -9,7 +9,7 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/tangent.h>
 
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>

@@ -12,7 +12,7 @@
 #define DIRFIELD_INTERNAL_SPLAT_RASTER_H
 
 #include <dirfield/IO/Image.h>
-#include <dirfield/internal/Point_tree.h>
+#include <dirfield/internal/search/Point_tree.h>
 #include <dirfield/internal/kernel.h>
 
 #include <algorithm>

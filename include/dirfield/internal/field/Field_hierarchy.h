@@ -21,9 +21,9 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Edge_weights.h>
+#include <dirfield/internal/field/Edge_weights.h>
 #include <dirfield/internal/parallel.h>
-#include <dirfield/internal/tangent.h>
+#include <dirfield/internal/fitting/tangent.h>
 
 #include <CGAL/property_map.h>
 

@@ -21,9 +21,9 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/Edge_weights.h>
-#include <dirfield/internal/Field_hierarchy.h>
-#include <dirfield/internal/direction_estimate.h>
+#include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/field/Field_hierarchy.h>
+#include <dirfield/internal/field/direction_estimate.h>
 #include <dirfield/internal/parallel.h>
 
 #include <Eigen/SparseCholesky>

@@ -1,5 +1,5 @@
 // Internal: the cotangent Laplacian of a point cloud, from its points' umbrellas (the Delaunay triangulation of
-// each point's neighbors projected onto its tangent plane, internal/local_triangulation.h). An edge takes the
+// each point's neighbors projected onto its tangent plane, internal/surface/local_triangulation.h). An edge takes the
 // smaller of its two ends' weights, clamped at 0: every weight is nonnegative, so the discrete maximum
 // principle holds (a harmonic function has no interior extremum). Where a sampling gap brings an umbrella to
 // the edge of its neighborhood, one end can see a sliver triangle the other does not; the mean of the two
@@ -12,7 +12,7 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
-#include <dirfield/internal/local_triangulation.h>
+#include <dirfield/internal/surface/local_triangulation.h>
 #include <dirfield/internal/parallel.h>
 
 #include <algorithm>
