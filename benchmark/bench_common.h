@@ -5,6 +5,8 @@
 
 #include <dirfield/internal/kernel.h>
 
+#include <json.h>
+
 #include <CGAL/IO/read_points.h>
 #include <CGAL/Orthogonal_k_neighbor_search.h>
 #include <CGAL/Search_traits_3.h>
@@ -102,26 +104,7 @@ inline Measure measure(int repeats, const std::function<void()>& f) {
   return m;
 }
 
-/// A flat JSON object written field by field.
-class Json {
- public:
-  /// A non-finite value (a ratio of two zeros, say) as null: JSON has no NaN.
-  Json& field(const std::string& name, double value) {
-    if (!std::isfinite(value)) return raw(name, "null");
-    std::ostringstream s;
-    s << std::setprecision(6) << value;
-    return raw(name, s.str());
-  }
-  Json& field(const std::string& name, const std::string& value) { return raw(name, "\"" + value + "\""); }
-  Json& raw(const std::string& name, const std::string& value) {
-    text_ += (text_.empty() ? "" : ", ") + ("\"" + name + "\": ") + value;
-    return *this;
-  }
-  std::string str() const { return "{" + text_ + "}"; }
-
- private:
-  std::string text_;
-};
+using Json = dirfield_programs::Json;
 
 /// CGAL's plain k-nearest query for every point (a Kd_tree over the points, queries in input order, one
 /// thread): the cost unit that stays comparable across machines.

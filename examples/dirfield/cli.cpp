@@ -3,6 +3,8 @@
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "cli.h"
 
+#include <json.h>
+
 #include <algorithm>
 #include <csignal>
 #include <cmath>
@@ -37,18 +39,6 @@ const Option* find_option(const Command& command, const std::string& name) {
     for (const Option& option : *list)
       if (option.name == name) return &option;
   return nullptr;
-}
-
-std::string json_string(const std::string& s) {
-  std::ostringstream out;
-  out << '"';
-  for (unsigned char c : s) {
-    if (c == '"' || c == '\\') out << '\\' << c;
-    else if (c < 0x20) out << "\\u" << std::hex << std::setw(4) << std::setfill('0') << int(c) << std::dec;
-    else out << c;
-  }
-  out << '"';
-  return out.str();
 }
 
 }  // namespace
@@ -229,19 +219,13 @@ std::function<bool(double)> Report::progress() {
 
 void Report::write(const std::string& filename) {
   end_stage();
+  dirfield_programs::Json stages(10), report(10);
+  for (const auto& [name, seconds] : stages_) stages.field(name, seconds);
+  report.raw("stages_seconds", stages.str());
+  for (const auto& [name, value] : numbers_) report.field(name, value);
+  for (const auto& [name, value] : texts_) report.field(name, value);
   dirfield::internal::Atomic_file file(filename, std::ios::out);
-  std::ostream& out = file.stream();
-  out << std::setprecision(10) << "{\n  \"stages_seconds\": {";
-  for (std::size_t i = 0; i != stages_.size(); ++i)
-    out << (i ? ", " : "") << json_string(stages_[i].first) << ": " << stages_[i].second;
-  out << "}";
-  for (const auto& [name, value] : numbers_) {
-    out << ",\n  " << json_string(name) << ": ";
-    if (std::isfinite(value)) out << value;
-    else out << "null";
-  }
-  for (const auto& [name, value] : texts_) out << ",\n  " << json_string(name) << ": " << json_string(value);
-  out << "\n}\n";
+  file.stream() << report.str(true) << '\n';
   file.commit();
 }
 
