@@ -352,6 +352,40 @@ TEST_CASE("field: bad input gets a clear error", "[field][errors]") {
   samples[9].second = CGAL::NULL_VECTOR;
   CHECK_THROWS_WITH(dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm)), Contains("normal 9"));
   CHECK_THROWS_WITH(dirfield::propagate_directions(graph, field, params::normal_agreement_angle(0.)), Contains("normal_agreement_angle"));
+  std::vector<Point_with_normal> fewer(samples.begin(), samples.begin() + 10);
+  CHECK_THROWS_WITH(dirfield::write_directions(fewer, graph, field, params::direction_map(nm)), Contains("differ in size"));
+}
+
+TEST_CASE("field: compute_direction_field names and times its steps, in order", "[field]") {
+  auto samples = test::sphere_samples(3000, 4);
+  const std::vector<dirfield::Discontinuity> poles = {dirfield::Discontinuity::source(test::Point(0, 0, 1), 0.2),
+                                                      dirfield::Discontinuity::sink(test::Point(0, 0, -1), 0.2)};
+  using M = dirfield::Field_method;
+  for (const auto& [method, guidance, steps] : std::vector<std::tuple<M, dirfield::Guidance, std::vector<std::string>>>{
+           {M::wavefront_relaxation, dirfield::Guidance::none,
+            {"graph", "normals", "initial_directions", "wavefront", "relaxation"}},
+           {M::smoothest, dirfield::Guidance::harmonic,
+            {"graph", "normals", "harmonic_guidance", "initial_directions", "smoothest_field"}},
+           {M::wavefront_relaxation, dirfield::Guidance::curvature,
+            {"graph", "normals", "principal_curvatures", "initial_directions", "wavefront", "relaxation"}},
+           {M::multiresolution, dirfield::Guidance::none,
+            {"graph", "normals", "initial_directions", "multiresolution_relaxation"}}}) {
+    std::vector<std::string> announced;
+    const auto result = dirfield::compute_direction_field(
+        samples, params::point_map(pm).normal_map(nm).discontinuities(poles).field_method(method).guidance(guidance)
+                     .stage_callback([&](const std::string& step) { announced.push_back(step); }));
+    CHECK(announced == steps);
+    REQUIRE(result.stage_seconds.size() == steps.size());
+    for (std::size_t i = 0; i != steps.size(); ++i) {
+      CHECK(result.stage_seconds[i].first == steps[i]);
+      CHECK(result.stage_seconds[i].second >= 0);
+    }
+    // With or without the wavefront, dist is Eq. 1's: unguided, 0 on the discs and positive elsewhere.
+    REQUIRE(result.propagation.dist.size() == samples.size());
+    if (guidance == dirfield::Guidance::none)
+      for (std::size_t v = 0; v != samples.size(); ++v)
+        CHECK((result.propagation.dist[v] == 0) == result.field.is_constrained(dirfield::Neighborhood_graph::Vertex(v)));
+  }
 }
 
 TEST_CASE("field: a growing radius per pass, and the stop tolerance", "[field][relaxation]") {

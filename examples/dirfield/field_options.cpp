@@ -147,36 +147,83 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
   return setup;
 }
 
+namespace {
+
+/// Counts and warns of what estimating the normals did.
+void report_normals(const dirfield::Normal_estimation_result& result, std::size_t points, Report& report) {
+  report.count("normals_estimated", double(result.estimated));
+  report.count("normal_components_oriented_separately", double(result.components));
+  report.count("normal_fallbacks", double(result.fallbacks));
+  if (result.fallbacks > 0)
+    warn(std::to_string(result.fallbacks) + " of " + std::to_string(points) +
+         " points got the normal +z: their neighbors are equal or on a line, with no tangent plane to fit");
+}
+
+/// Counts and warns of the graph's radius, degree and parts.
+void report_graph(const dirfield::Neighborhood_graph& graph, Report& report) {
+  report.count("radius", graph.radius());
+  report.count("mean_neighbors", graph.mean_degree());
+  const std::size_t parts = graph.connected_components().count();
+  report.count("graph_components", double(parts));
+  if (parts > 1) {
+    std::ostringstream message;
+    message << "the neighborhood graph falls into " << parts << " parts at h = " << graph.radius()
+            << "; each part is directed on its own (a larger --radius joins them)";
+    warn(message.str());
+  }
+}
+
+/// Counts and warns of what the steps after the graph did.
+void report_steps(const dirfield::Direction_field_result& result, const Field_setup& setup, std::size_t points,
+                  Report& report) {
+  if (result.harmonic) {
+    report.count("harmonic_open_umbrellas", double(result.harmonic->open_umbrellas));
+    report.count("harmonic_residual", result.harmonic->residual);
+  }
+  report.count("random_seeds", double(result.initialization.random_seeds));
+  report.count("directions_from_guide", double(result.initialization.from_guide));
+  if (setup.method == dirfield::Field_method::wavefront_relaxation) {
+    const dirfield::Propagation_result& wavefront = result.propagation;
+    report.count("wavefront_deferrals", double(wavefront.deferrals));
+    report.count("wavefront_fallbacks", double(wavefront.fallbacks));
+    if (wavefront.fallbacks > 0 && !wavefront.cancelled) {  // cancelled: Ctrl-C, not the radius
+      std::ostringstream message;
+      message << wavefront.fallbacks << " of " << points << " points got a fallback direction: no weight from a "
+              << "directed neighbor at h = " << result.graph.radius() << " (a larger --radius avoids it)";
+      warn(message.str());
+    }
+    report.count("energy_after_wavefront", result.relaxation.energy.front());
+    report.count("energy_after_relaxation", result.relaxation.energy.back());
+  } else if (setup.method == dirfield::Field_method::multiresolution) {
+    report.count("levels", double(result.relaxation.levels));
+    report.count("energy_after_relaxation", result.relaxation.energy.back());
+  } else {
+    const dirfield::Smoothest_field_result& exact = *result.smoothest;
+    report.count("solver_iterations", double(exact.iterations));
+    report.count("solver_residual", exact.residual);
+    report.count("energy_lower_bound", exact.lower_bound);
+    report.count("energy", exact.energy);
+    report.count("unconstrained_components", double(exact.unconstrained_components));
+  }
+}
+
+}  // namespace
+
 Field_run prepare_samples(Point_cloud& cloud, const Field_setup& setup, Report& report) {
   namespace params = dirfield::parameters;
   const auto np = params::point_map(cloud.point_map()).normal_map(cloud.normal_map());
   return about_input(cloud, [&] {
     report.stage("normals");
-    if (setup.estimate_normals || !cloud.has_normals) {
-      const auto result = dirfield::estimate_normals(cloud.indices, np.normal_orientation(setup.orientation));
-      report.count("normals_estimated", double(result.estimated));
-      report.count("normal_components_oriented_separately", double(result.components));
-      report.count("normal_fallbacks", double(result.fallbacks));
-      if (result.fallbacks > 0)
-        warn(std::to_string(result.fallbacks) + " of " + std::to_string(cloud.points.size()) +
-             " points got the normal +z: their neighbors are equal or on a line, with no tangent plane to fit");
-    } else {
+    if (setup.estimate_normals || !cloud.has_normals)
+      report_normals(dirfield::estimate_normals(cloud.indices, np.normal_orientation(setup.orientation)),
+                     cloud.points.size(), report);
+    else
       dirfield::prepare_normals(cloud.indices, np);  // the input's; a zero or NaN one is an error
-    }
     report.stage("graph");
     Field_run run;
     run.graph = setup.radius > 0 ? dirfield::build_neighborhood_graph(cloud.indices, np.neighbor_radius(setup.radius))
                                  : dirfield::build_neighborhood_graph(cloud.indices, np);
-    report.count("radius", run.graph.radius());
-    report.count("mean_neighbors", run.graph.mean_degree());
-    const std::size_t parts = run.graph.connected_components().count();
-    report.count("graph_components", double(parts));
-    if (parts > 1) {
-      std::ostringstream message;
-      message << "the neighborhood graph falls into " << parts << " parts at h = " << run.graph.radius()
-              << "; each part is directed on its own (a larger --radius joins them)";
-      warn(message.str());
-    }
+    report_graph(run.graph, report);
     run.field = dirfield::make_direction_field(cloud.indices, run.graph, np.symmetry_order(setup.symmetry));
     return run;
   });
@@ -184,82 +231,49 @@ Field_run prepare_samples(Point_cloud& cloud, const Field_setup& setup, Report& 
 
 Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report) {
   namespace params = dirfield::parameters;
-  const auto np = params::point_map(cloud.point_map()).normal_map(cloud.normal_map());
-  Field_run run = prepare_samples(cloud, setup, report);
+  std::vector<Vector> given(cloud.points.size(), Vector(0, 0, 0));
+  std::vector<unsigned char> constrained(cloud.points.size(), 1);
+  for (std::size_t i = 0; i != setup.directions.size(); ++i) {
+    given[setup.directions[i].first] = setup.directions[i].second;
+    constrained[setup.directions[i].first] = setup.free_direction[i] ? 0 : 1;
+  }
+  const dirfield::Guidance guidance = setup.guide == Field_setup::Guide::harmonic  ? dirfield::Guidance::harmonic
+                                      : setup.guide == Field_setup::Guide::curvature ? dirfield::Guidance::curvature
+                                                                                     : dirfield::Guidance::none;
+  const bool estimate = setup.estimate_normals || !cloud.has_normals;
+  // Each step's callback draws its progress bar and stops it after Ctrl-C (the next step then throws).
+  const auto np = params::point_map(cloud.point_map())
+                      .normal_map(cloud.normal_map())
+                      .input_normals(estimate ? dirfield::Input_normals::estimate : dirfield::Input_normals::use)
+                      .normal_orientation(setup.orientation)
+                      .symmetry_order(setup.symmetry)
+                      .discontinuities(setup.discontinuities)
+                      .direction_map(CGAL::make_property_map(given))
+                      .point_is_constrained_map(CGAL::make_property_map(constrained))
+                      .random_seed(setup.random_seed)
+                      .guidance(guidance)
+                      .guide_weight(setup.guide_weight)
+                      .field_method(setup.method)
+                      .number_of_iterations(setup.passes)
+                      .callback(report.progress())
+                      .stage_callback([&](const std::string& step) { report.stage(step); });
   return about_input(cloud, [&] {
-    const dirfield::Guide* guide = nullptr;
-    if (setup.guide == Field_setup::Guide::harmonic) {
-      report.stage("harmonic_guidance");
-      run.harmonic = dirfield::harmonic_guidance(run.graph, run.field, params::discontinuities(setup.discontinuities));
-      report.count("harmonic_open_umbrellas", double(run.harmonic->open_umbrellas));
-      report.count("harmonic_residual", run.harmonic->residual);
-      guide = &run.harmonic->guide;
-    } else if (setup.guide == Field_setup::Guide::curvature) {
-      report.stage("principal_curvatures");
-      run.curvatures = dirfield::principal_curvatures(run.graph, run.field);
-      run.curvature_guide = run.curvatures->guide();
-      guide = &run.curvature_guide;
-    }
-    report.stage("initial_directions");
-    std::vector<Vector> given(cloud.points.size(), Vector(0, 0, 0));
-    std::vector<unsigned char> constrained(cloud.points.size(), 1);
-    for (std::size_t i = 0; i != setup.directions.size(); ++i) {
-      given[setup.directions[i].first] = setup.directions[i].second;
-      constrained[setup.directions[i].first] = setup.free_direction[i] ? 0 : 1;
-    }
-    const auto initial = np.discontinuities(setup.discontinuities)
-                             .direction_map(CGAL::make_property_map(given))
-                             .point_is_constrained_map(CGAL::make_property_map(constrained))
-                             .random_seed(setup.random_seed);
-    const auto init = guide ? dirfield::initialize_directions(cloud.indices, run.graph, run.field, initial.guide(std::cref(*guide)))
-                            : dirfield::initialize_directions(cloud.indices, run.graph, run.field, initial);
-    report.count("random_seeds", double(init.random_seeds));
-    report.count("directions_from_guide", double(init.from_guide));
-    // Each stage's callback draws its progress bar and stops it after Ctrl-C (the next stage then throws).
-    const auto passes = params::number_of_iterations(setup.passes);
-    const auto guided = [&](const auto& base, const auto& step) {
-      return guide ? step(params::extend(base).guide(std::cref(*guide)).guide_weight(setup.guide_weight)) : step(base);
-    };
-    if (setup.method == dirfield::Field_method::wavefront_relaxation) {
-      report.stage("wavefront");
-      run.propagation = dirfield::propagate_directions(run.graph, run.field, params::callback(report.progress()));
-      report.count("wavefront_deferrals", double(run.propagation.deferrals));
-      report.count("wavefront_fallbacks", double(run.propagation.fallbacks));
-      if (run.propagation.fallbacks > 0 && !run.propagation.cancelled) {  // cancelled: Ctrl-C, not the radius
-        std::ostringstream message;
-        message << run.propagation.fallbacks << " of " << cloud.points.size()
-                << " points got a fallback direction: no weight from a directed neighbor at h = " << run.graph.radius()
-                << " (a larger --radius avoids it)";
-        warn(message.str());
-      }
-      report.stage("relaxation");
-      run.relaxation = guided(passes.callback(report.progress()),
-                              [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
-      report.count("energy_after_wavefront", run.relaxation.energy.front());
-      report.count("energy_after_relaxation", run.relaxation.energy.back());
-    } else {
-      // No wavefront: dist is still Eq. 1's, the graph distance from the initially directed points.
-      std::vector<std::uint8_t> seeds(run.graph.number_of_vertices());
-      for (dirfield::Neighborhood_graph::Vertex v = 0; v != seeds.size(); ++v) seeds[v] = run.field.is_directed(v);
-      run.propagation.dist = dirfield::internal::seed_distances(run.graph, seeds);
-      if (setup.method == dirfield::Field_method::multiresolution) {
-        report.stage("multiresolution_relaxation");
-        run.relaxation = guided(passes.multiresolution(true).callback(report.progress()),
-                                [&](const auto& p) { return dirfield::relax_directions(run.graph, run.field, p); });
-        report.count("levels", double(run.relaxation.levels));
-        report.count("energy_after_relaxation", run.relaxation.energy.back());
-      } else {
-        report.stage("smoothest_field");
-        const auto exact = guided(params::callback(report.progress()),
-                                  [&](const auto& p) { return dirfield::smoothest_field(run.graph, run.field, p); });
-        report.count("solver_iterations", double(exact.iterations));
-        report.count("solver_residual", exact.residual);
-        report.count("energy_lower_bound", exact.lower_bound);
-        report.count("energy", exact.energy);
-        report.count("unconstrained_components", double(exact.unconstrained_components));
-        run.relaxation.energy.assign(1, exact.energy);
-      }
-    }
+    dirfield::Direction_field_result result =
+        setup.radius > 0 ? dirfield::compute_direction_field(cloud.indices, np.neighbor_radius(setup.radius))
+                         : dirfield::compute_direction_field(cloud.indices, np);
+    report_graph(result.graph, report);
+    if (estimate) report_normals(result.normals, cloud.points.size(), report);
+    report_steps(result, setup, cloud.points.size(), report);
+    Field_run run;
+    run.graph = std::move(result.graph);
+    run.field = std::move(result.field);
+    run.propagation = std::move(result.propagation);
+    run.relaxation = std::move(result.relaxation);
+    if (result.smoothest) run.relaxation.energy.assign(1, result.smoothest->energy);
+    run.harmonic = std::move(result.harmonic);
+    run.curvatures = std::move(result.curvatures);
+    run.curvature_guide = std::move(result.curvature_guide);
+    const dirfield::Guide* guide = run.harmonic ? &run.harmonic->guide : run.curvatures ? &run.curvature_guide : nullptr;
     if (guide) report.count("guide_discrepancy", dirfield::guide_discrepancy(run.field, *guide));
     report.stage("singularities");
     run.singularities = dirfield::find_singularities(run.graph, run.field);
@@ -268,7 +282,7 @@ Field_run run_field(Point_cloud& cloud, const Field_setup& setup, Report& report
     report.count("singularities", double(run.singularities.size()));
     report.count("singularity_index_sum", dirfield::index_sum(run.singularities));
     report.count("singularities_not_at_discontinuities", double(run.spurious));
-    return std::move(run);
+    return run;
   });
 }
 

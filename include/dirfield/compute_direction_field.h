@@ -33,7 +33,12 @@
 
 #include <CGAL/property_map.h>
 
+#include <chrono>
+#include <functional>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 /// Direction fields over point-sampled geometry: the neighborhood graph, normals, the wavefront and
 /// relaxation, guides, analysis, streamlines, polar coordinates, maps between surfaces and texture synthesis.
@@ -55,10 +60,44 @@ struct Direction_field_result {
   Guide curvature_guide;                           ///< with Guidance::curvature: the guide followed
   Normal_estimation_result normals;      ///< what preparing or estimating the normals did
   Initialization_result initialization;  ///< what the initial directions were
-  Propagation_result propagation;  ///< empty unless the method is wavefront_relaxation
+  Propagation_result propagation;  ///< the wavefront's; with another method only `dist` (Eq. 1's distance)
   Relaxation_result relaxation;    ///< empty with Field_method::smoothest
   std::optional<Smoothest_field_result> smoothest;  ///< with Field_method::smoothest
+  /// The steps in the order they ran, each with its wall-clock time in seconds: "graph", "normals",
+  /// "harmonic_guidance" or "principal_curvatures" (with a `guidance`), "initial_directions", then
+  /// "wavefront" and "relaxation", "multiresolution_relaxation" or "smoothest_field".
+  std::vector<std::pair<std::string, double>> stage_seconds;
 };
+
+namespace internal {
+/// Times the steps of `compute_direction_field` and tells the user's `stage_callback` as each starts.
+class Stage_clock {
+ public:
+  Stage_clock(std::function<void(const std::string&)> announce, std::vector<std::pair<std::string, double>>& out)
+      : announce_(std::move(announce)), out_(out) {}
+  ~Stage_clock() { stop(); }
+  /// Ends the running step and starts `name`.
+  void start(const std::string& name) {
+    stop();
+    if (announce_) announce_(name);
+    out_.emplace_back(name, 0.);
+    begin_ = std::chrono::steady_clock::now();
+    running_ = true;
+  }
+  /// Ends the running step.
+  void stop() {
+    if (!running_) return;
+    out_.back().second = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin_).count();
+    running_ = false;
+  }
+
+ private:
+  std::function<void(const std::string&)> announce_;
+  std::vector<std::pair<std::string, double>>& out_;
+  std::chrono::steady_clock::time_point begin_;
+  bool running_ = false;
+};
+}  // namespace internal
 
 /// Computes a direction field on `points` in one call: the neighborhood graph (`build_neighborhood_graph`),
 /// the normals (`prepare_normals`, or `estimate_normals` without a `normal_map`), the guide asked for by
@@ -205,6 +244,12 @@ struct Direction_field_result {
 ///     \cgalParamType{`std::function<bool(double)>`}
 ///     \cgalParamDefault{none}
 ///   \cgalParamNEnd
+///   \cgalParamNBegin{stage_callback}
+///     \cgalParamDescription{called with each step's name as it starts (the names of
+///       `Direction_field_result::stage_seconds`), for instance to label the `callback`'s progress}
+///     \cgalParamType{`std::function<void(const std::string&)>`}
+///     \cgalParamDefault{none}
+///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
 ///
 /// \returns the graph, the field and what each step reported
@@ -216,7 +261,12 @@ Direction_field_result compute_direction_field(PointRange& points,
                                                const NamedParameters& np = parameters::default_values()) {
   using Helper = internal::Np_helper<PointRange, NamedParameters>;
   Direction_field_result result;
+  internal::Stage_clock clock(parameters::value_or(np, internal_np::stage_callback,
+                                                   std::function<void(const std::string&)>()),
+                              result.stage_seconds);
+  clock.start("graph");
   result.graph = build_neighborhood_graph<ConcurrencyTag>(points, np);
+  clock.start("normals");
   if constexpr (Helper::has_normal_map()) {
     result.normals = prepare_normals<ConcurrencyTag>(points, np);
     result.field = make_direction_field(points, result.graph, np);
@@ -241,23 +291,36 @@ Direction_field_result compute_direction_field(PointRange& points,
   if (guidance != Guidance::none && !parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value)
     throw Invalid_input("compute_direction_field: give either a guide or a guidance, not both");
   if (guidance == Guidance::harmonic) {
+    clock.start("harmonic_guidance");
     result.harmonic = harmonic_guidance<ConcurrencyTag>(result.graph, result.field, np);
     guide = &result.harmonic->guide;
   } else if (guidance == Guidance::curvature) {
+    clock.start("principal_curvatures");
     result.curvatures = principal_curvatures<ConcurrencyTag>(result.graph, result.field, np);
     result.curvature_guide = result.curvatures->guide();
     guide = &result.curvature_guide;
   }
   const Field_method method = parameters::value_or(np, internal_np::field_method, Field_method::wavefront_relaxation);
   const auto steps = [&](const auto& steps_np) {
+    clock.start("initial_directions");
     result.initialization = initialize_directions(points, result.graph, result.field, steps_np);
+    if (method != Field_method::wavefront_relaxation) {
+      // No wavefront: dist is still Eq. 1's, the graph distance from the initially directed points.
+      std::vector<std::uint8_t> seeds(result.graph.number_of_vertices());
+      for (Neighborhood_graph::Vertex v = 0; v != seeds.size(); ++v) seeds[v] = result.field.is_directed(v);
+      result.propagation.dist = internal::seed_distances(result.graph, seeds);
+    }
     if (method == Field_method::smoothest) {
+      clock.start("smoothest_field");
       result.smoothest = smoothest_field<ConcurrencyTag>(result.graph, result.field, steps_np);
     } else if (method == Field_method::multiresolution) {
+      clock.start("multiresolution_relaxation");
       result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field,
                                                            parameters::extend(steps_np).multiresolution(true));
     } else {
+      clock.start("wavefront");
       result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+      clock.start("relaxation");
       if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
         std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
         for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
@@ -272,6 +335,7 @@ Direction_field_result compute_direction_field(PointRange& points,
     steps(parameters::extend(np).guide(std::cref(*guide)));
   else
     steps(np);
+  clock.stop();
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::direction_map_t>::value)
     write_directions(points, result.graph, result.field, np);
   return result;

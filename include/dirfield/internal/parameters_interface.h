@@ -67,3 +67,4 @@ DIRFIELD_add_named_parameter(color_deviation_t, color_deviation, color_deviation
 
 // writing files
 DIRFIELD_add_named_parameter(float_coordinates_t, float_coordinates, float_coordinates)
+DIRFIELD_add_named_parameter(stage_callback_t, stage_callback, stage_callback)
