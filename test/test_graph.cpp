@@ -389,4 +389,8 @@ TEST_CASE("graph: a radius that would not fit in memory is refused at once", "[g
                     Catch::Matchers::Contains("smaller radius"));
   CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points, params::neighbor_radius(0.2).maximum_graph_bytes(1e6)),
                   dirfield::Resource_error);
+  // A k-nearest graph too: 100,000 points with 100,000 neighbors each are refused before any search.
+  CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points, params::neighbor_count(100000u)), dirfield::Resource_error);
+  CHECK_THROWS_AS(dirfield::build_neighborhood_graph(points, params::neighbor_count(16u).maximum_graph_bytes(1e6)),
+                  dirfield::Resource_error);
 }

@@ -243,6 +243,9 @@ TEST_CASE("normals: tiny and degenerate inputs give finite normals or a clear er
 
   std::vector<Point_with_normal> triangle = {{test::Point(0, 0, 0), {}}, {test::Point(1, 0, 0), {}},
                                              {test::Point(0, 1, 0), {}}};
+  for (int degree : {0, -1, 5})  // CGAL's jet fitting would stop at a precondition
+    CHECK_THROWS_WITH(dirfield::estimate_normals(triangle, params::point_map(pm).normal_map(nm).degree_fitting(degree)),
+                      Catch::Matchers::Contains("degree_fitting"));
   dirfield::estimate_normals(triangle, params::point_map(pm).normal_map(nm));
   for (const auto& p : triangle) CHECK(std::abs(std::abs(p.second.z()) - 1) < 1e-9);
 

@@ -20,6 +20,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <iterator>
 #include <string>
 #include <vector>
 
@@ -177,8 +178,8 @@ Direction_field make_direction_field(const PointRange& points, const Neighborhoo
 ///   \cgalParamNEnd
 /// \cgalNamedParamsEnd
 ///
-/// \pre `points` is the range `graph` was built from (same size, same order), and `field` has
-///   `graph.number_of_vertices()` vertices (neither is checked)
+/// \pre `points` is the range `graph` was built from (same order)
+/// \throws Invalid_input if `points`, `graph` and `field` differ in size
 template <class PointRange, class NamedParameters>
 void write_directions(PointRange& points, const Neighborhood_graph& graph, const Direction_field& field,
                       const NamedParameters& np) {
@@ -186,6 +187,9 @@ void write_directions(PointRange& points, const Neighborhood_graph& graph, const
                 "dirfield: write_directions needs a direction_map named parameter");
   auto direction_map = parameters::get_parameter(np, internal_np::direction_map);
   using User_vector = typename boost::property_traits<decltype(direction_map)>::value_type;
+  if (std::size_t(std::distance(points.begin(), points.end())) != graph.number_of_vertices() ||
+      field.size() != graph.number_of_vertices())
+    throw Invalid_input("write_directions: the points, the graph and the field differ in size");
   const auto vertex = graph.vertex_of_input();
   std::size_t i = 0;
   for (auto&& element : points) put(direction_map, element, internal::from_work_vector<User_vector>(field.direction(vertex[i++])));

@@ -433,7 +433,7 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
 ///   \cgalParamNBegin{neighbor_count}
 ///     \cgalParamDescription{k: build the k-nearest graph instead, each point joined to its k nearest both
 ///       ways (within `neighbor_radius` if that is given too); its radius is then its longest edge, and
-///       `minimum_neighbors` and `maximum_graph_bytes` are not used}
+///       `minimum_neighbors` is not used}
 ///     \cgalParamType{`unsigned int`, at least 1}
 ///     \cgalParamDefault{none: a radius graph}
 ///   \cgalParamNEnd
@@ -445,8 +445,8 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
 ///     \cgalParamDefault{`default_minimum_neighbors` (6)}
 ///   \cgalParamNEnd
 ///   \cgalParamNBegin{maximum_graph_bytes}
-///     \cgalParamDescription{the size guard of a radius graph: a radius whose neighbor lists are estimated
-///       to take more bytes than this is refused}
+///     \cgalParamDescription{the size guard: a radius whose neighbor lists are estimated to take more bytes
+///       than this is refused, and so is a `neighbor_count` whose k lists alone would}
 ///     \cgalParamType{`double`}
 ///     \cgalParamDefault{`default_maximum_graph_bytes` (4 GiB)}
 ///   \cgalParamNEnd
@@ -456,7 +456,7 @@ Degree_estimate estimate_degree(const Point_array& points, const Count_in_ball& 
 /// \throws Invalid_input if `points` is empty or has a non-finite coordinate, `neighbor_radius` or
 ///   `spacing_factor` is not positive and finite, `neighbor_count` is 0, or the default radius cannot be
 ///   found (a single point, or all points coincide)
-/// \throws Resource_error if there are 2^32 - 1 points or more, or a radius graph's estimated size exceeds
+/// \throws Resource_error if there are 2^32 - 1 points or more, or the graph's estimated size exceeds
 ///   `maximum_graph_bytes` or 2^32 edges
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
@@ -479,6 +479,13 @@ Neighborhood_graph build_neighborhood_graph(const PointRange& points,
   const unsigned k = value_or(np, internal_np::neighbor_count, 0u);
   const bool knn = !is_default_parameter<NamedParameters, internal_np::neighbor_count_t>::value;
   if (knn && k == 0) throw Invalid_input("neighbor_count must be at least 1");
+  if (knn) {  // every point gets at least min(k, n - 1) neighbors of 2 bytes or more
+    const double edges = double(sorted.size()) * double(std::min<std::size_t>(k, sorted.size() - 1));
+    const double max_bytes = value_or(np, internal_np::maximum_graph_bytes, default_maximum_graph_bytes);
+    if (2 * edges > max_bytes || edges >= double(std::numeric_limits<std::uint32_t>::max()))
+      throw Resource_error("neighbor_count " + std::to_string(k) + " gives at least " + std::to_string(edges) +
+                           " edges, beyond the graph's size guard (maximum_graph_bytes)");
+  }
 
   // A radius graph searches cubes of side h (or a little more); the kd-tree is built only where they cannot
   // serve: k-nearest graphs, a radius tiny against the extent, the nearest points of sparse vertices, and

@@ -88,9 +88,11 @@ struct Normal_options {
   template <class NP>
   static Normal_options from(const NP& np) {
     using parameters::value_or;
+    const int degree = int(value_or(np, CGAL::internal_np::degree_fitting, 2));
+    if (degree < 1 || degree > 4)
+      throw Invalid_input("estimate_normals: degree_fitting must be 1, 2, 3 or 4, not " + std::to_string(degree));
     return {value_or(np, internal_np::normal_estimator, Normal_estimator::jet),
-            unsigned(value_or(np, internal_np::normal_neighbors, default_normal_neighbors)),
-            int(value_or(np, CGAL::internal_np::degree_fitting, 2)),
+            unsigned(value_or(np, internal_np::normal_neighbors, default_normal_neighbors)), degree,
             value_or(np, internal_np::normal_orientation, Normal_orientation::global)};
   }
 };
@@ -368,8 +370,8 @@ Vector_array read_normals(const PointRange& points, const NP& np) {
 /// \cgalNamedParamsEnd
 ///
 /// \returns what the estimation did: the normals fitted, the fallbacks, the parts oriented on their own
-/// \throws Invalid_input if `points` is empty, has a non-finite coordinate or fewer than 3 points, or no
-///   point has a tangent plane (all equal, or all on one line)
+/// \throws Invalid_input if `points` is empty, has a non-finite coordinate or fewer than 3 points, no
+///   point has a tangent plane (all equal, or all on one line), or `degree_fitting` is not 1 to 4
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
 Normal_estimation_result estimate_normals(PointRange& points, const NamedParameters& np = parameters::default_values()) {

@@ -72,10 +72,9 @@ constexpr double map_guide_weight = 10;
 ///
 /// \cgalNamedParamsBegin
 ///   \cgalParamNBegin{guidance}
-///     \cgalParamDescription{as in `compute_direction_field`; a `guide` of the user's needs
-///       `Guidance::none` (the two cannot be combined)}
+///     \cgalParamDescription{as in `compute_direction_field` (a `guide` and a `guidance` cannot be combined)}
 ///     \cgalParamType{`Guidance`}
-///     \cgalParamDefault{`Guidance::harmonic`}
+///     \cgalParamDefault{`Guidance::harmonic`, or `Guidance::none` if a `guide` is given}
 ///   \cgalParamNEnd
 ///   \cgalParamNBegin{guide_weight}
 ///     \cgalParamDescription{as in `compute_direction_field`}
@@ -169,7 +168,9 @@ Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = 
     else
       return parameters::extend(np);
   }();
-  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::guidance_t>::value)
+  // Harmonic guidance by default, unless the user gives a guidance or a guide of their own.
+  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::guidance_t>::value &&
+                parameters::is_default_parameter<NamedParameters, internal_np::guide_t>::value)
     s.field = std::make_unique<Direction_field_result>(
         compute_direction_field<ConcurrencyTag>(points, weighted.guidance(Guidance::harmonic)));
   else

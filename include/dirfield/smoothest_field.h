@@ -140,7 +140,7 @@ constexpr double default_solver_tolerance = 1e-6;
 /// \returns the energy reached, its lower bound, and how the solve went
 /// \throws Invalid_input if the graph, the field (or the guide) differ in size, or a parameter is out of its
 ///   range
-/// \throws std::runtime_error if the coarsest level's (with `multiresolution(false)`, the whole) system
+/// \throws Invalid_input if the coarsest level's (with `multiresolution(false)`, the whole) system
 ///   cannot be factored
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>

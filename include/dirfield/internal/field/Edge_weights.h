@@ -12,6 +12,7 @@
 
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/field_settings.h>
 #include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 
@@ -21,9 +22,6 @@
 #include <cstdint>
 
 namespace dirfield {
-
-/// Neighbors whose normals differ by more than this many degrees are left out of every average.
-constexpr double default_normal_agreement_degrees = 60;
 
 namespace internal {
 

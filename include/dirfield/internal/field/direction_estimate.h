@@ -18,6 +18,7 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
+#include <dirfield/field_settings.h>
 #include <dirfield/internal/field/Edge_weights.h>
 #include <dirfield/internal/fitting/Planar_fit.h>
 #include <dirfield/internal/fitting/tangent.h>
@@ -25,13 +26,6 @@
 #include <algorithm>
 
 namespace dirfield {
-
-/// How the wavefront computes a direction from the directed neighbors (named parameter
-/// `direction_estimator`).
-enum class Direction_estimator {
-  average,    ///< the paper's Eq. 2: the weighted average
-  linear_fit  ///< a weighted first-order fit evaluated at the point: removes the wavefront's lag (default)
-};
 
 namespace internal {
 

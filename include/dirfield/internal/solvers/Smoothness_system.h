@@ -351,7 +351,7 @@ class Direct_solver {
     Eigen::SparseMatrix<Complex> matrix(unknowns, unknowns);
     matrix.setFromTriplets(entries.begin(), entries.end());
     solver_ = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<Complex>, Eigen::Lower>>(matrix);
-    if (solver_->info() != Eigen::Success) throw std::runtime_error("smoothest field: the coarsest system could not be factored");
+    if (solver_->info() != Eigen::Success) throw Invalid_input("smoothest field: the coarsest system could not be factored");
   }
   /// x = A^-1 r on the free vertices (zero elsewhere).
   void solve(const Complex_array& r, Complex_array& x) const {
