@@ -255,3 +255,44 @@ TEST_CASE("render: blended splats show a smooth function on a sphere without ste
   REQUIRE(pairs > 60000);
   CHECK(double(steps) <= 0.01 * double(pairs));
 }
+
+TEST_CASE("IO: XYZ text read in parallel blocks gives CGAL's reader's values to the bit", "[io]") {
+  // Numbers in every form a file may hold them, several blocks' worth of lines, blank lines and comments;
+  // then files the fast path leaves to CGAL's reader (a point count, '+' signs, a comment after a point,
+  // a line of 4 numbers), which must read the same as CGAL's reader or fail the same way.
+  const std::string dir = test::scratch_folder("xyz_text");
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> uniform(-1e3, 1e3);
+  std::ostringstream plain, normals;
+  const char* formats[] = {"%.17g", "%.6e", "%.3f", "%g", "%.0f"};
+  char number[64];
+  for (int i = 0; i != 200000; ++i) {
+    std::string line;
+    for (int k = 0; k != 6; ++k) {
+      std::snprintf(number, sizeof number, formats[(i + k) % 5], uniform(rng) * std::pow(10., int(i % 13) - 6));
+      line += (k ? " " : "") + std::string(number);
+      if (k == 2) plain << line << (i % 1000 == 0 ? "\r\n\n# comment\n   \n" : "\n");
+    }
+    normals << line << '\n';
+  }
+  test::write_text(dir + "/plain.xyz", plain.str());
+  test::write_text(dir + "/normals.xyz", normals.str());
+  test::write_text(dir + "/fallback_count.xyz", "3\n1 2 3\n4 5 6\n7 8 9\n");
+  test::write_text(dir + "/fallback_plus.xyz", "+1 2 3\n4 +5e+1 6\n");
+  test::write_text(dir + "/fallback_comment.xyz", "1 2 3 # a point\n4 5 6\n");
+  test::write_text(dir + "/bad_four.xyz", "1 2 3 4\n");
+  for (const std::string name :
+       {"plain.xyz", "normals.xyz", "fallback_count.xyz", "fallback_plus.xyz", "fallback_comment.xyz"}) {
+    INFO(name);
+    std::vector<Point_with_normal> cgal;
+    REQUIRE(CGAL::IO::read_points(dir + "/" + name, std::back_inserter(cgal),
+                                  CGAL::parameters::point_map(pm).normal_map(nm)));
+    const auto ours = read(dir + "/" + name);
+    REQUIRE(ours.size() == cgal.size());
+    std::size_t different = 0;
+    for (std::size_t i = 0; i != ours.size(); ++i)
+      different += ours[i].first != cgal[i].first || (name == "normals.xyz" && ours[i].second != cgal[i].second);
+    CHECK(different == 0);
+  }
+  CHECK_THROWS_WITH(read(dir + "/bad_four.xyz"), Catch::Matchers::Contains("malformed or truncated xyz file"));
+}

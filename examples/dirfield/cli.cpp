@@ -248,20 +248,17 @@ Thread_limit::Thread_limit(long threads) : threads_(int(threads)) {
 Thread_limit::~Thread_limit() = default;
 
 Point_cloud read_point_cloud(const std::string& filename) {
-  using Point_and_normal = std::pair<Point, Vector>;
-  std::vector<Point_and_normal> read;
-  const auto info = dirfield::IO::read_points(
-      filename, std::back_inserter(read),
-      dirfield::parameters::point_map(CGAL::First_of_pair_property_map<Point_and_normal>())
-          .normal_map(CGAL::Second_of_pair_property_map<Point_and_normal>()));
+  // The checked reader's own array, converted once (read_points would copy it through an output iterator).
+  dirfield::IO::internal::Point_file_header header;
+  const auto read = dirfield::IO::internal::read_checked(filename, header);
   Point_cloud cloud;
   cloud.filename = filename;
-  cloud.has_normals = info.has_normals;
+  cloud.has_normals = header.has_normals;
   cloud.points.reserve(read.size());
   cloud.normals.reserve(read.size());
   for (const auto& [p, n] : read) {
-    cloud.points.push_back(p);
-    cloud.normals.push_back(n);
+    cloud.points.emplace_back(p.x(), p.y(), p.z());
+    cloud.normals.push_back(header.has_normals ? Vector(n.x(), n.y(), n.z()) : Vector(0, 0, 0));
   }
   cloud.indices.resize(read.size());
   for (std::size_t i = 0; i != read.size(); ++i) cloud.indices[i] = i;

@@ -14,6 +14,7 @@
 #define DIRFIELD_IO_READ_POINTS_H
 
 #include <dirfield/errors.h>
+#include <dirfield/internal/io/xyz_text.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/parameters.h>
 
@@ -185,9 +186,11 @@ inline std::vector<std::pair<Point, Vector>> read_checked(const std::string& fil
   header = read_header(filename);
   using Point_and_normal = std::pair<Point, Vector>;
   std::vector<Point_and_normal> read;
-  bool ok;
+  bool ok = false;
   std::string cgal_message;
-  {
+  if (header.format == "xyz" || header.format == "pwn")  // plain lines at memory speed, else CGAL's reader
+    ok = dirfield::internal::read_xyz_text(filename, header.has_normals ? 6 : 3, read);
+  if (!ok) {
     Cerr_capture capture;
     ok = CGAL::IO::read_points(filename, std::back_inserter(read),
                                CGAL::parameters::point_map(CGAL::First_of_pair_property_map<Point_and_normal>())
