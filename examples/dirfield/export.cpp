@@ -60,17 +60,17 @@ int run_export(const Arguments& args) {
                       .float_coordinates(args.has("float"));
   namespace IO = dirfield::IO;
   const std::string& out = args.positional[1];
-  const auto scalar_map = CGAL::make_property_map(scalar);
-  const std::vector<dirfield::Color> color_values = colors ? *colors : std::vector<dirfield::Color>();
-  const auto color_map = CGAL::make_property_map(color_values);
+  // (A property map over an empty vector would bind a reference to its null data: maps only where used.)
+  const auto scalar_property = [&](const std::string& ply_name) {
+    return IO::scalar_property<float>(ply_name, CGAL::make_property_map(scalar));
+  };
+  const auto color_property = [&] { return IO::color_property(CGAL::make_property_map(*colors)); };
   if (!name.empty() && colors)
-    IO::write_PLY(out, indices, np, IO::scalar_property<float>("scalar_" + name, scalar_map),
-                  IO::scalar_property<float>("quality", scalar_map), IO::color_property(color_map));
+    IO::write_PLY(out, indices, np, scalar_property("scalar_" + name), scalar_property("quality"), color_property());
   else if (!name.empty())
-    IO::write_PLY(out, indices, np, IO::scalar_property<float>("scalar_" + name, scalar_map),
-                  IO::scalar_property<float>("quality", scalar_map));
+    IO::write_PLY(out, indices, np, scalar_property("scalar_" + name), scalar_property("quality"));
   else if (colors)
-    IO::write_PLY(out, indices, np, IO::color_property(color_map));
+    IO::write_PLY(out, indices, np, color_property());
   else
     IO::write_PLY(out, indices, np);
   report.end_stage();
