@@ -16,8 +16,8 @@ namespace cli {
 namespace {
 
 /// The direction to show at each point: the field's, unit length, or the normal where the file has no field.
-std::vector<Vector> shown_directions(const Point_set& points, const std::string& in) {
-  const auto field = field_directions(points);
+std::vector<Vector> shown_directions(const Point_set& points, const std::optional<std::vector<dirfield::Vector>>& field,
+                                     const std::string& in) {
   if (!field && !points.has_normal_map())
     throw dirfield::Invalid_input(in + ": no field (dx dy dz) and no normals to export");
   std::vector<Vector> out;
@@ -40,7 +40,8 @@ int run_export(const Arguments& args) {
   const std::string in = args.positional[0];
   Point_set points;
   read_point_set_with_properties(in, points);
-  const std::vector<Vector> directions = shown_directions(points, in);
+  const auto field = field_directions(points);
+  const std::vector<Vector> directions = shown_directions(points, field, in);
   std::vector<float> scalar;
   const std::string name = args.text("scalar");
   if (!name.empty()) {
@@ -74,7 +75,7 @@ int run_export(const Arguments& args) {
   else
     IO::write_PLY(out, indices, np);
   report.end_stage();
-  std::cout << "export: " << points.size() << " points, the " << (field_directions(points) ? "field" : "normals")
+  std::cout << "export: " << points.size() << " points, the " << (field ? "field" : "normals")
             << " as normals" << (name.empty() ? "" : ", " + name + " as scalar_" + name)
             << (colors ? ", colors" : "") << '\n';
   finish(report, args, threads, points.size());

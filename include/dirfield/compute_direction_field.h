@@ -306,9 +306,7 @@ Direction_field_result compute_direction_field(PointRange& points,
     result.initialization = initialize_directions(points, result.graph, result.field, steps_np);
     if (method != Field_method::wavefront_relaxation) {
       // No wavefront: dist is still Eq. 1's, the graph distance from the initially directed points.
-      std::vector<std::uint8_t> seeds(result.graph.number_of_vertices());
-      for (Neighborhood_graph::Vertex v = 0; v != seeds.size(); ++v) seeds[v] = result.field.is_directed(v);
-      result.propagation.dist = internal::seed_distances(result.graph, seeds);
+      result.propagation.dist = internal::seed_distances(result.graph, internal::directed_vertices(result.field));
     }
     if (method == Field_method::smoothest) {
       clock.start("smoothest_field");

@@ -87,6 +87,13 @@ inline Vertex_heap make_vertex_heap(Large_vector<double>& key, Index_array& inde
                      Heap_index_map{index_in_heap.data()});
 }
 
+/// The wavefront's seeds: 1 for every vertex that already has a direction.
+inline std::vector<std::uint8_t> directed_vertices(const Direction_field& field) {
+  std::vector<std::uint8_t> out(field.size(), 0);
+  for (Neighborhood_graph::Vertex v = 0; v != out.size(); ++v) out[v] = field.is_directed(v) ? 1 : 0;
+  return out;
+}
+
 /// Eq. 1: the shortest-path distance through the graph from the nearest seed (Dijkstra).
 inline Large_vector<double> seed_distances(const Neighborhood_graph& graph, const std::vector<std::uint8_t>& is_seed) {
   using Vertex = Neighborhood_graph::Vertex;
@@ -227,8 +234,7 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   // Dijkstra's relaxation from a settled vertex (Eq. 1), for every settled vertex, resolved or not. With the
   // graph order the key is that distance (so dist is exact, with decrease-key); with the geodesic order dist
   // is computed first, and the key of a border vertex is its smoothed distance.
-  std::vector<std::uint8_t> is_seed(n, 0);
-  for (Vertex v = 0; v != n; ++v) is_seed[v] = field.is_directed(v) ? 1 : 0;
+  const std::vector<std::uint8_t> is_seed = internal::directed_vertices(field);
   internal::Edge_weights weights;
   auto compute_weights = [&] {
     weights = internal::edge_weights<ConcurrencyTag>(graph, field, graph.radius(), min_cos);
