@@ -1,6 +1,6 @@
 // Surfaces and streamlines: MLS and jet projection on the unit sphere, field sampling, streamlines along the
 // meridians of a harmonically guided field, the integrators' convergence on the sphere's circles of
-// latitude, and polar coordinates on the sphere and on a plane.
+// latitude, and polar coordinates on the sphere and on a plane (with the callback while every point is traced).
 #include "field_support.h"
 
 #include <dirfield/Field_sampler.h>
@@ -270,18 +270,37 @@ TEST_CASE("surface: polar coordinates on the sphere are colatitude and longitude
   }
 }
 
-TEST_CASE("surface: on a plane around a source, r is the distance to the center", "[surface][polar]") {
-  // A 2 x 2 square of random samples around a source at its center; the field points away from it.
+namespace {
+
+/// `count` random samples of the 2 x 2 square z = 0 about the origin, normals +z.
+std::vector<Point_with_normal> square_samples(int count) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> u(-1, 1);
   std::vector<Point_with_normal> plane;
-  for (int i = 0; i != 8000; ++i) plane.emplace_back(test::Point(u(rng), u(rng), 0), test::Vector(0, 0, 1));
-  const auto graph = dirfield::build_neighborhood_graph(plane, params::point_map(pm));
-  auto field = dirfield::make_direction_field(plane, graph, params::point_map(pm).normal_map(nm));
-  const std::vector<dirfield::Discontinuity> source = {dirfield::Discontinuity::source(test::Point(0, 0, 0), 0.1)};
-  dirfield::initialize_directions(plane, graph, field, params::discontinuities(source));
-  dirfield::propagate_directions(graph, field);
-  dirfield::relax_directions(graph, field);
+  for (int i = 0; i != count; ++i) plane.emplace_back(test::Point(u(rng), u(rng), 0), test::Vector(0, 0, 1));
+  return plane;
+}
+
+/// A square of random samples around a source at its center; the field points away from it.
+struct Source_plane {
+  explicit Source_plane(int count) : samples(square_samples(count)) {
+    dirfield::initialize_directions(samples, graph, field, params::discontinuities(source));
+    dirfield::propagate_directions(graph, field);
+    dirfield::relax_directions(graph, field);
+  }
+  std::vector<Point_with_normal> samples;
+  dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  dirfield::Direction_field field = dirfield::make_direction_field(samples, graph, params::point_map(pm).normal_map(nm));
+  std::vector<dirfield::Discontinuity> source = {dirfield::Discontinuity::source(test::Point(0, 0, 0), 0.1)};
+};
+
+}  // namespace
+
+TEST_CASE("surface: on a plane around a source, r is the distance to the center", "[surface][polar]") {
+  const Source_plane plane(8000);
+  const auto& graph = plane.graph;
+  const auto& field = plane.field;
+  const auto& source = plane.source;
   const auto polar = dirfield::polar_parameterization(graph, dirfield::Field_sampler(graph, field),
                                                       dirfield::MLS_projection(graph, field.normals()),
                                                       params::discontinuities(source).step_length(graph.radius() / 2));
@@ -300,6 +319,43 @@ TEST_CASE("surface: on a plane around a source, r is the distance to the center"
        << theta_error / double(m) * 180 / M_PI << " deg");
   CHECK(error / double(m) <= 0.005);
   CHECK(polar.without_sink == graph.number_of_vertices());  // there is no sink
+}
+
+TEST_CASE("surface: tracing every point, the callback sees the progress and can stop it", "[surface][polar]") {
+  const Source_plane plane(3000);
+  const std::size_t n = plane.graph.number_of_vertices();
+  const dirfield::Field_sampler sample(plane.graph, plane.field);
+  const dirfield::MLS_projection project(plane.graph, plane.field.normals());
+  const auto options = params::discontinuities(plane.source)
+                           .step_length(plane.graph.radius() / 2)
+                           .polar_method(dirfield::Polar_method::trace_every_point);
+  std::vector<double> stopping, going_on;
+  const auto stopped = dirfield::polar_parameterization(plane.graph, sample, project, options.callback([&](double p) {
+    stopping.push_back(p);
+    return stopping.size() < 3;
+  }));
+  const auto full = dirfield::polar_parameterization(plane.graph, sample, project, options.callback([&](double p) {
+    going_on.push_back(p);
+    return true;
+  }));
+  const auto silent = dirfield::polar_parameterization(plane.graph, sample, project, options);
+  CHECK(stopped.cancelled);
+  CHECK(stopping.size() == 3);
+  CHECK(stopped.traced_points < n / 2);
+  CHECK(stopped.without_source > n / 2);  // the vertices not reached have none
+  CHECK_FALSE(full.cancelled);
+  CHECK(full.traced_points == n);
+  CHECK(going_on.size() > 3);
+  CHECK(std::is_sorted(going_on.begin(), going_on.end()));
+  for (const auto* seen : {&stopping, &going_on})
+    for (const double p : *seen) {
+      CHECK(p >= 0);
+      CHECK(p <= 1);
+    }
+  // Asking the callback does not change what is traced.
+  CHECK(std::equal(full.source.begin(), full.source.end(), silent.source.begin(), silent.source.end()));
+  CHECK(std::equal(full.r.begin(), full.r.end(), silent.r.begin(), silent.r.end()));
+  CHECK(std::equal(full.theta.begin(), full.theta.end(), silent.theta.begin(), silent.theta.end()));
 }
 
 TEST_CASE("surface: iso-contours around the north pole are circles of latitude, written as OBJ", "[surface][contours]") {

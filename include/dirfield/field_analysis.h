@@ -31,6 +31,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace dirfield {
@@ -88,6 +90,172 @@ double smoothness_energy(const Neighborhood_graph& graph, const Direction_field&
   });
   return sums.energy();
 }
+
+/// What every stage of `find_singularities` reads: the graph and the field, how a neighbor's direction is
+/// brought into a point's tangent plane, and the least cosine between the normals of points that count as
+/// neighbors. Measures the field's turning along loops of points.
+struct Field_turning {
+  using Vertex = Neighborhood_graph::Vertex;
+  const Neighborhood_graph& graph;
+  const Direction_field& field;
+  Estimate_options options;
+  double min_cos;
+
+  /// The field's turning, in units of 1/N, along `loop` (points in counter-clockwise order about `center`),
+  /// with every direction brought into the center's tangent plane; false if a point has no direction.
+  bool turning_index(Vertex center, const std::vector<Vertex>& loop, double& index) const {
+    const int N = field.symmetry();
+    const Frame frame(field.normal(center));
+    double turning = 0;
+    Planar previous;
+    for (std::size_t i = 0; i <= loop.size(); ++i) {
+      const Vertex w = loop[i % loop.size()];
+      if (!field.is_directed(w)) return false;
+      const Planar z = neighbor_power(field, frame, center, w, field.direction(w), options);
+      if (z.squared_length() == 0) return false;
+      if (i > 0) turning += wrap_angle(std::atan2(z.y, z.x) - std::atan2(previous.y, previous.x));
+      previous = z;
+    }
+    index = std::round(turning / (2 * M_PI)) / N;
+    return true;
+  }
+
+  /// Whether the field cannot turn around any ring of v's neighbors: every one on v's sheet (the umbrella's
+  /// candidates) is directed and its N-th power, in v's frame, within a quarter turn of v's own. A closed
+  /// loop through values confined to an open half-plane winds zero times, so the umbrella need not be built.
+  bool surely_regular(Vertex v) const {
+    const Frame frame(field.normal(v));
+    const Planar own = neighbor_power(field, frame, v, v, field.direction(v), options);
+    for (const Vertex w : graph.neighbors(v)) {
+      if (!same_sheet(field.normal(v), field.normal(w), graph.point(w) - graph.point(v), min_cos)) continue;
+      if (!field.is_directed(w)) return false;
+      const Planar z = neighbor_power(field, frame, v, w, field.direction(w), options);
+      if (!(z.x * own.x + z.y * own.y > 0)) return false;
+    }
+    return true;
+  }
+};
+
+/// Stage 1, the observers: per point, the turning around its umbrella's ring (0 where the field surely does
+/// not turn, where the point has no direction, and on the border of the cloud, which is not tested).
+template <class ConcurrencyTag>
+std::vector<double> ring_indices(const Field_turning& turning) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const Neighborhood_graph& graph = turning.graph;
+  const Direction_field& field = turning.field;
+  std::vector<double> ring_index(graph.number_of_vertices(), 0.);
+  for_each_block<ConcurrencyTag>(graph.number_of_vertices(), 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+    Umbrella_builder builder(turning.min_cos);
+    std::vector<Vertex> ring;
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto v = Vertex(i);
+      if (!field.is_directed(v) || turning.surely_regular(v)) continue;
+      bool closed;
+      const auto& umbrella = builder.build(graph, field, v, closed);
+      if (!closed || umbrella.size() < 3) continue;  // a border of the cloud: not tested
+      ring.clear();
+      for (const auto& t : umbrella) ring.push_back(t.a);
+      double index;
+      if (turning.turning_index(v, ring, index)) ring_index[v] = index;
+    }
+  });
+  return ring_index;
+}
+
+/// Stage 2: the observers joined to `seed` through graph edges (normals agreeing), marked in `taken`, as one
+/// singularity: at their centroid, its vertex the observer nearest it, with that observer's ring index.
+/// `extent` is the farthest observer's distance from the centroid.
+inline Singularity join_observers(const Field_turning& turning, const std::vector<double>& ring_index,
+                                  Neighborhood_graph::Vertex seed, std::vector<std::uint8_t>& taken, double& extent) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const Neighborhood_graph& graph = turning.graph;
+  Singularity s;
+  s.vertices.push_back(seed);
+  taken[seed] = 1;
+  for (std::size_t head = 0; head != s.vertices.size(); ++head)
+    for (const Vertex w : graph.neighbors(s.vertices[head]))
+      if (!taken[w] && ring_index[w] != 0 &&
+          turning.field.normal(s.vertices[head]) * turning.field.normal(w) >= turning.min_cos) {
+        taken[w] = 1;
+        s.vertices.push_back(w);
+      }
+  double x = 0, y = 0, z = 0;
+  for (const Vertex v : s.vertices) {
+    x += graph.point(v).x();
+    y += graph.point(v).y();
+    z += graph.point(v).z();
+  }
+  const double m = double(s.vertices.size());
+  s.position = Point(x / m, y / m, z / m);
+  const auto distance = [&](Vertex v) { return std::sqrt(CGAL::squared_distance(graph.point(v), s.position)); };
+  extent = 0;
+  for (const Vertex v : s.vertices) extent = std::max(extent, distance(v));
+  s.vertex = *std::min_element(s.vertices.begin(), s.vertices.end(),
+                               [&](Vertex p, Vertex q) { return distance(p) < distance(q); });
+  s.index = ring_index[s.vertex];
+  return s;
+}
+
+/// Stage 3: a singularity's index measured again on a loop of points around it, with the scratch space the
+/// loops share (the points' marks are kept from one loop to the next).
+class Singularity_loops {
+ public:
+  using Vertex = Neighborhood_graph::Vertex;
+
+  explicit Singularity_loops(const Field_turning& turning)
+      : turning_(turning), visited_(turning.graph.number_of_vertices(), 0) {}
+
+  /// The turning along a loop between a quarter and three quarters of a radius h beyond `extent` (the loop
+  /// is then out of the noise at the singularity, and a pair of opposite ones closer than that cancels), or
+  /// where that does not close, between an eighth and three eighths; where neither closes (a border, a part
+  /// of the shape thinner than the loop), the ring index stands.
+  void measure(Singularity& s, double extent) {
+    const double h = turning_.graph.radius();
+    double loop_index;
+    s.measured_on_loop = loop_turning(s, extent + h / 4, extent + 3 * h / 4, loop_index) ||
+                         loop_turning(s, extent + h / 8, extent + 3 * h / 8, loop_index);
+    if (s.measured_on_loop) s.index = loop_index;
+  }
+
+ private:
+  /// The turning along the loop of points at distances in [inner, outer] from s.position, reached from s's
+  /// points through the graph, in angular order about s.position; false if gaps wider than a quarter turn
+  /// leave it open.
+  bool loop_turning(const Singularity& s, double inner, double outer, double& index) {
+    const Neighborhood_graph& graph = turning_.graph;
+    const Direction_field& field = turning_.field;
+    ++visit_;
+    const Frame frame(field.normal(s.vertex));
+    reached_.assign(s.vertices.begin(), s.vertices.end());
+    for (const Vertex v : reached_) visited_[v] = visit_;
+    angles_.clear();
+    for (std::size_t head = 0; head != reached_.size(); ++head)
+      for (const Vertex w : graph.neighbors(reached_[head])) {
+        if (visited_[w] == visit_ || field.normal(s.vertex) * field.normal(w) < turning_.min_cos) continue;
+        visited_[w] = visit_;
+        const double d = std::sqrt(CGAL::squared_distance(graph.point(w), s.position));
+        if (d > outer) continue;
+        reached_.push_back(w);
+        if (d < inner) continue;
+        const Planar p = frame.coordinates(graph.point(w) - s.position);
+        angles_.push_back({std::atan2(p.y, p.x), w});
+      }
+    if (angles_.size() < 4) return false;
+    std::sort(angles_.begin(), angles_.end());
+    double widest_gap = angles_.front().first + 2 * M_PI - angles_.back().first;
+    for (std::size_t i = 1; i < angles_.size(); ++i) widest_gap = std::max(widest_gap, angles_[i].first - angles_[i - 1].first);
+    if (widest_gap > M_PI / 2) return false;
+    loop_.clear();
+    for (const auto& a : angles_) loop_.push_back(a.second);
+    return turning_.turning_index(s.vertex, loop_, index);
+  }
+
+  const Field_turning& turning_;
+  std::vector<std::size_t> visited_;  ///< per point: the last loop that reached it
+  std::size_t visit_ = 0;             ///< the current loop
+  std::vector<Vertex> reached_, loop_;
+  std::vector<std::pair<double, Vertex>> angles_;
+};
 
 }  // namespace internal
 
@@ -162,134 +330,22 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
 std::vector<Singularity> find_singularities(const Neighborhood_graph& graph, const Direction_field& field,
                                             const NamedParameters& np = parameters::default_values()) {
   using Vertex = Neighborhood_graph::Vertex;
-  const std::size_t n = graph.number_of_vertices();
-  const double min_cos = internal::normal_agreement_cos(np);
-  const internal::Estimate_options options{field.symmetry(), parameters::value_or(np, internal_np::transport_directions, true)};
-  const int N = field.symmetry();
-  const double h = graph.radius();
-
-  // The field's turning, in units of 1/N, along `loop` (points in counter-clockwise order about `center`),
-  // with every direction brought into the center's tangent plane; false if a point has no direction.
-  const auto turning_index = [&](Vertex center, const std::vector<Vertex>& loop, double& index) {
-    const internal::Frame frame(field.normal(center));
-    double turning = 0;
-    internal::Planar previous;
-    for (std::size_t i = 0; i <= loop.size(); ++i) {
-      const Vertex w = loop[i % loop.size()];
-      if (!field.is_directed(w)) return false;
-      const internal::Planar z = internal::neighbor_power(field, frame, center, w, field.direction(w), options);
-      if (z.squared_length() == 0) return false;
-      if (i > 0) turning += internal::wrap_angle(std::atan2(z.y, z.x) - std::atan2(previous.y, previous.x));
-      previous = z;
-    }
-    index = std::round(turning / (2 * M_PI)) / N;
-    return true;
-  };
-
-  // The turning along the loop of points at distances in [inner, outer] from s.position, reached from s's
-  // points through the graph, in angular order about s.position; false if gaps wider than a quarter turn
-  // leave it open.
-  std::vector<std::size_t> visited(n, 0);
-  std::size_t visit = 0;  // marks the points reached by the current call
-  std::vector<Vertex> reached, loop;
-  std::vector<std::pair<double, Vertex>> angles;
-  const auto turning_on_loop = [&](const Singularity& s, double inner, double outer, double& index) {
-    ++visit;
-    const internal::Frame frame(field.normal(s.vertex));
-    reached.assign(s.vertices.begin(), s.vertices.end());
-    for (const Vertex v : reached) visited[v] = visit;
-    angles.clear();
-    for (std::size_t head = 0; head != reached.size(); ++head)
-      for (const Vertex w : graph.neighbors(reached[head])) {
-        if (visited[w] == visit || field.normal(s.vertex) * field.normal(w) < min_cos) continue;
-        visited[w] = visit;
-        const double d = std::sqrt(CGAL::squared_distance(graph.point(w), s.position));
-        if (d > outer) continue;
-        reached.push_back(w);
-        if (d < inner) continue;
-        const internal::Planar p = frame.coordinates(graph.point(w) - s.position);
-        angles.push_back({std::atan2(p.y, p.x), w});
-      }
-    if (angles.size() < 4) return false;
-    std::sort(angles.begin(), angles.end());
-    double widest_gap = angles.front().first + 2 * M_PI - angles.back().first;
-    for (std::size_t i = 1; i < angles.size(); ++i) widest_gap = std::max(widest_gap, angles[i].first - angles[i - 1].first);
-    if (widest_gap > M_PI / 2) return false;
-    loop.clear();
-    for (const auto& a : angles) loop.push_back(a.second);
-    return turning_index(s.vertex, loop, index);
-  };
-
-  // Whether the field cannot turn around any ring of v's neighbors: every one on v's sheet (the umbrella's
-  // candidates) is directed and its N-th power, in v's frame, within a quarter turn of v's own. A closed loop
-  // through values confined to an open half-plane winds zero times, so the umbrella need not be built.
-  const auto surely_regular = [&](Vertex v) {
-    const internal::Frame frame(field.normal(v));
-    const internal::Planar own = internal::neighbor_power(field, frame, v, v, field.direction(v), options);
-    for (const Vertex w : graph.neighbors(v)) {
-      if (!internal::same_sheet(field.normal(v), field.normal(w), graph.point(w) - graph.point(v), min_cos)) continue;
-      if (!field.is_directed(w)) return false;
-      const internal::Planar z = internal::neighbor_power(field, frame, v, w, field.direction(w), options);
-      if (!(z.x * own.x + z.y * own.y > 0)) return false;
-    }
-    return true;
-  };
-
+  const internal::Field_turning turning{
+      graph, field,
+      internal::Estimate_options{field.symmetry(), parameters::value_or(np, internal_np::transport_directions, true)},
+      internal::normal_agreement_cos(np)};
   // 1. Observers: the points whose umbrella's ring the field turns around.
-  std::vector<double> ring_index(n, 0.);
-  internal::for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
-    internal::Umbrella_builder builder(min_cos);
-    std::vector<Vertex> ring;
-    for (std::size_t i = begin; i != end; ++i) {
-      const auto v = Vertex(i);
-      if (!field.is_directed(v) || surely_regular(v)) continue;
-      bool closed;
-      const auto& umbrella = builder.build(graph, field, v, closed);
-      if (!closed || umbrella.size() < 3) continue;  // a border of the cloud: not tested
-      ring.clear();
-      for (const auto& t : umbrella) ring.push_back(t.a);
-      double index;
-      if (turning_index(v, ring, index)) ring_index[v] = index;
-    }
-  });
-
+  const std::vector<double> ring_index = internal::ring_indices<ConcurrencyTag>(turning);
   // 2. Observers joined by graph edges (normals agreeing) see one singularity, or a few within a radius:
-  // 3. its index is the turning along a loop of points around them all, between a quarter and three quarters
-  // of a radius beyond the farthest (the loop is then out of the noise at the singularity, and a pair of
-  // opposite ones closer than that cancels). Where no such loop closes (a border, a part of the shape
-  // thinner than the loop), the ring index of the observer nearest their centroid stands.
+  // 3. its index is the turning along a loop of points around them all (`Singularity_loops::measure`).
   std::vector<Singularity> out;
-  std::vector<std::uint8_t> taken(n, 0);
-  for (Vertex seed = 0; seed != n; ++seed) {
+  std::vector<std::uint8_t> taken(graph.number_of_vertices(), 0);
+  internal::Singularity_loops loops(turning);
+  for (Vertex seed = 0; seed != graph.number_of_vertices(); ++seed) {
     if (ring_index[seed] == 0 || taken[seed]) continue;
-    Singularity s;
-    s.vertices.push_back(seed);
-    taken[seed] = 1;
-    for (std::size_t head = 0; head != s.vertices.size(); ++head)
-      for (const Vertex w : graph.neighbors(s.vertices[head]))
-        if (!taken[w] && ring_index[w] != 0 && field.normal(s.vertices[head]) * field.normal(w) >= min_cos) {
-          taken[w] = 1;
-          s.vertices.push_back(w);
-        }
-    double x = 0, y = 0, z = 0;
-    for (const Vertex v : s.vertices) {
-      x += graph.point(v).x();
-      y += graph.point(v).y();
-      z += graph.point(v).z();
-    }
-    const double m = double(s.vertices.size());
-    s.position = Point(x / m, y / m, z / m);
-    const auto distance = [&](Vertex v) { return std::sqrt(CGAL::squared_distance(graph.point(v), s.position)); };
-    double extent = 0;
-    for (const Vertex v : s.vertices) extent = std::max(extent, distance(v));
-    s.vertex = *std::min_element(s.vertices.begin(), s.vertices.end(),
-                                 [&](Vertex p, Vertex q) { return distance(p) < distance(q); });
-    s.index = ring_index[s.vertex];
-
-    double loop_index;
-    s.measured_on_loop = turning_on_loop(s, extent + h / 4, extent + 3 * h / 4, loop_index) ||
-                         turning_on_loop(s, extent + h / 8, extent + 3 * h / 8, loop_index);
-    if (s.measured_on_loop) s.index = loop_index;
+    double extent;
+    Singularity s = internal::join_observers(turning, ring_index, seed, taken, extent);
+    loops.measure(s, extent);
     if (s.index != 0) out.push_back(std::move(s));
   }
   return out;

@@ -67,6 +67,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace dirfield {
@@ -123,6 +124,213 @@ constexpr double search_variance_share = 0.5;
 /// The largest exemplar `synthesize_texture` takes: its similarity sets hold 3 N^2 floats per pixel, and
 /// the exhaustive search costs a pass over all pixels per point.
 constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
+
+namespace internal {
+
+/// The named parameters of `synthesize_texture`, read and checked against their ranges (the texel spacing
+/// once its default is known), and the exemplar's size checked against `maximum_exemplar_pixels`.
+struct Texture_options {
+  int size;                 ///< N: `texture_neighborhood`
+  int which;                ///< `texture_direction`
+  Texture_search search;
+  int passes;               ///< `refinement_passes`
+  int similar_count;        ///< `coherence_candidates`
+  int searched_count;       ///< `pca_candidates`
+  double sigma;             ///< `color_deviation`
+  double texel_spacing;     ///< 0: the default
+  std::uint64_t seed;
+};
+
+template <class NamedParameters>
+Texture_options texture_options(const Direction_field& field, const IO::Image& exemplar, const NamedParameters& np) {
+  using parameters::value_or;
+  Texture_options o;
+  o.size = value_or(np, internal_np::texture_neighborhood, 7);
+  if (o.size < 3 || o.size > 31 || o.size % 2 == 0)
+    throw Invalid_input("texture_neighborhood must be odd, from 3 to 31, not " + std::to_string(o.size));
+  o.which = value_or(np, internal_np::texture_direction, 0);
+  if (o.which < 0 || o.which >= field.symmetry())
+    throw Invalid_input("texture_direction must be from 0 to " + std::to_string(field.symmetry() - 1) + " for a field of symmetry " +
+                        std::to_string(field.symmetry()) + ", not " + std::to_string(o.which));
+  o.search = value_or(np, internal_np::texture_search, Texture_search::accelerated);
+  o.passes = value_or(np, internal_np::refinement_passes, o.search == Texture_search::accelerated ? 2 : 0);
+  if (o.passes < 0 || o.passes > 100) throw Invalid_input("refinement_passes must be from 0 to 100, not " + std::to_string(o.passes));
+  o.similar_count = value_or(np, internal_np::coherence_candidates, 4);
+  if (o.similar_count < 0 || o.similar_count > 64)
+    throw Invalid_input("coherence_candidates must be from 0 to 64, not " + std::to_string(o.similar_count));
+  o.searched_count = value_or(np, internal_np::pca_candidates, 4);
+  if (o.searched_count < 0 || o.searched_count > 64)
+    throw Invalid_input("pca_candidates must be from 0 to 64, not " + std::to_string(o.searched_count));
+  o.sigma = value_or(np, internal_np::color_deviation, 0.02);
+  if (!(o.sigma > 0 && o.sigma <= 1)) throw Invalid_input("color_deviation must be in (0, 1], not " + std::to_string(o.sigma));
+  if (std::size_t(exemplar.width) * std::size_t(exemplar.height) > maximum_exemplar_pixels)
+    throw Invalid_input("texture exemplar of " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height) +
+                        " pixels: at most " + std::to_string(maximum_exemplar_pixels) + " (crop or scale it)");
+  o.texel_spacing = value_or(np, internal_np::texel_spacing, 0.);
+  o.seed = value_or(np, CGAL::internal_np::random_seed, 0u);
+  return o;
+}
+
+/// The callback's view of the passes: the first pass and each refinement pass count alike. Once the callback
+/// has asked to stop it is not called again, and every later question is answered with stop.
+class Texture_progress {
+ public:
+  Texture_progress(std::function<bool(double)> callback, std::size_t vertices, int passes)
+      : callback_(std::move(callback)), vertices_(vertices), passes_(passes) {}
+
+  /// Whether to go on, `done` vertices into pass `pass` (0: the first pass).
+  bool keep_going(int pass, std::size_t done) {
+    if (callback_ && !cancelled_ &&
+        !callback_((pass + double(done) / double(std::max<std::size_t>(vertices_, 1))) / (passes_ + 1)))
+      cancelled_ = true;
+    return !cancelled_;
+  }
+  bool cancelled() const { return cancelled_; }
+
+ private:
+  std::function<bool(double)> callback_;
+  std::size_t vertices_;
+  int passes_;  ///< the refinement passes
+  bool cancelled_ = false;
+};
+
+/// Wall-clock seconds since `t`.
+inline double seconds_since(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+}
+
+/// The accelerated search's analysis of the exemplar, made once for all passes: its windows reduced by PCA
+/// in a kd-tree, their similarity sets, and the matching error above which the first pass searches the whole
+/// exemplar (see `search_threshold_factor`). Nothing for the exhaustive search, which compares every window.
+struct Exemplar_analysis {
+  std::optional<Window_pca> pca;
+  Similarity_sets similar;
+  double search_threshold = 0;
+
+  template <class ConcurrencyTag>
+  void analyze(const Exemplar_torus& torus, const Texture_options& o) {
+    if (o.search != Texture_search::accelerated) return;
+    pca.emplace(torus, o.size / 2, ConcurrencyTag());
+    // At least one similar pixel each: the typical match error reads the first.
+    similar = similarity_sets<ConcurrencyTag>(torus, *pca, std::size_t(std::max(o.similar_count, 1)));
+    search_threshold = std::max(search_threshold_factor * typical_match_error(torus, o.size / 2, similar),
+                                search_variance_share * color_variance(torus));
+  }
+
+  /// The chooser every pass draws with: k-coherence where the exemplar is analyzed, else the exhaustive search.
+  Texture_chooser chooser(const Exemplar_torus& torus, const Texture_options& o) const {
+    return Texture_chooser{torus, pca ? &similar : nullptr, pca ? &*pca : nullptr, o.similar_count, o.searched_count,
+                           search_threshold, o.size, o.sigma, o.seed};
+  }
+};
+
+/// What the passes read: the graph and the field, the first pass's visiting order, every vertex's grid of
+/// neighbors, and the chooser (which holds the exemplar, N and the seed).
+struct Texture_pass_inputs {
+  const Neighborhood_graph& graph;
+  const Direction_field& field;
+  const Texture_order& order;
+  const Texture_grids& grids;
+  const Texture_chooser& chooser;
+
+  Choice_scratch make_scratch() const { return Choice_scratch(chooser.exemplar.pixels()); }
+};
+
+/// The first pass's choice for vertex v, from what the order shows it. A seed patch's center takes a random
+/// pixel and the rest of its patch the pixels of that window, laid out in the center's grid (a single seed
+/// point would give its first neighbors grids of one color, and the texture can lock into that color);
+/// every other vertex chooses from the cells whose closest point is colored already. `Tag` is the
+/// parallelism of the choice itself (the exhaustive search's comparisons).
+template <class Tag>
+void first_pass_choice(const Texture_pass_inputs& p, std::uint32_t v, Choice_scratch& local, Texture_result& result) {
+  const Exemplar_torus& torus = p.chooser.exemplar;
+  const int size = p.chooser.size;
+  const std::uint32_t center = p.order.patch_center[v];
+  if (center == v) {
+    result.source[v] = torus.random_pixel(texture_uniform(p.chooser.seed, 0, v));
+    ++local.random_choices;
+  } else if (center != no_cell) {
+    Planar f{0, 0};
+    Flattening(p.graph.point(center), p.field.normal(center), result.axis[center], result.texel_spacing)(p.graph.point(v), f);
+    result.source[v] = torus.offset_pixel(result.source[center], int(std::lround(f.x)), -int(std::lround(f.y)));
+  } else {
+    // What the first pass sees: the cells whose closest point is colored already. (Filling every cell
+    // from the closest colored point would carry the front's colors 2 spacings ahead of it, and a
+    // texture so extrapolated matches best by going on unchanged: stripes widened without end.)
+    const std::uint32_t* all = p.grids.of(v);
+    local.causal.resize(std::size_t(size * size));
+    for (int c = 0; c != size * size; ++c) local.causal[std::size_t(c)] = sees(p.order, v, all[c]) ? all[c] : no_cell;
+    result.source[v] = p.chooser.choose<Tag>(v, 0, local.causal.data(), result.source, no_cell, local, result.matching_error[v]);
+  }
+}
+
+/// The first pass, in order, by levels (`texture_levels`): the vertices of a level choose in parallel, which
+/// is faster than vertex by vertex with each search split over the threads. The callback is asked before a
+/// level once another hundredth of the vertices is done; where it stops the pass, the vertices not reached
+/// keep `no_cell`.
+template <class ConcurrencyTag>
+void first_texture_pass(const Texture_pass_inputs& p, Texture_progress& progress, Texture_result& result) {
+  const std::size_t n = p.graph.number_of_vertices();
+  result.source.assign(n, no_cell);
+  result.matching_error.assign(n, 0.f);
+  const Texture_levels levels = texture_levels(p.order, p.grids);
+  Per_thread<ConcurrencyTag, Choice_scratch> scratch([&] { return p.make_scratch(); });
+  // A level of few vertices runs on this thread, its choices (the exhaustive search's) parallel inside.
+  constexpr std::size_t level_block = 4;
+  const std::size_t report_every = std::max<std::size_t>(1, n / 100);
+  for (std::size_t l = 0, done = 0, reported = 0; l + 1 < levels.start.size(); ++l) {
+    if (done >= reported) {
+      if (!progress.keep_going(0, done)) break;
+      reported = done + report_every;
+    }
+    const std::size_t begin = levels.start[l], count = levels.start[l + 1] - begin;
+    if (count < 2 * level_block) {
+      for (std::size_t k = begin; k != begin + count; ++k)
+        first_pass_choice<ConcurrencyTag>(p, levels.vertices[k], scratch.local(), result);
+    } else {
+      for_each_block<ConcurrencyTag>(count, level_block, [&](std::size_t, std::size_t first, std::size_t last) {
+        Choice_scratch& local = scratch.local();
+        for (std::size_t k = begin + first; k != begin + last; ++k)
+          first_pass_choice<CGAL::Sequential_tag>(p, levels.vertices[k], local, result);
+      });
+    }
+    done += count;
+  }
+  scratch.each([&](const Choice_scratch& local) {
+    result.searched += local.searches, result.windows_compared += local.compared, result.random_choices += local.random_choices;
+  });
+}
+
+/// The refinement passes (Wei and Levoy's multi-pass method): every vertex chooses again, in parallel, with
+/// all its neighbors as the previous pass left them. The callback is asked before each pass.
+template <class ConcurrencyTag>
+void refine_texture(const Texture_pass_inputs& p, int passes, Texture_progress& progress, Texture_result& result) {
+  const std::size_t n = p.graph.number_of_vertices();
+  for (int pass = 1; pass <= passes && progress.keep_going(pass, 0); ++pass) {
+    std::vector<std::uint32_t> next(n);
+    Per_thread<ConcurrencyTag, Choice_scratch> scratch([&] { return p.make_scratch(); });
+    for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
+      Choice_scratch& local = scratch.local();
+      for (std::size_t v = begin; v != end; ++v)
+        next[v] = p.chooser.choose<CGAL::Sequential_tag>(v, pass, p.grids.of(v), result.source, result.source[v], local,
+                                                         result.matching_error[v]);
+    });
+    scratch.each([&](const Choice_scratch& local) { result.windows_compared += local.compared; });
+    result.source.swap(next);
+  }
+}
+
+/// Every vertex's color, its exemplar pixel's.
+inline void texture_colors(const IO::Image& exemplar, Texture_result& result) {
+  result.color.resize(result.source.size());
+  for (std::size_t v = 0; v != result.source.size(); ++v) {
+    const std::uint8_t* c = exemplar.pixel(int(result.source[v] % std::uint32_t(exemplar.width)),
+                                           int(result.source[v] / std::uint32_t(exemplar.width)));
+    result.color[v] = {c[0], c[1], c[2]};
+  }
+}
+
+}  // namespace internal
 
 /// Synthesizes a texture on the graph's vertices from an exemplar, oriented by the field (see the header
 /// comment for the method).
@@ -201,45 +409,17 @@ constexpr std::size_t maximum_exemplar_pixels = 1 << 20;
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class NamedParameters = parameters::Default_named_parameters>
 Texture_result synthesize_texture(const Neighborhood_graph& graph, const Direction_field& field, const IO::Image& exemplar,
                                   const NamedParameters& np = parameters::default_values()) {
-  using parameters::value_or;
   const std::size_t n = graph.number_of_vertices();
   if (field.size() != n) throw Invalid_input("synthesize_texture: the field has " + std::to_string(field.size()) +
                                              " vertices, the graph " + std::to_string(n));
-  const int size = value_or(np, internal_np::texture_neighborhood, 7);
-  if (size < 3 || size > 31 || size % 2 == 0)
-    throw Invalid_input("texture_neighborhood must be odd, from 3 to 31, not " + std::to_string(size));
-  const int which = value_or(np, internal_np::texture_direction, 0);
-  if (which < 0 || which >= field.symmetry())
-    throw Invalid_input("texture_direction must be from 0 to " + std::to_string(field.symmetry() - 1) + " for a field of symmetry " +
-                        std::to_string(field.symmetry()) + ", not " + std::to_string(which));
-  const Texture_search search = value_or(np, internal_np::texture_search, Texture_search::accelerated);
-  const int passes = value_or(np, internal_np::refinement_passes, search == Texture_search::accelerated ? 2 : 0);
-  if (passes < 0 || passes > 100) throw Invalid_input("refinement_passes must be from 0 to 100, not " + std::to_string(passes));
-  const int similar_count = value_or(np, internal_np::coherence_candidates, 4);
-  if (similar_count < 0 || similar_count > 64)
-    throw Invalid_input("coherence_candidates must be from 0 to 64, not " + std::to_string(similar_count));
-  const int searched_count = value_or(np, internal_np::pca_candidates, 4);
-  if (searched_count < 0 || searched_count > 64)
-    throw Invalid_input("pca_candidates must be from 0 to 64, not " + std::to_string(searched_count));
-  const double sigma = value_or(np, internal_np::color_deviation, 0.02);
-  if (!(sigma > 0 && sigma <= 1)) throw Invalid_input("color_deviation must be in (0, 1], not " + std::to_string(sigma));
-  if (std::size_t(exemplar.width) * std::size_t(exemplar.height) > maximum_exemplar_pixels)
-    throw Invalid_input("texture exemplar of " + std::to_string(exemplar.width) + " x " + std::to_string(exemplar.height) +
-                        " pixels: at most " + std::to_string(maximum_exemplar_pixels) + " (crop or scale it)");
-  const std::uint64_t seed = value_or(np, CGAL::internal_np::random_seed, 0u);
-  const internal::Exemplar_torus torus(exemplar, size / 2);
+  const internal::Texture_options options = internal::texture_options(field, exemplar, np);
+  const internal::Exemplar_torus torus(exemplar, options.size / 2);
 
   Texture_result result;
-  const std::function<bool(double)> callback = parameters::progress_callback(np);
-  // The first pass and each refinement pass count alike; false once the callback asked to stop.
-  const auto keep_going = [&](int pass, std::size_t done) {
-    if (callback && !result.cancelled && !callback((pass + double(done) / double(std::max<std::size_t>(n, 1))) / (passes + 1)))
-      result.cancelled = true;
-    return !result.cancelled;
-  };
-  result.neighborhood = size;
-  result.passes = 1 + passes;
-  result.texel_spacing = value_or(np, internal_np::texel_spacing, 0.);
+  internal::Texture_progress progress(parameters::progress_callback(np), n, options.passes);
+  result.neighborhood = options.size;
+  result.passes = 1 + options.passes;
+  result.texel_spacing = options.texel_spacing;
   if (n == 0) return result;
   const internal::Point_tree tree(graph.points(), ConcurrencyTag());
   if (result.texel_spacing == 0)
@@ -247,108 +427,29 @@ Texture_result synthesize_texture(const Neighborhood_graph& graph, const Directi
   if (!(result.texel_spacing > 0 && std::isfinite(result.texel_spacing)))
     throw Invalid_input("texel_spacing must be positive and finite, not " + std::to_string(result.texel_spacing));
 
+  // Setup: the visiting order, the axes, every vertex's grid and (accelerated) the exemplar's analysis.
   const auto start = std::chrono::steady_clock::now();
-  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
-  };
-  const internal::Texture_order order = internal::texture_order(graph, tree, (size / 2) * result.texel_spacing, seed);
+  const internal::Texture_order order =
+      internal::texture_order(graph, tree, (options.size / 2) * result.texel_spacing, options.seed);
   result.seeds = order.seeds;
-  result.undirected = internal::texture_axes(graph, field, order, which, result.axis);
-  const auto grids = internal::texture_grids<ConcurrencyTag>(graph, tree, field, result.axis, size, result.texel_spacing);
-  std::optional<internal::Window_pca> pca;
-  internal::Similarity_sets similar;
-  double search_threshold = 0;
+  result.undirected = internal::texture_axes(graph, field, order, options.which, result.axis);
+  const auto grids = internal::texture_grids<ConcurrencyTag>(graph, tree, field, result.axis, options.size, result.texel_spacing);
+  internal::Exemplar_analysis analysis;
   const auto analysis_start = std::chrono::steady_clock::now();
-  if (search == Texture_search::accelerated) {
-    pca.emplace(torus, size / 2, ConcurrencyTag());
-    // At least one similar pixel each: the typical match error reads the first.
-    similar = internal::similarity_sets<ConcurrencyTag>(torus, *pca, std::size_t(std::max(similar_count, 1)));
-    search_threshold = std::max(search_threshold_factor * internal::typical_match_error(torus, size / 2, similar),
-                                search_variance_share * internal::color_variance(torus));
-  }
-  result.analysis_seconds = seconds_since(analysis_start);
-  const internal::Texture_chooser chooser{torus, pca ? &similar : nullptr, pca ? &*pca : nullptr, similar_count, searched_count,
-                                          search_threshold, size, sigma, seed};
+  analysis.analyze<ConcurrencyTag>(torus, options);
+  result.analysis_seconds = internal::seconds_since(analysis_start);
+  const internal::Texture_chooser chooser = analysis.chooser(torus, options);
+  result.setup_seconds = internal::seconds_since(start);
 
-  result.setup_seconds = seconds_since(start);
   const auto search_start = std::chrono::steady_clock::now();
-
-  // The first pass, in order: each seed patch is a copy of the window at a random pixel, laid out in its
-  // center's grid (a single seed point would give its first neighbors grids of one color, and the texture
-  // can lock into that color); then each vertex sees the ones before it. By levels (texture_levels): the
-  // vertices of a level choose in parallel, which is faster than vertex by vertex with each search split
-  // over the threads.
-  result.source.assign(n, internal::no_cell);
-  result.matching_error.assign(n, 0.f);
-  const auto make_scratch = [&] { return internal::Choice_scratch(torus.pixels()); };
-  {
-    const internal::Texture_levels levels = internal::texture_levels(order, grids);
-    internal::Per_thread<ConcurrencyTag, internal::Choice_scratch> scratch(make_scratch);
-    // A level of few vertices runs on this thread, its choices (the exhaustive search's) parallel inside.
-    constexpr std::size_t level_block = 4;
-    const auto visit = [&](auto tag, std::uint32_t v, internal::Choice_scratch& local) {
-      const std::uint32_t center = order.patch_center[v];
-      if (center == v) {
-        result.source[v] = torus.random_pixel(internal::texture_uniform(seed, 0, v));
-        ++local.random_choices;
-      } else if (center != internal::no_cell) {
-        internal::Planar f{0, 0};
-        internal::Flattening(graph.point(center), field.normal(center), result.axis[center], result.texel_spacing)(graph.point(v), f);
-        result.source[v] = torus.offset_pixel(result.source[center], int(std::lround(f.x)), -int(std::lround(f.y)));
-      } else {
-        // What the first pass sees: the cells whose closest point is colored already. (Filling every cell
-        // from the closest colored point would carry the front's colors 2 spacings ahead of it, and a
-        // texture so extrapolated matches best by going on unchanged: stripes widened without end.)
-        const std::uint32_t* all = grids.of(v);
-        local.causal.resize(std::size_t(size * size));
-        for (int c = 0; c != size * size; ++c)
-          local.causal[std::size_t(c)] = internal::sees(order, v, all[c]) ? all[c] : internal::no_cell;
-        result.source[v] = chooser.choose<decltype(tag)>(v, 0, local.causal.data(), result.source, internal::no_cell, local,
-                                                         result.matching_error[v]);
-      }
-    };
-    const std::size_t report_every = std::max<std::size_t>(1, n / 100);
-    for (std::size_t l = 0, done = 0, reported = 0; l + 1 < levels.start.size(); ++l) {
-      if (done >= reported) {
-        if (!keep_going(0, done)) break;
-        reported = done + report_every;
-      }
-      const std::size_t begin = levels.start[l], count = levels.start[l + 1] - begin;
-      if (count < 2 * level_block) {
-        for (std::size_t k = begin; k != begin + count; ++k) visit(ConcurrencyTag(), levels.vertices[k], scratch.local());
-      } else {
-        internal::for_each_block<ConcurrencyTag>(count, level_block, [&](std::size_t, std::size_t first, std::size_t last) {
-          internal::Choice_scratch& local = scratch.local();
-          for (std::size_t k = begin + first; k != begin + last; ++k) visit(CGAL::Sequential_tag(), levels.vertices[k], local);
-        });
-      }
-      done += count;
-    }
-    scratch.each([&](const internal::Choice_scratch& local) {
-      result.searched += local.searches, result.windows_compared += local.compared, result.random_choices += local.random_choices;
-    });
-  }
-  // Refinement: every vertex again, with all its neighbors as the previous pass left them.
-  for (int pass = 1; pass <= passes && keep_going(pass, 0); ++pass) {
-    std::vector<std::uint32_t> next(n);
-    internal::Per_thread<ConcurrencyTag, internal::Choice_scratch> scratch(make_scratch);
-    internal::for_each_block<ConcurrencyTag>(n, 256, [&](std::size_t, std::size_t begin, std::size_t end) {
-      internal::Choice_scratch& local = scratch.local();
-      for (std::size_t v = begin; v != end; ++v)
-        next[v] = chooser.choose<CGAL::Sequential_tag>(v, pass, grids.of(v), result.source, result.source[v], local, result.matching_error[v]);
-    });
-    scratch.each([&](const internal::Choice_scratch& local) { result.windows_compared += local.compared; });
-    result.source.swap(next);
-  }
-  result.search_seconds = seconds_since(search_start);
+  const internal::Texture_pass_inputs inputs{graph, field, order, grids, chooser};
+  internal::first_texture_pass<ConcurrencyTag>(inputs, progress, result);
+  internal::refine_texture<ConcurrencyTag>(inputs, options.passes, progress, result);
+  result.search_seconds = internal::seconds_since(search_start);
+  result.cancelled = progress.cancelled();
   if (result.cancelled)  // stopped in the first pass: the vertices not reached take the exemplar's first pixel
     std::replace(result.source.begin(), result.source.end(), internal::no_cell, std::uint32_t(0));
-  result.color.resize(n);
-  for (std::size_t v = 0; v != n; ++v) {
-    const std::uint8_t* c = exemplar.pixel(int(result.source[v] % std::uint32_t(exemplar.width)),
-                                           int(result.source[v] / std::uint32_t(exemplar.width)));
-    result.color[v] = {c[0], c[1], c[2]};
-  }
+  internal::texture_colors(exemplar, result);
   return result;
 }
 
