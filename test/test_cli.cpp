@@ -336,6 +336,8 @@ TEST_CASE("cli: field options and their errors", "[cli][errors]") {
            {"--guide-weight 1", "needs --guide", 2},
            {"--guide curvature --guide-weight -1", "out of range", 2},
            {"--guide harmonic --source 0,0,1,0.2", "at least one source and one sink", 1},
+           {"--guide harmonic --source 0,0,1,0.2 --sink 0,0,-1,0.2 --directions " + dir + "/good.txt",
+            "cannot take --directions", 2},
        }) {
     INFO(c.options);
     const Run r = run("field " + in + " " + out + " " + c.options, dir);

@@ -141,7 +141,7 @@ Field_setup parse_field_options(const Arguments& args, std::size_t points, const
   setup.guide_weight = args.real("guide-weight", dirfield::default_guide_weight, 0, 1e6);
   if (args.has("guide-weight") && setup.guide == Field_setup::Guide::none)
     throw Usage_error("--guide-weight needs --guide curvature or --guide harmonic");
-  if (setup.guide == Field_setup::Guide::harmonic && !setup.directions.empty())
+  if (setup.guide == Field_setup::Guide::harmonic && args.has("directions"))
     throw Usage_error("--guide harmonic comes from the sources and sinks alone; it cannot take --directions");
   if (args.has("directions")) read_directions(args.text("directions"), points, setup);
   return setup;
