@@ -2,13 +2,13 @@
 # Installs the Debian packages dirfield builds with (nothing is vendored or downloaded from elsewhere).
 # As root it runs apt-get; otherwise it prints the command and stops.
 #   scripts/install-deps.sh [--bench | --fuzz | --docs]
-#     --bench: also gnuplot, for scripts/bench.sh's plot; --fuzz: clang and its libFuzzer runtime, for
-#     scripts/fuzz.sh; --docs: doxygen, for scripts/docs.sh
+#     --bench: also gnuplot and GNU time, for scripts/bench.sh's plot and peak memory; --fuzz: clang and
+#     its libFuzzer runtime, for scripts/fuzz.sh; --docs: doxygen, for scripts/docs.sh
 set -euo pipefail
 packages=(build-essential cmake libcgal-dev libeigen3-dev libboost-graph-dev libtbb-dev catch2 libbenchmark-dev
-          libpng-dev ccache python3-meshio)
+          libpng-dev ccache python3-meshio pybind11-dev python3-dev python3-numpy python3-pytest python3-matplotlib)
 case "${1:-}" in
-  --bench) packages+=(gnuplot-nox) ;;
+  --bench) packages+=(gnuplot-nox time) ;;
   --fuzz) packages+=(clang libclang-rt-14-dev) ;;
   --docs) packages+=(doxygen) ;;
   "") ;;

@@ -1,0 +1,31 @@
+"""dirfield: smooth tangent direction fields over point clouds (Alexa, Klug, Stoll 2003).
+
+Points and vectors are (N, 3) numpy arrays (float64 or float32, any memory layout); results are new numpy
+arrays in the order of the input points. Long calls release the GIL, take ``threads=`` and ``progress=``,
+and raise KeyboardInterrupt on Ctrl-C.
+
+    points, normals = dirfield.read_points("bunny.ply")
+    field = dirfield.direction_field(points, normals, sources=[((0, 0, 1), 0.1)], sinks=[((0, 0, -1), 0.1)],
+                                     guide="harmonic")
+    field.directions            # (N, 3) unit tangent directions
+    dirfield.find_singularities(field).positions
+"""
+from ._dirfield import (
+    Field,
+    Singularities,
+    __version__,
+    direction_field,
+    estimate_normals,
+    find_singularities,
+    read_points,
+)
+
+__all__ = [
+    "Field",
+    "Singularities",
+    "__version__",
+    "direction_field",
+    "estimate_normals",
+    "find_singularities",
+    "read_points",
+]
