@@ -8,7 +8,8 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 bash scripts/install-deps.sh --bench
-bash scripts/build.sh graph_build field polar map texture scaling corpus corpus_fields commands
+bash scripts/build.sh graph_build field polar map texture scaling corpus corpus_fields commands dirfield_cli \
+  dirfield_python
 mkdir -p build/bench doc/images
 : > build/bench/results.jsonl
 quick=false
@@ -16,6 +17,9 @@ for arg in "$@"; do [ "$arg" = --quick ] && quick=true; done
 for b in graph_build field polar map texture commands; do
   build/release/benchmark/$b "$@" | tee -a build/bench/results.jsonl
 done
+# The Python module against the program, on the same inputs and options.
+/usr/bin/python3 benchmark/python_overhead.py --cli build/release/examples/dirfield/dirfield \
+  --python build/release/python --data build/data "$@" | tee -a build/bench/results.jsonl
 # Texture synthesis with other exemplars, over random seeds, and with exemplars whose windows repeat.
 if ! $quick; then
   for mode in --patterns --seeds --repeats; do

@@ -1138,6 +1138,28 @@ def scaling_section(results, doc, scaling_tsv):
                    + f" bytes per point on `{BENCH}field`'s inputs (above).")
 
 
+def python_section(results, doc):
+    command = ("/usr/bin/python3 benchmark/python_overhead.py --cli build/release/examples/dirfield/dirfield "
+               "--python build/release/python --data build/data")
+    doc.append("## Python")
+    rows = results.bench("python")
+    if not rows:
+        doc.append(missing(command))
+        return
+    doc.append(
+        f"`{command}`: the module's `direction_field` against the program's `dirfield field` on the same file "
+        "and options, 2 threads, medians of three runs each in its own process: the program's computing stages "
+        "(all but reading, writing and its singularity count) against the module's call, and each process's "
+        "peak resident memory (the module's includes the interpreter and numpy). The bunny: harmonic guidance, "
+        "normals estimated; the sphere: normals given, a source and a sink at the poles. "
+        "`python/tests/test_field.py` checks that both give the same numbers.")
+    doc.append(table(
+        ["input", "program", "module", "module / program", "program peak", "module peak", "module / program"],
+        [[r["input"], secs(r["program_seconds"]), secs(r["module_seconds"]), ratio(r["module_over_program"], 3),
+          sig(r["program_peak_mib"]) + " MiB", sig(r["module_peak_mib"]) + " MiB",
+          ratio(r["module_peak_over_program"], 3)] for r in rows]))
+
+
 def robustness_section(doc):
     doc.append("## Robustness")
     doc.append("\n".join([
@@ -1185,6 +1207,7 @@ def main():
     map_section(results, doc)
     texture_section(results, doc)
     scaling_section(results, doc, os.path.abspath(args.scaling))
+    python_section(results, doc)
     robustness_section(doc)
     text = "\n\n".join(doc) + "\n"
     with open(args.output, "w", encoding="utf-8") as f:
