@@ -13,7 +13,7 @@ BUNNY_SOURCE = ((-0.33, 0.296, 0.13), 0.05)
 BUNNY_SINK = ((-0.26, -0.49, 0.0), 0.05)
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def cli():
     """The dirfield program of the same build, run with a list of arguments."""
     program = os.environ.get("DIRFIELD_CLI")
@@ -26,7 +26,7 @@ def cli():
     return run
 
 
-@pytest.fixture(scope="session")
+@pytest.fixture(scope="module")
 def bunny():
     if not BUNNY.exists():
         pytest.skip(f"{BUNNY} is missing (scripts/get-data.sh)")
