@@ -37,27 +37,10 @@ dirfield::Polar_coordinates harmonic_coordinates(Point_cloud& cloud, const Field
   const auto np = params::point_map(cloud.point_map()).discontinuities(ds);
   dirfield::initialize_directions(cloud.indices, run.graph, run.field, np.guide(std::cref(harmonic.potential.guide)));
   const std::size_t n = run.graph.number_of_vertices();
-  const int source_index = ds[0].kind == dirfield::Discontinuity::Kind::source ? 0 : 1;
-  const dirfield::Discontinuity& source = ds[std::size_t(source_index)];
-  std::vector<std::uint8_t> directed(n), in_source(n);
-  for (Vertex v = 0; v != n; ++v) {
-    directed[v] = run.field.is_constrained(v);
-    in_source[v] = CGAL::squared_distance(run.graph.point(v), source.center) <= source.radius * source.radius;
-  }
+  std::vector<std::uint8_t> directed(n);
+  for (Vertex v = 0; v != n; ++v) directed[v] = run.field.is_constrained(v);
   run.propagation.dist = dirfield::internal::seed_distances(run.graph, directed);
-  const auto from_source = dirfield::internal::seed_distances(run.graph, in_source);
-  dirfield::Polar_coordinates polar;
-  polar.r.resize(n);
-  polar.theta.resize(n);
-  polar.t.resize(n);
-  polar.source.assign(n, source_index);
-  polar.sink.assign(n, 1 - source_index);
-  for (Vertex v = 0; v != n; ++v) {
-    polar.r[v] = float(in_source[v] ? std::sqrt(CGAL::squared_distance(run.graph.point(v), source.center))
-                                    : source.radius + from_source[v]);
-    polar.theta[v] = float(harmonic.angle.theta[v]);
-    polar.t[v] = float(harmonic.t[v]);
-  }
+  dirfield::Polar_coordinates polar = about_input(cloud, [&] { return dirfield::harmonic_polar_coordinates(run.graph, harmonic, ds); });
   run.harmonic = std::move(harmonic.potential);
   return polar;
 }

@@ -17,7 +17,10 @@
 #include <dirfield/area_balanced_potential.h>
 #include <dirfield/harmonic_angle.h>
 #include <dirfield/harmonic_guidance.h>
+#include <dirfield/Polar_coordinates.h>
+#include <dirfield/propagate_directions.h>
 
+#include <cmath>
 #include <vector>
 
 namespace dirfield {
@@ -92,6 +95,44 @@ template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
 Harmonic_polar harmonic_polar(const Neighborhood_graph& graph, const Direction_field& field,
                               const NamedParameters& np = parameters::default_values()) {
   return internal::harmonic_coordinates<ConcurrencyTag>(graph, field, np, true);
+}
+
+/// Harmonic polar coordinates in the form `polar_parameterization` gives traced ones: theta and t of
+/// `polar`, and r the length of the shortest path through the graph from the source's disc plus its radius
+/// (inside the disc, the distance to the center); every vertex joins the one source to the one sink.
+///
+/// \param graph the graph \param polar what `harmonic_polar` returned on `graph`
+/// \param discontinuities the one source and one sink `polar` was computed with (in either order)
+/// \returns per vertex (graph order): r, theta, t, and the indices in `discontinuities` of the source and
+///   the sink
+/// \throws Invalid_input if `discontinuities` is not one source and one sink, or `polar` is not of `graph`
+inline Polar_coordinates harmonic_polar_coordinates(const Neighborhood_graph& graph, const Harmonic_polar& polar,
+                                                    const std::vector<Discontinuity>& discontinuities) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
+  if (discontinuities.size() != 2 || discontinuities[0].kind == discontinuities[1].kind)
+    throw Invalid_input("harmonic_polar_coordinates: needs exactly one source and one sink");
+  if (polar.t.size() != n || polar.angle.theta.size() != n)
+    throw Invalid_input("harmonic_polar_coordinates: the coordinates and the graph differ in size");
+  const int source_index = discontinuities[0].kind == Discontinuity::Kind::source ? 0 : 1;
+  const Discontinuity& source = discontinuities[std::size_t(source_index)];
+  std::vector<std::uint8_t> in_source(n);
+  for (Vertex v = 0; v != n; ++v)
+    in_source[v] = CGAL::squared_distance(graph.point(v), source.center) <= source.radius * source.radius;
+  const Large_vector<double> from_source = internal::seed_distances(graph, in_source);
+  Polar_coordinates out;
+  out.r.resize(n);
+  out.theta.resize(n);
+  out.t.resize(n);
+  out.source.assign(n, source_index);
+  out.sink.assign(n, 1 - source_index);
+  for (Vertex v = 0; v != n; ++v) {
+    out.r[v] = float(in_source[v] ? std::sqrt(CGAL::squared_distance(graph.point(v), source.center))
+                                  : source.radius + from_source[v]);
+    out.theta[v] = float(polar.angle.theta[v]);
+    out.t[v] = float(polar.t[v]);
+  }
+  return out;
 }
 
 }  // namespace dirfield
