@@ -25,6 +25,10 @@ if(DIRFIELD_BUILD_TESTS AND BUILD_TESTING AND DIRFIELD_BUILD_EXAMPLES)
   # The pytest suite, against the build tree's module and program.
   add_test(NAME python_tests
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_tests PROPERTIES ENVIRONMENT
+  # The example scripts, on the data.
+  add_test(NAME python_example_sparse_directions
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/sparse_directions.py
+                   ${DIRFIELD_DATA_DIR}/meshes/bunny00.off ${CMAKE_CURRENT_BINARY_DIR}/sparse_directions.png)
+  set_tests_properties(python_tests python_example_sparse_directions PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DIRFIELD_CLI=$<TARGET_FILE:dirfield_cli>;DIRFIELD_DATA_DIR=${DIRFIELD_DATA_DIR}")
 endif()

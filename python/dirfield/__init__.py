@@ -12,20 +12,24 @@ and raise KeyboardInterrupt on Ctrl-C.
 """
 from ._dirfield import (
     Field,
+    Polar,
     Singularities,
     __version__,
     direction_field,
     estimate_normals,
     find_singularities,
+    polar_coordinates,
     read_points,
 )
 
 __all__ = [
     "Field",
+    "Polar",
     "Singularities",
     "__version__",
     "direction_field",
     "estimate_normals",
     "find_singularities",
+    "polar_coordinates",
     "read_points",
 ]

@@ -14,6 +14,8 @@
 #include <dirfield/errors.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/field_analysis.h>
+#include <dirfield/harmonic_polar.h>
+#include <dirfield/initial_directions.h>
 #include <dirfield/version.h>
 
 #include <CGAL/property_map.h>
@@ -236,6 +238,56 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
   return field;
 }
 
+/// Polar coordinates about one source and one sink, with the field they come with.
+struct Polar {
+  Field field;
+  dirfield::Polar_coordinates coordinates;
+};
+
+/// Harmonic polar coordinates as `dirfield polar` computes them with one source and one sink: normals
+/// (given or estimated), the graph, `harmonic_polar`, the field along the potential's gradient,
+/// `harmonic_polar_coordinates`.
+Polar polar_coordinates(const py::object& points, const py::object& normals, const py::sequence& sources,
+                        const py::sequence& sinks, std::optional<double> radius, const std::string& orientation,
+                        long threads, const py::object& progress) {
+  const Rows3 rows(points, "points");
+  const std::size_t n = rows.size();
+  Polar out;
+  auto& ds = out.field.discontinuities;
+  add_discontinuities(sources, dirfield::Discontinuity::Kind::source, "sources", ds);
+  add_discontinuities(sinks, dirfield::Discontinuity::Kind::sink, "sinks", ds);
+  if (ds.size() != 2 || ds[0].kind == ds[1].kind)
+    throw py::value_error("polar_coordinates: needs exactly one source and one sink");
+  if (radius && !(*radius > 0)) throw py::value_error("radius: expected a positive length");
+  std::vector<Vector> normal = normals_of(normals, n);
+  const auto indices = row_indices(n);
+  const auto np = params::point_map(Row_point_map{&rows}).normal_map(CGAL::make_property_map(normal));
+  Long_call call(progress, threads);
+  const auto step = call.stage();
+  dirfield::Direction_field_result& run = out.field.run;
+  out.coordinates = call.run([&] {
+    step("normals");
+    run.normals = normals.is_none() ? dirfield::estimate_normals(indices, np.normal_orientation(orientation_choice(orientation)))
+                                    : dirfield::prepare_normals(indices, np);
+    step("graph");
+    run.graph = radius ? dirfield::build_neighborhood_graph(indices, np.neighbor_radius(*radius))
+                       : dirfield::build_neighborhood_graph(indices, np);
+    run.field = dirfield::make_direction_field(indices, run.graph, np.symmetry_order(1));
+    step("harmonic_polar");
+    dirfield::Harmonic_polar harmonic = dirfield::harmonic_polar(run.graph, run.field, params::discontinuities(ds));
+    step("directions");
+    dirfield::initialize_directions(indices, run.graph, run.field,
+                                    params::point_map(Row_point_map{&rows}).discontinuities(ds).guide(std::cref(harmonic.potential.guide)));
+    std::vector<std::uint8_t> constrained(n);
+    for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) constrained[v] = run.field.is_constrained(v);
+    run.propagation.dist = dirfield::internal::seed_distances(run.graph, constrained);
+    dirfield::Polar_coordinates coordinates = dirfield::harmonic_polar_coordinates(run.graph, harmonic, ds);
+    run.harmonic = std::move(harmonic.potential);
+    return coordinates;
+  });
+  return out;
+}
+
 /// What `find_singularities` found, as arrays.
 struct Singularities {
   py::array_t<double> positions;  // (M, 3)
@@ -332,6 +384,19 @@ void bind_field(py::module_& m) {
           },
           "the steps in the order they ran, each with its wall-clock time in seconds");
 
+  py::class_<Polar>(m, "Polar", "Polar coordinates about one source and one sink (see polar_coordinates).")
+      .def("__len__", [](const Polar& p) { return p.field.size(); })
+      .def_readonly("field", &Polar::field, "the Field along the potential's gradient (with its potential)")
+      .def_property_readonly(
+          "r", [](const Polar& p) { return column_array<float>(p.field.size(), p.field.by_input([&](auto v) { return p.coordinates.r[v]; })); },
+          "(N,) float32: the distance from the source (the graph's shortest path from its disc plus its radius)")
+      .def_property_readonly(
+          "theta", [](const Polar& p) { return column_array<float>(p.field.size(), p.field.by_input([&](auto v) { return p.coordinates.theta[v]; })); },
+          "(N,) float32: the angle about the source in [0, 2 pi), counter-clockwise about the outward normal")
+      .def_property_readonly(
+          "t", [](const Polar& p) { return column_array<float>(p.field.size(), p.field.by_input([&](auto v) { return p.coordinates.t[v]; })); },
+          "(N,) float32: from 0 at the source to 1 at the sink, about the share of the area below the point");
+
   py::class_<Singularities>(m, "Singularities", "The singularities of a field (see find_singularities).")
       .def("__len__", [](const Singularities& s) { return s.points.size(); })
       .def_readonly("positions", &Singularities::positions, "(M, 3) float64: where each lies")
@@ -410,6 +475,13 @@ PYBIND11_MODULE(_dirfield, m) {
       "  an exception it raises stops the call. Ctrl-C raises KeyboardInterrupt.\n"
       "Returns a Field: directions, normals, dist, constrained, potential, ... per input point in input order.\n"
       "Raises ValueError for bad arguments or arrays, MemoryError when the graph would not fit.");
+  m.def("polar_coordinates", &polar_coordinates, "points"_a, "normals"_a = py::none(), py::kw_only(),
+        "sources"_a = py::tuple(), "sinks"_a = py::tuple(), "radius"_a = py::none(), "orientation"_a = "global",
+        "threads"_a = 0, "progress"_a = py::none(),
+        "Harmonic polar coordinates about one source and one sink (two sparse solves, no streamline traced).\n\n"
+        "points, normals, sources, sinks, radius, orientation, threads, progress: as in direction_field; exactly\n"
+        "one source and one sink. Returns a Polar: r, theta, t per input point, and the field (the\n"
+        "potential's gradient) as a Field.");
   m.def("find_singularities", &find_singularities, "field"_a, py::kw_only(), "threads"_a = 0,
         "Finds the singularities of a field: where its turning around a small loop is not zero.\n\n"
         "Returns a Singularities: positions (M, 3), indices (M,), the points around each, the count not at a\n"
