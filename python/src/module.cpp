@@ -139,18 +139,32 @@ py::array_t<double> estimate_normals(const py::object& points, unsigned neighbor
 
 /// A computed field, with the graph it lives on (for further calls) and what each step reported.
 struct Field {
+  using Vertex = dirfield::Neighborhood_graph::Vertex;
   dirfield::Direction_field_result run;
   std::vector<dirfield::Discontinuity> discontinuities;
-  dirfield::Field_method method = dirfield::Field_method::wavefront_relaxation;
 
   std::size_t size() const { return run.graph.number_of_vertices(); }
-  /// Row i of the result: input point i, graph vertex v.
+  /// An (N, 3) array in input order, row i = per_vertex(v) for the graph vertex v of input point i.
   template <class F>
-  auto by_input(F&& per_vertex) const {
-    std::vector<dirfield::Neighborhood_graph::Vertex> vertex(size());
-    for (dirfield::Neighborhood_graph::Vertex v = 0; v != size(); ++v) vertex[run.graph.input_index(v)] = v;
-    return [vertex = std::move(vertex), per_vertex](std::size_t i) { return per_vertex(vertex[i]); };
+  py::array_t<double> rows(F&& per_vertex) const {
+    return rows_array(size(), [&](std::size_t i) { return per_vertex(vertex_of_input()[i]); });
   }
+  /// An (N,) array of T in input order, the same way.
+  template <class T, class F>
+  py::array_t<T> column(F&& per_vertex) const {
+    return column_array<T>(size(), [&](std::size_t i) { return per_vertex(vertex_of_input()[i]); });
+  }
+
+ private:
+  /// Per input point, its graph vertex: built at the first array asked for (the graph does not change).
+  const std::vector<Vertex>& vertex_of_input() const {
+    if (vertex_of_input_.size() != size()) {
+      vertex_of_input_.resize(size());
+      for (Vertex v = 0; v != size(); ++v) vertex_of_input_[run.graph.input_index(v)] = v;
+    }
+    return vertex_of_input_;
+  }
+  mutable std::vector<Vertex> vertex_of_input_;
 };
 
 struct Field_options {
@@ -201,7 +215,7 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
   Field field;
   add_discontinuities(o.sources, dirfield::Discontinuity::Kind::source, "sources", field.discontinuities);
   add_discontinuities(o.sinks, dirfield::Discontinuity::Kind::sink, "sinks", field.discontinuities);
-  field.method = choice<dirfield::Field_method>("method", o.method, {{"wavefront", dirfield::Field_method::wavefront_relaxation},
+  const auto method = choice<dirfield::Field_method>("method", o.method, {{"wavefront", dirfield::Field_method::wavefront_relaxation},
                                                                      {"multiresolution", dirfield::Field_method::multiresolution},
                                                                      {"smoothest", dirfield::Field_method::smoothest}});
   const auto guidance = choice<dirfield::Guidance>(
@@ -227,7 +241,7 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
                       .random_seed(o.random_seed)
                       .guidance(guidance)
                       .guide_weight(o.guide_weight)
-                      .field_method(field.method)
+                      .field_method(method)
                       .number_of_iterations(int(o.passes))
                       .callback(call.progress())
                       .stage_callback(call.stage());
@@ -327,6 +341,11 @@ void register_errors(py::module_& m) {
   (void)m;
 }
 
+/// A Polar's property: one of its coordinates, per input point.
+auto polar_column(dirfield::Large_vector<float> dirfield::Polar_coordinates::*coordinate) {
+  return [coordinate](const Polar& p) { return p.field.column<float>([&](auto v) { return (p.coordinates.*coordinate)[v]; }); };
+}
+
 void bind_field(py::module_& m) {
   py::class_<Field>(m, "Field", "A direction field on a point cloud, with its neighborhood graph (see direction_field).")
       .def("__len__", &Field::size)
@@ -336,22 +355,22 @@ void bind_field(py::module_& m) {
                     std::to_string(f.run.field.symmetry()) + ", h = " + std::to_string(f.run.graph.radius()) + ">";
            })
       .def_property_readonly(
-          "directions", [](const Field& f) { return rows_array(f.size(), f.by_input([&](auto v) { return f.run.field.direction(v); })); },
+          "directions", [](const Field& f) { return f.rows([&](auto v) { return f.run.field.direction(v); }); },
           "(N, 3) float64: per input point its unit tangent direction (the representative one of the symmetry's)")
       .def_property_readonly(
-          "normals", [](const Field& f) { return rows_array(f.size(), f.by_input([&](auto v) { return f.run.field.normal(v); })); },
+          "normals", [](const Field& f) { return f.rows([&](auto v) { return f.run.field.normal(v); }); },
           "(N, 3) float64: the unit normals the field was computed with (the given ones normalized, or estimated)")
       .def_property_readonly(
-          "dist", [](const Field& f) { return column_array<double>(f.size(), f.by_input([&](auto v) { return f.run.propagation.dist[v]; })); },
+          "dist", [](const Field& f) { return f.column<double>([&](auto v) { return f.run.propagation.dist[v]; }); },
           "(N,) float64: Eq. 1's graph distance from the initially directed points, in the points' length unit")
       .def_property_readonly(
-          "constrained", [](const Field& f) { return column_array<bool>(f.size(), f.by_input([&](auto v) { return f.run.field.is_constrained(v); })); },
+          "constrained", [](const Field& f) { return f.column<bool>([&](auto v) { return f.run.field.is_constrained(v); }); },
           "(N,) bool: whether the point kept its initial direction")
       .def_property_readonly(
           "potential",
           [](const Field& f) -> py::object {
             if (!f.run.harmonic) return py::none();
-            return column_array<double>(f.size(), f.by_input([&](auto v) { return f.run.harmonic->potential[v]; }));
+            return f.column<double>([&](auto v) { return f.run.harmonic->potential[v]; });
           },
           "(N,) float64 with guide='harmonic': the harmonic potential, 0 on the sources and 1 on the sinks; else None")
       .def_property_readonly(
@@ -359,8 +378,8 @@ void bind_field(py::module_& m) {
           [](const Field& f) -> py::object {
             if (!f.run.curvatures) return py::none();
             const auto& c = *f.run.curvatures;
-            return py::make_tuple(column_array<double>(f.size(), f.by_input([&](auto v) { return c.k1[v]; })),
-                                  column_array<double>(f.size(), f.by_input([&](auto v) { return c.k2[v]; })));
+            return py::make_tuple(f.column<double>([&](auto v) { return c.k1[v]; }),
+                                  f.column<double>([&](auto v) { return c.k2[v]; }));
           },
           "(k1, k2), two (N,) float64 arrays, with guide='curvature' (in inverse length units); else None")
       .def_property_readonly("radius", [](const Field& f) { return f.run.graph.radius(); },
@@ -387,15 +406,12 @@ void bind_field(py::module_& m) {
   py::class_<Polar>(m, "Polar", "Polar coordinates about one source and one sink (see polar_coordinates).")
       .def("__len__", [](const Polar& p) { return p.field.size(); })
       .def_readonly("field", &Polar::field, "the Field along the potential's gradient (with its potential)")
-      .def_property_readonly(
-          "r", [](const Polar& p) { return column_array<float>(p.field.size(), p.field.by_input([&](auto v) { return p.coordinates.r[v]; })); },
-          "(N,) float32: the distance from the source (the graph's shortest path from its disc plus its radius)")
-      .def_property_readonly(
-          "theta", [](const Polar& p) { return column_array<float>(p.field.size(), p.field.by_input([&](auto v) { return p.coordinates.theta[v]; })); },
-          "(N,) float32: the angle about the source in [0, 2 pi), counter-clockwise about the outward normal")
-      .def_property_readonly(
-          "t", [](const Polar& p) { return column_array<float>(p.field.size(), p.field.by_input([&](auto v) { return p.coordinates.t[v]; })); },
-          "(N,) float32: from 0 at the source to 1 at the sink, about the share of the area below the point");
+      .def_property_readonly("r", polar_column(&dirfield::Polar_coordinates::r),
+                             "(N,) float32: the distance from the source (the graph's shortest path from its disc plus its radius)")
+      .def_property_readonly("theta", polar_column(&dirfield::Polar_coordinates::theta),
+                             "(N,) float32: the angle about the source in [0, 2 pi), counter-clockwise about the outward normal")
+      .def_property_readonly("t", polar_column(&dirfield::Polar_coordinates::t),
+                             "(N,) float32: from 0 at the source to 1 at the sink, about the share of the area below the point");
 
   py::class_<Singularities>(m, "Singularities", "The singularities of a field (see find_singularities).")
       .def("__len__", [](const Singularities& s) { return s.points.size(); })
