@@ -1,6 +1,6 @@
 # The Python module `dirfield`: the package in dirfield/ and its compiled part `dirfield._dirfield`, laid out
 # in the build tree as installed, so that PYTHONPATH=<build>/python imports it.
-pybind11_add_module(dirfield_python MODULE NO_EXTRAS src/module.cpp)
+pybind11_add_module(dirfield_python MODULE NO_EXTRAS src/module.cpp src/map.cpp)
 set_target_properties(dirfield_python PROPERTIES
   OUTPUT_NAME _dirfield
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/dirfield
@@ -29,6 +29,9 @@ if(DIRFIELD_BUILD_TESTS AND BUILD_TESTING AND DIRFIELD_BUILD_EXAMPLES)
   add_test(NAME python_example_sparse_directions
            COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/sparse_directions.py
                    ${DIRFIELD_DATA_DIR}/meshes/bunny00.off ${CMAKE_CURRENT_BINARY_DIR}/sparse_directions.png)
-  set_tests_properties(python_tests python_example_sparse_directions PROPERTIES ENVIRONMENT
+  add_test(NAME python_example_bunny_to_sphere
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/examples/bunny_to_sphere.py
+                   ${DIRFIELD_DATA_DIR}/meshes/bunny00.off ${CMAKE_CURRENT_BINARY_DIR}/bunny_to_sphere.png)
+  set_tests_properties(python_tests python_example_sparse_directions python_example_bunny_to_sphere PROPERTIES ENVIRONMENT
     "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};DIRFIELD_CLI=$<TARGET_FILE:dirfield_cli>;DIRFIELD_DATA_DIR=${DIRFIELD_DATA_DIR}")
 endif()

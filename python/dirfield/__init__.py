@@ -12,6 +12,7 @@ and raise KeyboardInterrupt on Ctrl-C.
 """
 from ._dirfield import (
     Field,
+    Map,
     Polar,
     Singularities,
     __version__,
@@ -20,10 +21,12 @@ from ._dirfield import (
     find_singularities,
     polar_coordinates,
     read_points,
+    surface_map,
 )
 
 __all__ = [
     "Field",
+    "Map",
     "Polar",
     "Singularities",
     "__version__",
@@ -32,4 +35,5 @@ __all__ = [
     "find_singularities",
     "polar_coordinates",
     "read_points",
+    "surface_map",
 ]

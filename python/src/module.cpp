@@ -4,10 +4,9 @@
 // options give the same numbers.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
-#include "arrays.h"
+#include "bindings.h"
 #include "call.h"
-
-#include <pybind11/stl.h>
+#include "common.h"
 
 #include <dirfield/IO/read_points.h>
 #include <dirfield/compute_direction_field.h>
@@ -29,63 +28,6 @@
 
 namespace dirfield_python {
 namespace {
-
-namespace params = dirfield::parameters;
-using dirfield::Point;
-using dirfield::Vector;
-
-/// `value` looked up among `choices`; a ValueError listing them otherwise.
-template <class T>
-T choice(const std::string& name, const std::string& value, const std::map<std::string, T>& choices) {
-  const auto found = choices.find(value);
-  if (found != choices.end()) return found->second;
-  std::string names;
-  for (const auto& [key, _] : choices) names += (names.empty() ? "'" : ", '") + key + "'";
-  throw py::value_error(name + ": expected one of " + names + ", got '" + value + "'");
-}
-
-dirfield::Normal_orientation orientation_choice(const std::string& value) {
-  return choice<dirfield::Normal_orientation>(
-      "orientation", value, {{"global", dirfield::Normal_orientation::global}, {"mst", dirfield::Normal_orientation::mst}});
-}
-
-/// A point given as a sequence of three numbers.
-Point point_of(const py::handle& object, const std::string& name) {
-  const auto xyz = py::cast<std::vector<double>>(object);
-  if (xyz.size() != 3) throw py::value_error(name + ": expected three coordinates, got " + std::to_string(xyz.size()));
-  return {xyz[0], xyz[1], xyz[2]};
-}
-
-/// Sources and sinks given as sequences of (center, radius) or (center, radius, reference direction).
-void add_discontinuities(const py::sequence& given, dirfield::Discontinuity::Kind kind, const std::string& name,
-                         std::vector<dirfield::Discontinuity>& out) {
-  for (std::size_t i = 0; i != given.size(); ++i) {
-    const std::string where = name + "[" + std::to_string(i) + "]";
-    const auto entry = py::cast<py::sequence>(given[i]);
-    if (entry.size() != 2 && entry.size() != 3)
-      throw py::value_error(where + ": expected (center, radius) or (center, radius, reference)");
-    const Point center = point_of(entry[0], where + " center");
-    const double radius = py::cast<double>(entry[1]);
-    dirfield::Discontinuity d = kind == dirfield::Discontinuity::Kind::source ? dirfield::Discontinuity::source(center, radius)
-                                                                            : dirfield::Discontinuity::sink(center, radius);
-    if (entry.size() == 3) {
-      const Point r = point_of(entry[2], where + " reference");
-      d = d.with_reference(Vector(r.x(), r.y(), r.z()));
-    }
-    out.push_back(d);
-  }
-}
-
-/// The normals to hand to the library: the given array's rows, or zeros to be estimated.
-std::vector<Vector> normals_of(const py::object& normals, std::size_t n) {
-  if (normals.is_none()) return std::vector<Vector>(n, Vector(0, 0, 0));
-  const Rows3 rows(normals, "normals");
-  if (rows.size() != n)
-    throw py::value_error("normals: expected " + std::to_string(n) + " rows (one per point), got " + std::to_string(rows.size()));
-  std::vector<Vector> out(n);
-  for (std::size_t i = 0; i != n; ++i) out[i] = rows.vector(i);
-  return out;
-}
 
 /// What the reader writes per point: its point and normal (zero when the file has none).
 struct Read_element {
@@ -136,36 +78,6 @@ py::array_t<double> estimate_normals(const py::object& points, unsigned neighbor
   call.run([&] { return dirfield::estimate_normals(indices, np); });
   return rows_array(normals.size(), [&](std::size_t i) { return normals[i]; });
 }
-
-/// A computed field, with the graph it lives on (for further calls) and what each step reported.
-struct Field {
-  using Vertex = dirfield::Neighborhood_graph::Vertex;
-  dirfield::Direction_field_result run;
-  std::vector<dirfield::Discontinuity> discontinuities;
-
-  std::size_t size() const { return run.graph.number_of_vertices(); }
-  /// An (N, 3) array in input order, row i = per_vertex(v) for the graph vertex v of input point i.
-  template <class F>
-  py::array_t<double> rows(F&& per_vertex) const {
-    return rows_array(size(), [&](std::size_t i) { return per_vertex(vertex_of_input()[i]); });
-  }
-  /// An (N,) array of T in input order, the same way.
-  template <class T, class F>
-  py::array_t<T> column(F&& per_vertex) const {
-    return column_array<T>(size(), [&](std::size_t i) { return per_vertex(vertex_of_input()[i]); });
-  }
-
- private:
-  /// Per input point, its graph vertex: built at the first array asked for (the graph does not change).
-  const std::vector<Vertex>& vertex_of_input() const {
-    if (vertex_of_input_.size() != size()) {
-      vertex_of_input_.resize(size());
-      for (Vertex v = 0; v != size(); ++v) vertex_of_input_[run.graph.input_index(v)] = v;
-    }
-    return vertex_of_input_;
-  }
-  mutable std::vector<Vertex> vertex_of_input_;
-};
 
 struct Field_options {
   py::object normals, direction_indices, directions, free;
@@ -221,7 +133,7 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
   const auto guidance = choice<dirfield::Guidance>(
       "guide", o.guide, {{"none", dirfield::Guidance::none}, {"curvature", dirfield::Guidance::curvature}, {"harmonic", dirfield::Guidance::harmonic}});
   if (o.passes < 0) throw py::value_error("passes: expected a count, got " + std::to_string(o.passes));
-  if (o.radius && !(*o.radius > 0)) throw py::value_error("radius: expected a positive length");
+  require_positive(o.radius, "radius");
   std::vector<Vector> normals = normals_of(o.normals, n), given;
   std::vector<unsigned char> constrained;
   user_directions(o, n, given, constrained);
@@ -268,25 +180,16 @@ Polar polar_coordinates(const py::object& points, const py::object& normals, con
   const std::size_t n = rows.size();
   Polar out;
   auto& ds = out.field.discontinuities;
-  add_discontinuities(sources, dirfield::Discontinuity::Kind::source, "sources", ds);
-  add_discontinuities(sinks, dirfield::Discontinuity::Kind::sink, "sinks", ds);
-  if (ds.size() != 2 || ds[0].kind == ds[1].kind)
-    throw py::value_error("polar_coordinates: needs exactly one source and one sink");
-  if (radius && !(*radius > 0)) throw py::value_error("radius: expected a positive length");
+  ds = one_source_and_sink(sources, sinks, "polar_coordinates");
+  require_positive(radius, "radius");
   std::vector<Vector> normal = normals_of(normals, n);
+  const auto how = orientation_choice(orientation);
   const auto indices = row_indices(n);
-  const auto np = params::point_map(Row_point_map{&rows}).normal_map(CGAL::make_property_map(normal));
   Long_call call(progress, threads);
   const auto step = call.stage();
   dirfield::Direction_field_result& run = out.field.run;
   out.coordinates = call.run([&] {
-    step("normals");
-    run.normals = normals.is_none() ? dirfield::estimate_normals(indices, np.normal_orientation(orientation_choice(orientation)))
-                                    : dirfield::prepare_normals(indices, np);
-    step("graph");
-    run.graph = radius ? dirfield::build_neighborhood_graph(indices, np.neighbor_radius(*radius))
-                       : dirfield::build_neighborhood_graph(indices, np);
-    run.field = dirfield::make_direction_field(indices, run.graph, np.symmetry_order(1));
+    prepare_samples(rows, std::move(normal), normals.is_none(), radius, how, step, run);
     step("harmonic_polar");
     dirfield::Harmonic_polar harmonic = dirfield::harmonic_polar(run.graph, run.field, params::discontinuities(ds));
     step("directions");
@@ -434,6 +337,7 @@ PYBIND11_MODULE(_dirfield, m) {
   m.attr("__version__") = DIRFIELD_VERSION;
   register_errors(m);
   bind_field(m);
+  bind_map(m);
 
   m.def("read_points", &read_points, "path"_a,
         "Reads a point cloud (PLY, OFF, XYZ or PWN).\n\n"

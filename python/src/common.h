@@ -1,0 +1,151 @@
+// The Python module: what its calls share. Options as Python gives them (choices by name, sources and
+// sinks as tuples, optional normals), the samples a computation starts from, and `Field`, a computed field
+// with the graph it lives on.
+//
+// SPDX-License-Identifier: GPL-3.0-or-later
+#ifndef DIRFIELD_PYTHON_COMMON_H
+#define DIRFIELD_PYTHON_COMMON_H
+
+#include "arrays.h"
+
+#include <pybind11/stl.h>
+
+#include <dirfield/compute_direction_field.h>
+#include <dirfield/estimate_normals.h>
+
+#include <CGAL/property_map.h>
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace dirfield_python {
+
+namespace params = dirfield::parameters;
+using dirfield::Point;
+using dirfield::Vector;
+
+/// `value` looked up among `choices`; a ValueError listing them otherwise.
+template <class T>
+T choice(const std::string& name, const std::string& value, const std::map<std::string, T>& choices) {
+  const auto found = choices.find(value);
+  if (found != choices.end()) return found->second;
+  std::string names;
+  for (const auto& [key, _] : choices) names += (names.empty() ? "'" : ", '") + key + "'";
+  throw py::value_error(name + ": expected one of " + names + ", got '" + value + "'");
+}
+
+inline dirfield::Normal_orientation orientation_choice(const std::string& value) {
+  return choice<dirfield::Normal_orientation>(
+      "orientation", value, {{"global", dirfield::Normal_orientation::global}, {"mst", dirfield::Normal_orientation::mst}});
+}
+
+/// A point given as a sequence of three numbers.
+inline Point point_of(const py::handle& object, const std::string& name) {
+  const auto xyz = py::cast<std::vector<double>>(object);
+  if (xyz.size() != 3) throw py::value_error(name + ": expected three coordinates, got " + std::to_string(xyz.size()));
+  return {xyz[0], xyz[1], xyz[2]};
+}
+
+/// Sources and sinks given as sequences of (center, radius) or (center, radius, reference direction).
+inline void add_discontinuities(const py::sequence& given, dirfield::Discontinuity::Kind kind, const std::string& name,
+                         std::vector<dirfield::Discontinuity>& out) {
+  for (std::size_t i = 0; i != given.size(); ++i) {
+    const std::string where = name + "[" + std::to_string(i) + "]";
+    const auto entry = py::cast<py::sequence>(given[i]);
+    if (entry.size() != 2 && entry.size() != 3)
+      throw py::value_error(where + ": expected (center, radius) or (center, radius, reference)");
+    const Point center = point_of(entry[0], where + " center");
+    const double radius = py::cast<double>(entry[1]);
+    dirfield::Discontinuity d = kind == dirfield::Discontinuity::Kind::source ? dirfield::Discontinuity::source(center, radius)
+                                                                            : dirfield::Discontinuity::sink(center, radius);
+    if (entry.size() == 3) {
+      const Point r = point_of(entry[2], where + " reference");
+      d = d.with_reference(Vector(r.x(), r.y(), r.z()));
+    }
+    out.push_back(d);
+  }
+}
+
+/// The normals to hand to the library: the given array's rows, or zeros to be estimated.
+inline std::vector<Vector> normals_of(const py::object& normals, std::size_t n) {
+  if (normals.is_none()) return std::vector<Vector>(n, Vector(0, 0, 0));
+  const Rows3 rows(normals, "normals");
+  if (rows.size() != n)
+    throw py::value_error("normals: expected " + std::to_string(n) + " rows (one per point), got " + std::to_string(rows.size()));
+  std::vector<Vector> out(n);
+  for (std::size_t i = 0; i != n; ++i) out[i] = rows.vector(i);
+  return out;
+}
+
+/// A computed field, with the graph it lives on (for further calls) and what each step reported.
+struct Field {
+  using Vertex = dirfield::Neighborhood_graph::Vertex;
+  dirfield::Direction_field_result run;
+  std::vector<dirfield::Discontinuity> discontinuities;
+
+  std::size_t size() const { return run.graph.number_of_vertices(); }
+  /// An (N, 3) array in input order, row i = per_vertex(v) for the graph vertex v of input point i.
+  template <class F>
+  py::array_t<double> rows(F&& per_vertex) const {
+    return rows_array(size(), [&](std::size_t i) { return per_vertex(vertex_of_input()[i]); });
+  }
+  /// An (N,) array of T in input order, the same way.
+  template <class T, class F>
+  py::array_t<T> column(F&& per_vertex) const {
+    return column_array<T>(size(), [&](std::size_t i) { return per_vertex(vertex_of_input()[i]); });
+  }
+
+ private:
+  /// Per input point, its graph vertex: built at the first array asked for (the graph does not change).
+  const std::vector<Vertex>& vertex_of_input() const {
+    if (vertex_of_input_.size() != size()) {
+      vertex_of_input_.resize(size());
+      for (Vertex v = 0; v != size(); ++v) vertex_of_input_[run.graph.input_index(v)] = v;
+    }
+    return vertex_of_input_;
+  }
+  mutable std::vector<Vertex> vertex_of_input_;
+};
+
+/// The samples a harmonic computation starts from, as `dirfield polar` and `dirfield map` prepare them:
+/// the normals (the given ones made unit, or estimated and oriented by `orientation`), the neighborhood
+/// graph (of radius `radius`, or the default) and an undirected field carrying the normals; `step` names
+/// each step for the progress function. `normal` holds the given normals (`normals_of`), or zeros when
+/// `estimate`. Runs without the GIL: it touches no Python object.
+inline void prepare_samples(const Rows3& rows, std::vector<Vector> normal, bool estimate, std::optional<double> radius,
+                            dirfield::Normal_orientation orientation, const std::function<void(const std::string&)>& step,
+                            dirfield::Direction_field_result& run) {
+  const auto indices = row_indices(rows.size());
+  const auto np = params::point_map(Row_point_map{&rows}).normal_map(CGAL::make_property_map(normal));
+  step("normals");
+  run.normals = estimate
+                    ? dirfield::estimate_normals(indices, np.normal_orientation(orientation))
+                    : dirfield::prepare_normals(indices, np);
+  step("graph");
+  run.graph = radius ? dirfield::build_neighborhood_graph(indices, np.neighbor_radius(*radius))
+                     : dirfield::build_neighborhood_graph(indices, np);
+  run.field = dirfield::make_direction_field(indices, run.graph, np.symmetry_order(1));
+}
+
+/// The sources and sinks of `sources` and `sinks`, which must be exactly one of each (a ValueError naming
+/// `what` otherwise).
+inline std::vector<dirfield::Discontinuity> one_source_and_sink(const py::sequence& sources, const py::sequence& sinks,
+                                                               const std::string& what) {
+  std::vector<dirfield::Discontinuity> ds;
+  add_discontinuities(sources, dirfield::Discontinuity::Kind::source, "sources", ds);
+  add_discontinuities(sinks, dirfield::Discontinuity::Kind::sink, "sinks", ds);
+  if (ds.size() != 2 || ds[0].kind == ds[1].kind) throw py::value_error(what + ": needs exactly one source and one sink");
+  return ds;
+}
+
+/// A positive length, or a ValueError naming it.
+inline void require_positive(std::optional<double> length, const std::string& name) {
+  if (length && !(*length > 0)) throw py::value_error(name + ": expected a positive length");
+}
+
+}  // namespace dirfield_python
+
+#endif  // DIRFIELD_PYTHON_COMMON_H
