@@ -338,6 +338,8 @@ PYBIND11_MODULE(_dirfield, m) {
   register_errors(m);
   bind_field(m);
   bind_map(m);
+  bind_trace(m);
+  bind_output(m);
 
   m.def("read_points", &read_points, "path"_a,
         "Reads a point cloud (PLY, OFF, XYZ or PWN).\n\n"
