@@ -1,6 +1,7 @@
 # The Python module `dirfield`: the package in dirfield/ and its compiled part `dirfield._dirfield`, laid out
 # in the build tree as installed, so that PYTHONPATH=<build>/python imports it.
-pybind11_add_module(dirfield_python MODULE NO_EXTRAS src/module.cpp src/map.cpp src/trace.cpp src/output.cpp)
+pybind11_add_module(dirfield_python MODULE NO_EXTRAS src/module.cpp src/map.cpp src/trace.cpp src/output.cpp
+                    src/texture.cpp)
 set_target_properties(dirfield_python PROPERTIES
   OUTPUT_NAME _dirfield
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/dirfield

@@ -17,6 +17,7 @@ from ._dirfield import (
     Polar,
     Singularities,
     Streamline,
+    Texture,
     __version__,
     direction_field,
     estimate_normals,
@@ -26,6 +27,7 @@ from ._dirfield import (
     read_points,
     render,
     surface_map,
+    synthesize_texture,
     trace_streamlines,
     write_ply,
 )
@@ -37,6 +39,7 @@ __all__ = [
     "Polar",
     "Singularities",
     "Streamline",
+    "Texture",
     "__version__",
     "direction_field",
     "estimate_normals",
@@ -46,6 +49,7 @@ __all__ = [
     "read_points",
     "render",
     "surface_map",
+    "synthesize_texture",
     "trace_streamlines",
     "write_ply",
 ]

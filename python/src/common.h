@@ -87,6 +87,8 @@ struct Field {
   std::vector<dirfield::Discontinuity> discontinuities;
 
   std::size_t size() const { return run.graph.number_of_vertices(); }
+  /// The graph vertex of input point i.
+  Vertex vertex(std::size_t i) const { return vertex_of_input()[i]; }
   /// An (N, 3) array in input order, row i = per_vertex(v) for the graph vertex v of input point i.
   template <class F>
   py::array_t<double> rows(F&& per_vertex) const {

@@ -340,6 +340,7 @@ PYBIND11_MODULE(_dirfield, m) {
   bind_map(m);
   bind_trace(m);
   bind_output(m);
+  bind_texture(m);
 
   m.def("read_points", &read_points, "path"_a,
         "Reads a point cloud (PLY, OFF, XYZ or PWN).\n\n"
