@@ -226,8 +226,13 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
                                              Catch::Matchers::Contains("\"points_without_sink\": 0,"));
   // With one source and one sink and nothing shaping the field: harmonic coordinates, against the sphere's own
   // (theta the longitude from the reference direction, t the area's share above, r the arc from the pole).
-  const Run harmonic_polar = run("polar " + in + " " + dir + "/hpolar.ply --source 0,0,1,0.2,1,0,0 --sink 0,0,-1,0.2", dir);
+  const Run harmonic_polar = run("polar " + in + " " + dir + "/hpolar.ply --source 0,0,1,0.2,1,0,0 --sink 0,0,-1,0.2 "
+                                 "--report " + dir + "/hpolar.json", dir);
   CHECK(harmonic_polar.exit_code == 0);
+  const std::string polar_report = slurp(dir + "/hpolar.json");
+  const std::size_t radius_at = polar_report.find("\"radius\": ");
+  REQUIRE(radius_at != std::string::npos);
+  const double h = std::stod(polar_report.substr(radius_at + 10));
   CHECK_THAT(harmonic_polar.out, Catch::Matchers::Contains("harmonic coordinates"));
   const std::string header = common + "property float potential\nproperty float r\nproperty float theta\n"
                                       "property float t\nproperty int source\nproperty int sink\nend_header\n";
@@ -235,7 +240,8 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
   REQUIRE(ply.rfind(header, 0) == 0);
   const std::size_t row_size = 3 * 8 + 6 * 4 + 1 + 5 * 4 + 2 * 4;
   REQUIRE(ply.size() == header.size() + 4000 * row_size);
-  double worst_theta = 0, worst_t = 0, worst_r = 0, worst_direction = 0;
+  double worst_theta = 0, mean_theta = 0, worst_t = 0, worst_r = 0, worst_direction = 0;
+  std::size_t away = 0;
   for (std::size_t i = 0; i != 4000; ++i) {
     const char* row = ply.data() + header.size() + i * row_size;
     double p[3];
@@ -246,17 +252,28 @@ TEST_CASE("cli: field with a symmetry and a guide", "[cli]") {
     std::memcpy(polar, row + 49, sizeof polar);
     std::memcpy(ends, row + 69, sizeof ends);
     CHECK((ends[0] == 0 && ends[1] == 1));
-    if (std::abs(p[2]) > 0.9) continue;  // beyond the discs' rims by about 0.25
     const double longitude = std::atan2(p[1], p[0]), colatitude = std::acos(std::clamp(p[2], -1., 1.));
-    worst_theta = std::max(worst_theta, std::abs(std::remainder(double(polar[3]) - longitude, 2 * M_PI)));
+    if (colatitude > 0.3 && colatitude < M_PI - 0.3) {  // where the library states the angle's accuracy
+      const double error = std::abs(std::remainder(double(polar[3]) - longitude, 2 * M_PI));
+      worst_theta = std::max(worst_theta, error);
+      mean_theta += error;
+      ++away;
+    }
+    if (std::abs(p[2]) > 0.9) continue;  // beyond the discs' rims by about 0.25
     worst_t = std::max(worst_t, std::abs(double(polar[4]) - (1 - p[2]) / 2));
     worst_r = std::max(worst_r, std::abs(double(polar[2]) - colatitude) / colatitude);
     const double ring = std::sqrt(p[0] * p[0] + p[1] * p[1]);  // the direction against the meridian's, south
     worst_direction = std::max(worst_direction, std::acos(std::clamp((d[0] * p[0] * p[2] + d[1] * p[1] * p[2] - d[2] * ring * ring) / ring, -1., 1.)));
   }
-  INFO("harmonic polar on 4000 sphere samples: worst theta error " << worst_theta * 180 / M_PI << " deg, t " << worst_t
-       << ", r " << 100 * worst_r << "%, direction " << worst_direction * 180 / M_PI << " deg");
-  CHECK(worst_theta < 1.5 * M_PI / 180);
+  REQUIRE(away > 0);
+  mean_theta /= double(away);
+  INFO("harmonic polar on 4000 sphere samples: theta error mean " << mean_theta * 180 / M_PI << " deg, worst "
+       << worst_theta * 180 / M_PI << " deg (h " << h << "), t " << worst_t << ", r " << 100 * worst_r << "%, direction "
+       << worst_direction * 180 / M_PI << " deg");
+  // The accuracy the library states for the harmonic angle (harmonic_angle.h): beyond 0.3 of the centers,
+  // a mean error of at most 0.25 degrees and a worst of at most (h / 0.3)^2 radians.
+  CHECK(mean_theta < 0.25 * M_PI / 180);
+  CHECK(worst_theta < (h / 0.3) * (h / 0.3));
   CHECK(worst_t < 0.02);
   CHECK(worst_direction < 5 * M_PI / 180);
   CHECK(worst_r < 0.2);  // a shortest path through random samples zigzags: longer than the arc

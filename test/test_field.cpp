@@ -388,6 +388,29 @@ TEST_CASE("field: compute_direction_field names and times its steps, in order", 
   }
 }
 
+TEST_CASE("field: compute_direction_field on a graph built once gives the field it builds", "[field]") {
+  auto samples = test::sphere_samples(3000, 5);
+  const auto graph = dirfield::build_neighborhood_graph(samples, params::point_map(pm));
+  const auto np = params::point_map(pm).normal_map(nm).discontinuities(poles(0.2)).guidance(dirfield::Guidance::harmonic);
+  auto again = samples;  // the first call writes the normals back made unit: the second reads the same input
+  const auto built = dirfield::compute_direction_field(samples, np);
+  const auto reused = dirfield::compute_direction_field(again, np.neighborhood_graph(std::cref(graph)));
+  REQUIRE(reused.graph.number_of_vertices() == built.graph.number_of_vertices());
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    REQUIRE(reused.field.direction(v) == built.field.direction(v));
+    REQUIRE(reused.graph.input_index(v) == built.graph.input_index(v));
+  }
+  // Another set of points, or the same in another order, is refused.
+  auto fewer = samples;
+  fewer.pop_back();
+  CHECK_THROWS_WITH(dirfield::compute_direction_field(fewer, np.neighborhood_graph(std::cref(graph))),
+                    Catch::Matchers::Contains("neighborhood_graph"));
+  auto swapped = samples;
+  std::swap(swapped[3], swapped[7]);
+  CHECK_THROWS_WITH(dirfield::compute_direction_field(swapped, np.neighborhood_graph(std::cref(graph))),
+                    Catch::Matchers::Contains("point 3 differs"));
+}
+
 TEST_CASE("field: a growing radius per pass, and the stop tolerance", "[field][relaxation]") {
   const auto samples = test::sphere_samples(5000, 6);
   auto run = sphere_wavefront(samples, params::default_values());

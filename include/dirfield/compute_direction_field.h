@@ -97,6 +97,30 @@ class Stage_clock {
   std::chrono::steady_clock::time_point begin_;
   bool running_ = false;
 };
+/// The graph `compute_direction_field` works on: a copy of the `neighborhood_graph` given, checked against
+/// `points`, or one built by `build_neighborhood_graph`.
+template <class ConcurrencyTag, class PointRange, class NamedParameters>
+Neighborhood_graph graph_for(const PointRange& points, const NamedParameters& np) {
+  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::neighborhood_graph_t>::value) {
+    return build_neighborhood_graph<ConcurrencyTag>(points, np);
+  } else {
+    const Neighborhood_graph& graph = CGAL::parameters::get_parameter_reference(np, internal_np::neighborhood_graph);
+    const auto point_map = Np_helper<PointRange, NamedParameters>::get_const_point_map(points, np);
+    const std::vector<Neighborhood_graph::Vertex> vertex = graph.vertex_of_input();
+    std::size_t i = 0;
+    for (const auto& element : points) {
+      if (i >= vertex.size() || graph.points()[vertex[i]] != to_work_point(get(point_map, element)))
+        throw Invalid_input("compute_direction_field: the neighborhood_graph was built from other points (point " +
+                            std::to_string(i) + " differs)");
+      ++i;
+    }
+    if (i != vertex.size())
+      throw Invalid_input("compute_direction_field: the neighborhood_graph has " + std::to_string(vertex.size()) +
+                          " vertices for " + std::to_string(i) + " points");
+    return graph;
+  }
+}
+
 }  // namespace internal
 
 /// Computes a direction field on `points` in one call: the neighborhood graph (`build_neighborhood_graph`),
@@ -123,6 +147,13 @@ class Stage_clock {
 ///     \cgalParamDescription{the graph's, as in `build_neighborhood_graph`}
 ///     \cgalParamType{as there}
 ///     \cgalParamDefault{as there: the radius of 4 average spacings, at least 6 neighbors per point, 4 GiB}
+///   \cgalParamNEnd
+///   \cgalParamNBegin{neighborhood_graph}
+///     \cgalParamDescription{a graph `build_neighborhood_graph` built from the same points in the same order,
+///       to be used (copied into the result) instead of building one: fields with other options on the same
+///       points skip the graph's construction; the graph's named parameters are then not read}
+///     \cgalParamType{`std::reference_wrapper<const Neighborhood_graph>`}
+///     \cgalParamDefault{none: the graph is built}
 ///   \cgalParamNEnd
 ///   \cgalParamNBegin{normal_map}
 ///     \cgalParamDescription{the given normals, prepared by `prepare_normals` and written back; without it
@@ -253,7 +284,8 @@ class Stage_clock {
 /// \cgalNamedParamsEnd
 ///
 /// \returns the graph, the field and what each step reported
-/// \throws Invalid_input if both a `guide` and a `guidance` are given, and what the steps throw
+/// \throws Invalid_input if both a `guide` and a `guidance` are given, if a `neighborhood_graph` given was
+///   built from other points, and what the steps throw
 /// \throws Resource_error if the graph would not fit (`build_neighborhood_graph`)
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
           class NamedParameters = parameters::Default_named_parameters>
@@ -265,7 +297,7 @@ Direction_field_result compute_direction_field(PointRange& points,
                                                    std::function<void(const std::string&)>()),
                               result.stage_seconds);
   clock.start("graph");
-  result.graph = build_neighborhood_graph<ConcurrencyTag>(points, np);
+  result.graph = internal::graph_for<ConcurrencyTag>(points, np);
   clock.start("normals");
   if constexpr (Helper::has_normal_map()) {
     result.normals = prepare_normals<ConcurrencyTag>(points, np);

@@ -12,6 +12,7 @@ and raise KeyboardInterrupt on Ctrl-C.
 """
 from ._dirfield import (
     Field,
+    Graph,
     Iso_contours,
     Map,
     Polar,
@@ -23,6 +24,7 @@ from ._dirfield import (
     estimate_normals,
     find_singularities,
     iso_contours,
+    neighborhood_graph,
     polar_coordinates,
     read_points,
     render,
@@ -34,6 +36,7 @@ from ._dirfield import (
 
 __all__ = [
     "Field",
+    "Graph",
     "Iso_contours",
     "Map",
     "Polar",
@@ -45,6 +48,7 @@ __all__ = [
     "estimate_normals",
     "find_singularities",
     "iso_contours",
+    "neighborhood_graph",
     "polar_coordinates",
     "read_points",
     "render",

@@ -112,25 +112,115 @@ struct Field {
   mutable std::vector<Vertex> vertex_of_input_;
 };
 
-/// The samples a harmonic computation starts from, as `dirfield polar` and `dirfield map` prepare them:
-/// the normals (the given ones made unit, or estimated and oriented by `orientation`), the neighborhood
-/// graph (of radius `radius`, or the default) and an undirected field carrying the normals; `step` names
-/// each step for the progress function. `normal` holds the given normals (`normals_of`), or zeros when
-/// `estimate`. Runs without the GIL: it touches no Python object.
-inline void prepare_samples(const Rows3& rows, std::vector<Vector> normal, bool estimate, std::optional<double> radius,
-                            dirfield::Normal_orientation orientation, const std::function<void(const std::string&)>& step,
-                            dirfield::Direction_field_result& run) {
-  const auto indices = row_indices(rows.size());
-  const auto np = params::point_map(Row_point_map{&rows}).normal_map(CGAL::make_property_map(normal));
-  step("normals");
-  run.normals = estimate
-                    ? dirfield::estimate_normals(indices, np.normal_orientation(orientation))
-                    : dirfield::prepare_normals(indices, np);
-  step("graph");
-  run.graph = radius ? dirfield::build_neighborhood_graph(indices, np.neighbor_radius(*radius))
-                     : dirfield::build_neighborhood_graph(indices, np);
-  run.field = dirfield::make_direction_field(indices, run.graph, np.symmetry_order(1));
+/// A positive length, or a ValueError naming it.
+inline void require_positive(std::optional<double> length, const std::string& name) {
+  if (length && !(*length > 0)) throw py::value_error(name + ": expected a positive length");
 }
+
+/// A neighborhood graph with the unit normals of its points, built once for several calls on the same
+/// points (see neighborhood_graph).
+struct Graph {
+  using Vertex = dirfield::Neighborhood_graph::Vertex;
+  dirfield::Neighborhood_graph graph;
+  dirfield::Normal_estimation_result normal_report;
+  py::array_t<double> points;   // (N, 3), in input order
+  std::vector<Vector> normals;  // in input order, as the library read them: unit up to rounding
+  std::vector<Vertex> vertex;   // per input point, its graph vertex
+
+  std::size_t size() const { return vertex.size(); }
+};
+
+/// The normals a call hands the library, without a copy of the given ones: the given rows read made unit,
+/// as `prepare_normals` would write them back, so that its writes can be dropped; a Graph's normals as they
+/// are (the library's unit normals already: made unit again they could change in the last bit); or, for
+/// normals to be estimated, storage that the library writes.
+class Normal_map {
+ public:
+  using key_type = std::size_t;
+  using value_type = Vector;
+  using reference = Vector;
+  using category = boost::read_write_property_map_tag;
+
+  static Normal_map given(const Rows3& rows) { return Normal_map(&rows, nullptr, nullptr); }
+  static Normal_map given(const std::vector<Vector>& vectors) { return Normal_map(nullptr, vectors.data(), nullptr); }
+  static Normal_map storage(std::vector<Vector>& vectors) { return Normal_map(nullptr, nullptr, &vectors); }
+
+  friend Vector get(const Normal_map& m, std::size_t i) {
+    if (m.storage_) return (*m.storage_)[i];
+    if (m.vectors_) return m.vectors_[i];
+    const Vector v = m.rows_->vector(i);
+    return v / std::sqrt(v.squared_length());  // zero: NaN, which prepare_normals reports as a bad normal
+  }
+  friend void put(const Normal_map& m, std::size_t i, const Vector& n) {
+    if (m.storage_) (*m.storage_)[i] = n;
+  }
+
+ private:
+  Normal_map(const Rows3* rows, const Vector* vectors, std::vector<Vector>* storage)
+      : rows_(rows), vectors_(vectors), storage_(storage) {}
+  const Rows3* rows_;
+  const Vector* vectors_;
+  std::vector<Vector>* storage_;
+};
+
+/// Points as a call receives them: an (N, 3) array with optional normals and radius, or a Graph built on
+/// them, whose graph and normals are then reused (normals and radius must not be given with it).
+struct Samples {
+  const Graph* graph;
+  Rows3 rows;
+  std::optional<Rows3> given_normals;
+  std::vector<Vector> estimated;  // storage for the normals to be estimated
+  bool estimate;
+  std::optional<double> radius;
+
+  /// `name` and `radius_name` name the arguments in errors.
+  Samples(const py::object& points, const py::object& normals, std::optional<double> neighbor_radius,
+          const std::string& name, const std::string& radius_name)
+      : graph(py::isinstance<Graph>(points) ? &py::cast<const Graph&>(points) : nullptr),
+        rows(graph ? py::object(graph->points) : points, name),
+        estimate(!graph && normals.is_none()),
+        radius(neighbor_radius) {
+    if (graph && (radius || !normals.is_none()))
+      throw py::value_error(name + ": a Graph has its own normals and radius (give neither with it)");
+    require_positive(radius, radius_name);
+    if (!graph && !normals.is_none()) {
+      given_normals.emplace(normals, "normals");
+      if (given_normals->size() != rows.size())
+        throw py::value_error("normals: expected " + std::to_string(rows.size()) + " rows (one per point), got " +
+                              std::to_string(given_normals->size()));
+    }
+    if (estimate) estimated.assign(rows.size(), Vector(0, 0, 0));
+  }
+  std::size_t size() const { return rows.size(); }
+  /// The normals for the library's `normal_map`.
+  Normal_map normal_map() {
+    if (graph) return Normal_map::given(graph->normals);
+    return given_normals ? Normal_map::given(*given_normals) : Normal_map::storage(estimated);
+  }
+
+  /// What a harmonic computation starts from, as `dirfield polar` and `dirfield map` prepare it: the
+  /// normals (the given ones made unit, or estimated and oriented by `orientation`), the neighborhood graph
+  /// (of `radius`, or the default) and an undirected field carrying the normals; with a Graph, a copy of its
+  /// graph and its normals. `step` names each step for the progress function. Runs without the GIL: it
+  /// touches no Python object.
+  void prepare(dirfield::Normal_orientation orientation, const std::function<void(const std::string&)>& step,
+               dirfield::Direction_field_result& run) {
+    const auto indices = row_indices(size());
+    const auto np = params::point_map(Row_point_map{&rows}).normal_map(normal_map());
+    if (graph) {
+      run.normals = graph->normal_report;
+      run.graph = graph->graph;
+    } else {
+      step("normals");
+      run.normals = estimate ? dirfield::estimate_normals(indices, np.normal_orientation(orientation))
+                             : dirfield::prepare_normals(indices, np);
+      step("graph");
+      run.graph = radius ? dirfield::build_neighborhood_graph(indices, np.neighbor_radius(*radius))
+                         : dirfield::build_neighborhood_graph(indices, np);
+    }
+    run.field = dirfield::make_direction_field(indices, run.graph, np.symmetry_order(1));
+  }
+};
 
 /// The sources and sinks of `sources` and `sinks`, which must be exactly one of each (a ValueError naming
 /// `what` otherwise).
@@ -141,11 +231,6 @@ inline std::vector<dirfield::Discontinuity> one_source_and_sink(const py::sequen
   add_discontinuities(sinks, dirfield::Discontinuity::Kind::sink, "sinks", ds);
   if (ds.size() != 2 || ds[0].kind == ds[1].kind) throw py::value_error(what + ": needs exactly one source and one sink");
   return ds;
-}
-
-/// A positive length, or a ValueError naming it.
-inline void require_positive(std::optional<double> length, const std::string& name) {
-  if (length && !(*length > 0)) throw py::value_error(name + ": expected a positive length");
 }
 
 }  // namespace dirfield_python

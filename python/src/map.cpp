@@ -26,29 +26,20 @@ struct Map {
   std::size_t size() const { return mapped.image.size(); }
 };
 
-/// One surface as the map reads it from Python (with the GIL held).
+/// One surface as the map reads it from Python (with the GIL held): its samples and its source and sink.
 struct Surface {
-  Rows3 rows;
-  std::vector<Vector> normals;
-  bool estimate;
+  Samples samples;
   std::vector<dirfield::Discontinuity> discontinuities;
-  std::optional<double> radius;
 
-  Surface(const py::object& points, const py::object& given_normals, const py::sequence& sources,
-          const py::sequence& sinks, std::optional<double> neighbor_radius, const std::string& side)
-      : rows(points, "points_" + side),
-        normals(normals_of(given_normals, rows.size())),
-        estimate(given_normals.is_none()),
-        discontinuities(one_source_and_sink(sources, sinks, "surface_map: surface " + side)),
-        radius(neighbor_radius) {
-    require_positive(radius, "radius_" + side);
-  }
+  Surface(const py::object& points, const py::object& normals, const py::sequence& sources, const py::sequence& sinks,
+          std::optional<double> radius, const std::string& side)
+      : samples(points, normals, radius, "points_" + side, "radius_" + side),
+        discontinuities(one_source_and_sink(sources, sinks, "surface_map: surface " + side)) {}
 
   /// Its chart: the samples prepared as `dirfield map` does, then `harmonic_chart` (without the GIL).
   dirfield::Harmonic_chart chart(dirfield::Normal_orientation orientation, const std::function<void(const std::string&)>& step,
                                  const std::string& side, dirfield::Direction_field_result& run) {
-    prepare_samples(rows, std::move(normals), estimate, radius, orientation,
-                    [&](const std::string& name) { step(side + " " + name); }, run);
+    samples.prepare(orientation, [&](const std::string& name) { step(side + " " + name); }, run);
     step(side + " harmonic_chart");
     return dirfield::harmonic_chart(run.graph, run.field, params::discontinuities(discontinuities));
   }
@@ -73,8 +64,8 @@ Map surface_map(const Map_arguments& a, long threads, const py::object& progress
     const auto chart_a = first.chart(orientation, step, "a", run_a);
     const auto chart_b = second.chart(orientation, step, "b", out.second);
     step("map");
-    return dirfield::map_points(chart_a, chart_b, row_indices(first.rows.size()),
-                                params::point_map(Row_point_map{&first.rows}).callback(call.progress()));
+    return dirfield::map_points(chart_a, chart_b, row_indices(first.samples.size()),
+                                params::point_map(Row_point_map{&first.samples.rows}).callback(call.progress()));
   });
   return out;
 }
@@ -166,8 +157,9 @@ void bind_map(py::module_& m) {
       "the source of B, the sink to the sink), by their harmonic charts: a point goes to the point of B with the\n"
       "same harmonic coordinates (theta about the source, t the area balanced potential). No streamline is\n"
       "traced; the map is bijective where the coordinates are.\n\n"
-      "points_a, points_b: (N, 3) and (M, 3) float64 or float32. normals_a, normals_b: their normals, or None to\n"
-      "estimate them (oriented as `orientation` says). sources_*, sinks_*: one (center, radius) each.\n"
+      "points_a, points_b: (N, 3) and (M, 3) float64 or float32, or Graphs (neighborhood_graph) built on them.\n"
+      "normals_a, normals_b: their normals, or None to estimate them (oriented as `orientation` says).\n"
+      "sources_*, sinks_*: one (center, radius) each.\n"
       "radius_a, radius_b: the neighborhood graphs' radii (None: four average spacings).\n"
       "threads, progress: as in direction_field.\n"
       "Returns a Map: image, image_normals, mapped, theta, t per point of A in input order, and transfer().");

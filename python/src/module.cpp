@@ -122,8 +122,8 @@ void user_directions(const Field_options& o, std::size_t n, std::vector<Vector>&
 }
 
 Field direction_field(const py::object& points, const Field_options& o, long threads, const py::object& progress) {
-  const Rows3 rows(points, "points");
-  const std::size_t n = rows.size();
+  Samples samples(points, o.normals, o.radius, "points", "radius");
+  const std::size_t n = samples.size();
   Field field;
   add_discontinuities(o.sources, dirfield::Discontinuity::Kind::source, "sources", field.discontinuities);
   add_discontinuities(o.sinks, dirfield::Discontinuity::Kind::sink, "sinks", field.discontinuities);
@@ -133,8 +133,7 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
   const auto guidance = choice<dirfield::Guidance>(
       "guide", o.guide, {{"none", dirfield::Guidance::none}, {"curvature", dirfield::Guidance::curvature}, {"harmonic", dirfield::Guidance::harmonic}});
   if (o.passes < 0) throw py::value_error("passes: expected a count, got " + std::to_string(o.passes));
-  require_positive(o.radius, "radius");
-  std::vector<Vector> normals = normals_of(o.normals, n), given;
+  std::vector<Vector> given;
   std::vector<unsigned char> constrained;
   user_directions(o, n, given, constrained);
   if (guidance == dirfield::Guidance::harmonic && !o.directions.is_none())
@@ -142,9 +141,9 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
 
   const auto indices = row_indices(n);
   Long_call call(progress, threads);
-  const auto np = params::point_map(Row_point_map{&rows})
-                      .normal_map(CGAL::make_property_map(normals))
-                      .input_normals(o.normals.is_none() ? dirfield::Input_normals::estimate : dirfield::Input_normals::use)
+  const auto np = params::point_map(Row_point_map{&samples.rows})
+                      .normal_map(samples.normal_map())
+                      .input_normals(samples.estimate ? dirfield::Input_normals::estimate : dirfield::Input_normals::use)
                       .normal_orientation(orientation_choice(o.orientation))
                       .symmetry_order(o.symmetry)
                       .discontinuities(field.discontinuities)
@@ -158,10 +157,34 @@ Field direction_field(const py::object& points, const Field_options& o, long thr
                       .callback(call.progress())
                       .stage_callback(call.stage());
   field.run = call.run([&] {
-    return o.radius ? dirfield::compute_direction_field(indices, np.neighbor_radius(*o.radius))
-                    : dirfield::compute_direction_field(indices, np);
+    if (samples.graph) return dirfield::compute_direction_field(indices, np.neighborhood_graph(std::cref(samples.graph->graph)));
+    return samples.radius ? dirfield::compute_direction_field(indices, np.neighbor_radius(*samples.radius))
+                          : dirfield::compute_direction_field(indices, np);
   });
   return field;
+}
+
+/// A graph on the points with their normals (given, or estimated), as the calls build them.
+Graph neighborhood_graph(const py::object& points, const py::object& normals, std::optional<double> radius,
+                         const std::string& orientation, long threads, const py::object& progress) {
+  if (py::isinstance<Graph>(points)) throw py::value_error("points: already a Graph");
+  Samples samples(points, normals, radius, "points", "radius");
+  const auto how = orientation_choice(orientation);
+  Long_call call(progress, threads);
+  dirfield::Direction_field_result run = call.run([&] {
+    dirfield::Direction_field_result prepared;
+    samples.prepare(how, call.stage(), prepared);
+    return prepared;
+  });
+  Graph out;
+  out.vertex = run.graph.vertex_of_input();
+  out.points = rows_array(out.vertex.size(), [&](std::size_t i) { return run.graph.point(out.vertex[i]); });
+  // The normals as the library read them (a field made from them is the one made from the points).
+  const Normal_map read = samples.normal_map();
+  for (std::size_t i = 0; i != out.vertex.size(); ++i) out.normals.push_back(get(read, i));
+  out.normal_report = run.normals;
+  out.graph = std::move(run.graph);
+  return out;
 }
 
 /// Polar coordinates about one source and one sink, with the field they come with.
@@ -176,25 +199,23 @@ struct Polar {
 Polar polar_coordinates(const py::object& points, const py::object& normals, const py::sequence& sources,
                         const py::sequence& sinks, std::optional<double> radius, const std::string& orientation,
                         long threads, const py::object& progress) {
-  const Rows3 rows(points, "points");
-  const std::size_t n = rows.size();
+  Samples samples(points, normals, radius, "points", "radius");
+  const std::size_t n = samples.size();
   Polar out;
   auto& ds = out.field.discontinuities;
   ds = one_source_and_sink(sources, sinks, "polar_coordinates");
-  require_positive(radius, "radius");
-  std::vector<Vector> normal = normals_of(normals, n);
   const auto how = orientation_choice(orientation);
   const auto indices = row_indices(n);
   Long_call call(progress, threads);
   const auto step = call.stage();
   dirfield::Direction_field_result& run = out.field.run;
   out.coordinates = call.run([&] {
-    prepare_samples(rows, std::move(normal), normals.is_none(), radius, how, step, run);
+    samples.prepare(how, step, run);
     step("harmonic_polar");
     dirfield::Harmonic_polar harmonic = dirfield::harmonic_polar(run.graph, run.field, params::discontinuities(ds));
     step("directions");
     dirfield::initialize_directions(indices, run.graph, run.field,
-                                    params::point_map(Row_point_map{&rows}).discontinuities(ds).guide(std::cref(harmonic.potential.guide)));
+                                    params::point_map(Row_point_map{&samples.rows}).discontinuities(ds).guide(std::cref(harmonic.potential.guide)));
     std::vector<std::uint8_t> constrained(n);
     for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) constrained[v] = run.field.is_constrained(v);
     run.propagation.dist = dirfield::internal::seed_distances(run.graph, constrained);
@@ -306,6 +327,35 @@ void bind_field(py::module_& m) {
           },
           "the steps in the order they ran, each with its wall-clock time in seconds");
 
+  py::class_<Graph>(m, "Graph",
+                    "A neighborhood graph of a point cloud with its unit normals, built once and given to direction_field "
+                    "in place of the points (see neighborhood_graph).")
+      .def("__len__", &Graph::size)
+      .def("__repr__",
+           [](const Graph& g) {
+             return "<dirfield.Graph: " + std::to_string(g.size()) + " points, h = " + std::to_string(g.graph.radius()) +
+                    ", " + std::to_string(g.graph.mean_degree()) + " neighbors per point>";
+           })
+      .def_property_readonly("radius", [](const Graph& g) { return g.graph.radius(); },
+                             "the graph's radius h, in the points' length unit")
+      .def_property_readonly("mean_neighbors", [](const Graph& g) { return g.graph.mean_degree(); },
+                             "the mean number of neighbors per point")
+      .def_readonly("points", &Graph::points, "(N, 3) float64: the points, in input order")
+      .def_property_readonly(
+          "normals", [](const Graph& g) { return rows_array(g.size(), [&](std::size_t i) { return g.normals[i]; }); },
+          "(N, 3) float64: the unit normals (the given ones normalized, or estimated), in input order")
+      .def(
+          "neighbors",
+          [](const Graph& g, long long i) {
+            if (i < 0 || std::size_t(i) >= g.size()) throw py::index_error("neighbors: no point " + std::to_string(i));
+            const auto around = g.graph.neighbors(g.vertex[std::size_t(i)]);
+            std::vector<std::int64_t> out;
+            for (const auto w : around) out.push_back(std::int64_t(g.graph.input_index(w)));
+            return column_array<std::int64_t>(out.size(), [&](std::size_t k) { return out[k]; });
+          },
+          "i"_a, "(K,) int64: the input indices of point i's neighbors (the points within h, and the nearest ones added "
+                 "so that every point has a few)");
+
   py::class_<Polar>(m, "Polar", "Polar coordinates about one source and one sink (see polar_coordinates).")
       .def("__len__", [](const Polar& p) { return p.field.size(); })
       .def_readonly("field", &Polar::field, "the Field along the potential's gradient (with its potential)")
@@ -383,7 +433,8 @@ PYBIND11_MODULE(_dirfield, m) {
       "guide"_a = py::none(), "guide_weight"_a = dirfield::default_guide_weight, "symmetry"_a = 1, "passes"_a = 10,
       "radius"_a = py::none(), "random_seed"_a = 0, "orientation"_a = "global", "threads"_a = 0, "progress"_a = py::none(),
       "Computes a smooth tangent direction field on a point cloud.\n\n"
-      "points: (N, 3) float64 or float32, any memory layout (read in place).\n"
+      "points: (N, 3) float64 or float32, any memory layout (read in place), or a Graph (neighborhood_graph)\n"
+      "  built on them: then its normals and radius are used, and normals and radius must be None.\n"
       "normals: (N, 3) unit-ish normals, or None to estimate them (oriented as `orientation` says).\n"
       "sources, sinks: sequences of (center, radius) or (center, radius, reference direction): the points within\n"
       "  radius of center point away from it (source) or toward it (sink).\n"
@@ -398,13 +449,19 @@ PYBIND11_MODULE(_dirfield, m) {
       "  an exception it raises stops the call. Ctrl-C raises KeyboardInterrupt.\n"
       "Returns a Field: directions, normals, dist, constrained, potential, ... per input point in input order.\n"
       "Raises ValueError for bad arguments or arrays, MemoryError when the graph would not fit.");
+  m.def("neighborhood_graph", &neighborhood_graph, "points"_a, "normals"_a = py::none(), py::kw_only(),
+        "radius"_a = py::none(), "orientation"_a = "global", "threads"_a = 0, "progress"_a = py::none(),
+        "Builds the neighborhood graph of a point cloud and its normals once, for several fields: give the Graph to\n"
+        "direction_field in place of the points (and no normals or radius) and it skips both steps.\n\n"
+        "points, normals, radius, orientation, threads, progress: as in direction_field.\n"
+        "Returns a Graph: radius, mean_neighbors, points, normals, neighbors(i).");
   m.def("polar_coordinates", &polar_coordinates, "points"_a, "normals"_a = py::none(), py::kw_only(),
         "sources"_a = py::tuple(), "sinks"_a = py::tuple(), "radius"_a = py::none(), "orientation"_a = "global",
         "threads"_a = 0, "progress"_a = py::none(),
         "Harmonic polar coordinates about one source and one sink (two sparse solves, no streamline traced).\n\n"
-        "points, normals, sources, sinks, radius, orientation, threads, progress: as in direction_field; exactly\n"
-        "one source and one sink. Returns a Polar: r, theta, t per input point, and the field (the\n"
-        "potential's gradient) as a Field.");
+        "points (or a Graph), normals, sources, sinks, radius, orientation, threads, progress: as in\n"
+        "direction_field; exactly one source and one sink. Returns a Polar: r, theta, t per input point, and the\n"
+        "field (the potential's gradient) as a Field.");
   m.def("find_singularities", &find_singularities, "field"_a, py::kw_only(), "threads"_a = 0,
         "Finds the singularities of a field: where its turning around a small loop is not zero.\n\n"
         "Returns a Singularities: positions (M, 3), indices (M,), the points around each, the count not at a\n"

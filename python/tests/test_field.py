@@ -182,3 +182,27 @@ def test_ctrl_c_during_a_million_point_field_raises_keyboard_interrupt_within_a_
     assert waited < 1.0, f"KeyboardInterrupt {waited:.2f} s after the signal"
     small = sphere_samples(2000)
     assert dirfield.direction_field(small, small, sources=[((0, 0, 1), 0.3)]).directions.shape == (2000, 3)
+
+
+def test_a_graph_built_once_gives_the_fields_of_the_points(bunny):
+    """A Graph in place of the points: the same fields as from the points and their normals, to the bit, for
+    two sets of options; its neighbor lists are symmetric and in input indices."""
+    points, normals = bunny  # the file has no normals: both ways estimate them
+    graph = dirfield.neighborhood_graph(points, normals)
+    assert len(graph) == len(points) and graph.radius > 0 and graph.mean_neighbors > 6
+    assert np.array_equal(graph.points, points)
+    assert np.allclose(np.linalg.norm(graph.normals, axis=1), 1, atol=1e-15)
+    for options in ({}, {"guide": "harmonic"}):
+        on_graph = dirfield.direction_field(graph, sources=[BUNNY_SOURCE], sinks=[BUNNY_SINK], **options)
+        on_points = dirfield.direction_field(points, normals, sources=[BUNNY_SOURCE], sinks=[BUNNY_SINK], **options)
+        assert np.array_equal(on_graph.directions, on_points.directions)
+        assert np.array_equal(on_graph.dist, on_points.dist)
+        assert np.array_equal(on_graph.normals, on_points.normals)
+    for i in (0, 1234, len(points) - 1):
+        around = graph.neighbors(i)
+        assert len(around) >= 6 and i not in around
+        assert all(i in graph.neighbors(j) for j in around)
+    with pytest.raises(ValueError, match="Graph"):
+        dirfield.direction_field(graph, graph.normals)
+    with pytest.raises(IndexError):
+        graph.neighbors(len(points))

@@ -64,3 +64,18 @@ def test_map_arguments_are_checked():
         m.transfer(np.zeros(500), mode="bilinear")
     with pytest.raises(ValueError, match="not finite"):
         m.transfer(np.full(500, np.nan))
+
+
+def test_graphs_built_once_give_the_map_and_the_polar_coordinates_of_the_points():
+    a, b = sphere_samples(3000, seed=21), sphere_samples(4000, seed=22)
+    poles = dict(sources_a=[((0, 0, 1), 0.2)], sinks_a=[((0, 0, -1), 0.2)],
+                 sources_b=[((0, 0, 1), 0.2)], sinks_b=[((0, 0, -1), 0.2)])
+    graph_a, graph_b = dirfield.neighborhood_graph(a, a), dirfield.neighborhood_graph(b, b)
+    on_graphs = dirfield.surface_map(graph_a, graph_b, **poles)
+    on_points = dirfield.surface_map(a, b, a, b, **poles)
+    assert np.array_equal(on_graphs.image, on_points.image) and np.array_equal(on_graphs.t, on_points.t)
+    polar = dirfield.polar_coordinates(graph_a, sources=poles["sources_a"], sinks=poles["sinks_a"])
+    assert np.array_equal(polar.theta, dirfield.polar_coordinates(a, a, sources=poles["sources_a"],
+                                                                  sinks=poles["sinks_a"]).theta)
+    with pytest.raises(ValueError, match="Graph"):
+        dirfield.surface_map(graph_a, graph_b, normals_a=a, **poles)

@@ -7,6 +7,7 @@ DIRFIELD_add_named_parameter(neighbor_count_t, neighbor_count, neighbor_count)
 DIRFIELD_add_named_parameter(spacing_factor_t, spacing_factor, spacing_factor)
 DIRFIELD_add_named_parameter(minimum_neighbors_t, minimum_neighbors, minimum_neighbors)
 DIRFIELD_add_named_parameter(maximum_graph_bytes_t, maximum_graph_bytes, maximum_graph_bytes)
+DIRFIELD_add_named_parameter(neighborhood_graph_t, neighborhood_graph, neighborhood_graph)
 
 // normals
 DIRFIELD_add_named_parameter(normal_estimator_t, normal_estimator, normal_estimator)
