@@ -20,6 +20,15 @@
 #include <string>
 #include <vector>
 
+/// For the tiny vector helpers of the innermost loops: inlined whatever the size of the translation unit
+/// including them (a large one, a user's or the Python module's, can exhaust the compiler's inlining budget
+/// and leave a call, with its vector returned through memory, in every iteration).
+#if defined(__GNUC__) || defined(__clang__)
+#define DIRFIELD_HOT_INLINE inline __attribute__((always_inline))
+#else
+#define DIRFIELD_HOT_INLINE inline
+#endif
+
 namespace dirfield {
 namespace internal {
 

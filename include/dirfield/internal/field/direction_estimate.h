@@ -74,6 +74,22 @@ struct Field_directions {
   const Vector& operator()(Neighborhood_graph::Vertex w) const { return field.direction(w); }
 };
 
+/// Calls `f(w, dw, weight)` for each neighbor w of v that counts (`counts(w)`), is directed (`direction_of(w)`
+/// not zero) and has a nonzero weight: the loop every estimate runs.
+template <class Counts, class Directions, class F>
+DIRFIELD_HOT_INLINE void for_each_counted_neighbor(const Neighborhood_graph& graph, const Edge_weights& weights,
+                                                   Neighborhood_graph::Vertex v, const Counts& counts,
+                                                   const Directions& direction_of, const F& f) {
+  std::size_t e = graph.first_edge(v);
+  for (const auto w : graph.neighbors(v)) {
+    const double weight = weights.weight[e++];
+    if (weight == 0) continue;
+    const Vector& dw = direction_of(w);
+    if (dw == CGAL::NULL_VECTOR || !counts(w)) continue;
+    f(w, dw, weight);
+  }
+}
+
 /// The estimate at v from the neighbors w with `counts(w)` (and v's own direction with `self_weight`), their
 /// directions read through `direction_of(w)` (zero: undirected).
 template <class Counts, class Directions>
@@ -83,18 +99,21 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
   const Vector& nv = field.normal(v);
   const bool directed = field.is_directed(v);
   if (options.symmetry == 1 && !options.linear_fit) {
-    // The common case, in 3D without a frame: the sum of the neighbors' directions brought to v's plane.
+    // The common case, in 3D without a frame: the sum of the neighbors' directions brought to v's plane,
+    // by a loop per way of bringing them (the relaxation's innermost loop: no branch or call in it).
     Vector sum(0, 0, 0);
     double sw = 0;
-    std::size_t e = graph.first_edge(v);
-    for (const auto w : graph.neighbors(v)) {
-      const double weight = weights.weight[e++];
-      if (weight == 0) continue;
-      const Vector& dw = direction_of(w);
-      if (dw == CGAL::NULL_VECTOR || !counts(w)) continue;
-      sum = sum + bring(dw, field.normal(w), nv, options.transport) * weight;
-      sw += weight;
-    }
+    const auto add_neighbors = [&](const auto& bring_to_v) {
+      for_each_counted_neighbor(graph, weights, v, counts, direction_of,
+                                [&](Neighborhood_graph::Vertex w, const Vector& dw, double weight) {
+                                  sum = sum + bring_to_v(dw, w) * weight;
+                                  sw += weight;
+                                });
+    };
+    if (options.transport)
+      add_neighbors([&](const Vector& dw, Neighborhood_graph::Vertex w) { return transport(dw, field.normal(w), nv); });
+    else
+      add_neighbors([&](const Vector& dw, Neighborhood_graph::Vertex) { return project(dw, nv); });
     Estimate out;
     out.weight = sw;
     out.alignment = directed ? field.direction(v) * sum : 0;
@@ -109,17 +128,14 @@ Estimate estimate_direction(const Neighborhood_graph& graph, const Direction_fie
   Planar sz;
   Planar_fit<2> fit;  // z over the positions x in the tangent plane, in units of h
   const double inv_h = 1 / weights.radius;
-  std::size_t e = graph.first_edge(v);
-  for (const auto w : graph.neighbors(v)) {
-    const double weight = weights.weight[e++];
-    if (weight == 0) continue;
-    const Vector& dw = direction_of(w);
-    if (dw == CGAL::NULL_VECTOR || !counts(w)) continue;
-    const Planar z = neighbor_power(field, frame, v, w, dw, options);
-    sw += weight;
-    sz += z * weight;
-    if (options.linear_fit) fit.add(weight, frame.coordinates(graph.point(w) - graph.point(v)) * inv_h, {z.x, z.y});
-  }
+  for_each_counted_neighbor(graph, weights, v, counts, direction_of,
+                            [&](Neighborhood_graph::Vertex w, const Vector& dw, double weight) {
+                              const Planar z = neighbor_power(field, frame, v, w, dw, options);
+                              sw += weight;
+                              sz += z * weight;
+                              if (options.linear_fit)
+                                fit.add(weight, frame.coordinates(graph.point(w) - graph.point(v)) * inv_h, {z.x, z.y});
+                            });
   Estimate out;
   out.weight = sw;
   if (directed) {

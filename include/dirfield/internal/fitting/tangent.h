@@ -68,10 +68,10 @@ struct Frame {
 
 /// The tangent vector d at a point with normal `from`, brought to the tangent plane of a point with normal
 /// `to`: by the smallest rotation taking `from` to `to` (needs from . to > -1), or by projection.
-inline Vector transport(const Vector& d, const Vector& from, const Vector& to) {
+DIRFIELD_HOT_INLINE Vector transport(const Vector& d, const Vector& from, const Vector& to) {
   return d - (from + to) * ((d * to) / (1 + from * to));
 }
-inline Vector project(const Vector& d, const Vector& normal) { return d - normal * (d * normal); }
+DIRFIELD_HOT_INLINE Vector project(const Vector& d, const Vector& normal) { return d - normal * (d * normal); }
 
 /// How a neighbor's direction is brought into a point's tangent plane.
 inline Vector bring(const Vector& d, const Vector& from, const Vector& to, bool use_transport) {
