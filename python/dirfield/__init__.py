@@ -19,6 +19,7 @@ from ._dirfield import (
     Singularities,
     Streamline,
     Texture,
+    Traced_polar,
     __version__,
     direction_field,
     estimate_normals,
@@ -31,6 +32,7 @@ from ._dirfield import (
     surface_map,
     synthesize_texture,
     trace_streamlines,
+    traced_polar_coordinates,
     write_ply,
 )
 
@@ -43,6 +45,7 @@ __all__ = [
     "Singularities",
     "Streamline",
     "Texture",
+    "Traced_polar",
     "__version__",
     "direction_field",
     "estimate_normals",
@@ -55,5 +58,6 @@ __all__ = [
     "surface_map",
     "synthesize_texture",
     "trace_streamlines",
+    "traced_polar_coordinates",
     "write_ply",
 ]

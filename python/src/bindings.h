@@ -9,7 +9,7 @@
 namespace dirfield_python {
 
 void bind_map(pybind11::module_& m);     ///< surface_map and Map (map.cpp)
-void bind_trace(pybind11::module_& m);   ///< trace_streamlines and iso_contours (trace.cpp)
+void bind_trace(pybind11::module_& m);   ///< trace_streamlines, iso_contours, traced polar (trace.cpp)
 void bind_output(pybind11::module_& m);  ///< render and write_ply (output.cpp)
 void bind_texture(pybind11::module_& m); ///< synthesize_texture and Texture (texture.cpp)
 

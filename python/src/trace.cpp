@@ -11,6 +11,7 @@
 #include <dirfield/Jet_projection.h>
 #include <dirfield/MLS_projection.h>
 #include <dirfield/iso_contours.h>
+#include <dirfield/polar_parameterization.h>
 #include <dirfield/trace_streamline.h>
 
 #include <optional>
@@ -127,6 +128,36 @@ std::vector<Contours> iso_contours(const Field& field, std::size_t angles, std::
   return out;
 }
 
+/// The paper's polar coordinates of a field's points, as arrays in input order.
+struct Traced_polar {
+  py::array_t<float> r, theta, t;
+  py::array_t<std::int32_t> source, sink;
+  std::size_t traced_points = 0, without_source = 0, without_sink = 0;
+};
+
+Traced_polar traced_polar_coordinates(const Field& field, const Tracing& tracing, long threads, const py::object& progress) {
+  if (field.discontinuities.empty()) throw py::value_error("traced_polar_coordinates: the field has no source or sink");
+  Long_call call(progress, threads);
+  const auto np = tracing.parameters(field).callback(call.progress());
+  dirfield::Polar_coordinates polar;
+  call.run([&] {
+    tracing.with_surface(field, [&](const auto& sample, const auto& project) {
+      polar = dirfield::polar_parameterization(field.run.graph, sample, project, np);
+    });
+    return 0;
+  });
+  Traced_polar out;
+  out.r = field.column<float>([&](auto v) { return polar.r[v]; });
+  out.theta = field.column<float>([&](auto v) { return polar.theta[v]; });
+  out.t = field.column<float>([&](auto v) { return polar.t[v]; });
+  out.source = field.column<std::int32_t>([&](auto v) { return polar.source[v]; });
+  out.sink = field.column<std::int32_t>([&](auto v) { return polar.sink[v]; });
+  out.traced_points = polar.traced_points;
+  out.without_source = polar.without_source;
+  out.without_sink = polar.without_sink;
+  return out;
+}
+
 constexpr const char* tracing_doc =
     "step: the length e of a step (None: h / 4). integrator: 'euler' (the paper's) or 'rk4' (fourth-order\n"
     "Runge-Kutta, every stage projected). projection: 'mls' (Levin's moving least squares) or 'jet'.\n"
@@ -164,6 +195,30 @@ void bind_trace(py::module_& m) {
       (std::string("Traces the field's streamlines from the points `starts` ((K, 3)), each start projected onto the\n"
                    "surface first; backward: against the field.\n") +
        tracing_doc + "Returns K Streamline objects (empty where a start is not near the surface).")
+          .c_str());
+  py::class_<Traced_polar>(m, "Traced_polar", "The paper's polar coordinates, by streamlines (see traced_polar_coordinates).")
+      .def("__len__", [](const Traced_polar& p) { return std::size_t(p.r.shape(0)); })
+      .def_readonly("r", &Traced_polar::r, "(N,) float32: the length of the point's streamline from its source (0 where none)")
+      .def_readonly("theta", &Traced_polar::theta, "(N,) float32: the angle at which the streamline leaves its source")
+      .def_readonly("t", &Traced_polar::t, "(N,) float32: the length upstream over the whole length, 0 at the source, 1 at the sink")
+      .def_readonly("source", &Traced_polar::source, "(N,) int32: the source reached, its index among the field's sources and sinks (sources first), or -1")
+      .def_readonly("sink", &Traced_polar::sink, "(N,) int32: the sink reached, its index among the field's sources and sinks (sources first), or -1")
+      .def_readonly("traced_points", &Traced_polar::traced_points, "the points whose own streamlines were traced")
+      .def_readonly("without_source", &Traced_polar::without_source, "the points whose streamline reached no source")
+      .def_readonly("without_sink", &Traced_polar::without_sink, "the points whose streamline reached no sink");
+  m.def(
+      "traced_polar_coordinates",
+      [](const Field& field, std::optional<double> step, const std::string& integrator, const std::string& projection,
+         std::optional<double> maximum_length, long threads, const py::object& progress) {
+        return traced_polar_coordinates(field, {step, maximum_length, integrator, projection}, threads, progress);
+      },
+      "field"_a, py::kw_only(), "step"_a = py::none(), "integrator"_a = "euler", "projection"_a = "mls",
+      "maximum_length"_a = py::none(), "threads"_a = 0, "progress"_a = py::none(),
+      (std::string("The paper's polar coordinates on any field with sources and sinks: every point's streamline\n"
+                   "traced back to a source and on to a sink (reusing streamlines that pass close by), as\n"
+                   "`dirfield polar --polar-method traced`. Use guide='harmonic' for a field whose streamlines all run\n"
+                   "from the sources to the sinks.\n") +
+       tracing_doc + "Returns a Traced_polar: r, theta, t, source, sink per input point.")
           .c_str());
   m.def(
       "iso_contours",

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import dirfield
-from conftest import sphere_samples
+from conftest import read_ply_columns, sphere_samples
 
 POLES = dict(sources=[((0, 0, 1), 0.1)], sinks=[((0, 0, -1), 0.1)])
 
@@ -63,3 +63,23 @@ def test_tracing_arguments_are_checked(sphere_field):
     unconstrained = dirfield.direction_field(sphere_samples(2000), sphere_samples(2000), random_seed=1)
     with pytest.raises(ValueError, match="no source or sink"):
         dirfield.iso_contours(unconstrained)
+
+
+def test_traced_polar_coordinates_equal_the_program(cli, tmp_path):
+    """On 4,000 sphere samples with a source and a sink at the poles, harmonic guidance: `dirfield polar
+    --polar-method traced`'s r, theta, t, source and sink to the bit; every point joins source 0 to sink 1."""
+    p = sphere_samples(4000, seed=7)
+    cloud = tmp_path / "sphere.xyz"
+    np.savetxt(cloud, np.hstack([p, p]), fmt="%.17g")
+    out = tmp_path / "polar.ply"
+    cli("polar", cloud, out, "--source", "0,0,1,0.2", "--sink", "0,0,-1,0.2", "--guide", "harmonic",
+        "--polar-method", "traced", "--threads", 2)
+    points, normals = dirfield.read_points(str(cloud))
+    field = dirfield.direction_field(points, normals, sources=[((0, 0, 1), 0.2)], sinks=[((0, 0, -1), 0.2)],
+                                     guide="harmonic", threads=2)
+    polar = dirfield.traced_polar_coordinates(field, threads=2)
+    _, c = read_ply_columns(out, ["r", "theta", "t", "source", "sink"])
+    for name in ("r", "theta", "t", "source", "sink"):
+        assert np.array_equal(getattr(polar, name), c[name]), name
+    assert np.all(polar.source == 0) and np.all(polar.sink == 1) and polar.without_source == 0
+    assert 0 < polar.traced_points < len(points)
