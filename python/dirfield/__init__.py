@@ -11,6 +11,7 @@ and raise KeyboardInterrupt on Ctrl-C.
     dirfield.find_singularities(field).positions
 """
 from ._dirfield import (
+    MAP_GUIDE_WEIGHT,
     Field,
     Graph,
     Iso_contours,
@@ -23,6 +24,7 @@ from ._dirfield import (
     __version__,
     direction_field,
     estimate_normals,
+    fan_map,
     find_singularities,
     iso_contours,
     neighborhood_graph,
@@ -37,6 +39,7 @@ from ._dirfield import (
 )
 
 __all__ = [
+    "MAP_GUIDE_WEIGHT",
     "Field",
     "Graph",
     "Iso_contours",
@@ -49,6 +52,7 @@ __all__ = [
     "__version__",
     "direction_field",
     "estimate_normals",
+    "fan_map",
     "find_singularities",
     "iso_contours",
     "neighborhood_graph",

@@ -1,14 +1,21 @@
-// The Python module: the map between two surfaces with one source and one sink each, by their harmonic
-// charts (harmonic_map.h), as `dirfield map` computes it by default, and the transfer of values from the
-// second surface to the first's points.
+// The Python module: the map between two surfaces with the same sources and sinks: by their harmonic
+// charts (harmonic_map.h) with one source and one sink, as `dirfield map` computes it by default, or by
+// streamline fans over two computed fields (Surface_map.h), as `dirfield map --map-method fan`; and the
+// transfer of values from the second surface to the first's points.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #include "bindings.h"
 #include "call.h"
 #include "common.h"
 
+#include <dirfield/Field_sampler.h>
+#include <dirfield/MLS_projection.h>
+#include <dirfield/Scalar_sampler.h>
+#include <dirfield/Streamline_fan.h>
 #include <dirfield/Surface_map.h>
+#include <dirfield/area_balanced_potential.h>
 #include <dirfield/harmonic_map.h>
+#include <dirfield/prepare_map_surface.h>
 
 #include <optional>
 #include <string>
@@ -21,7 +28,8 @@ namespace {
 /// The images of the first surface's points on the second, with the second's graph for transfers.
 struct Map {
   dirfield::Mapped_points mapped;
-  dirfield::Direction_field_result second;  // the second surface's samples and graph
+  dirfield::Neighborhood_graph second;        // the second surface's graph
+  std::vector<std::size_t> unmatched_sources;  // by fans: sources reaching their sinks in another order
 
   std::size_t size() const { return mapped.image.size(); }
 };
@@ -60,9 +68,10 @@ Map surface_map(const Map_arguments& a, long threads, const py::object& progress
   Long_call call(progress, threads);
   const auto step = call.stage();
   out.mapped = call.run([&] {
-    dirfield::Direction_field_result run_a;
+    dirfield::Direction_field_result run_a, run_b;
     const auto chart_a = first.chart(orientation, step, "a", run_a);
-    const auto chart_b = second.chart(orientation, step, "b", out.second);
+    const auto chart_b = second.chart(orientation, step, "b", run_b);
+    out.second = std::move(run_b.graph);
     step("map");
     return dirfield::map_points(chart_a, chart_b, row_indices(first.samples.size()),
                                 params::point_map(Row_point_map{&first.samples.rows}).callback(call.progress()));
@@ -70,11 +79,66 @@ Map surface_map(const Map_arguments& a, long threads, const py::object& progress
   return out;
 }
 
+/// One surface's streamline fan over a computed field, as `dirfield map --map-method fan` builds it: with a
+/// harmonic guide, progress along the streamlines by the area-balanced potential. Not movable: the fan
+/// keeps references to the sampler and the projection.
+struct Fan_side {
+  using Fan = dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>;
+  dirfield::Field_sampler sample;
+  dirfield::MLS_projection project;
+  dirfield::Large_vector<double> progress;
+  std::optional<dirfield::Scalar_sampler<dirfield::Large_vector<double>>> progress_sampler;
+  std::optional<Fan> fan;
+
+  Fan_side(const Field& f, const std::function<bool(double)>& callback)
+      : sample(f.run.graph, f.run.field), project(f.run.graph, f.run.field.normals()) {
+    const auto np = params::discontinuities(f.discontinuities).callback(callback);
+    if (f.run.harmonic) {
+      progress = dirfield::area_balanced_potential(f.run.graph, f.run.field, f.run.harmonic->potential);
+      progress_sampler.emplace(f.run.graph, f.run.field.normals(), progress);
+      fan.emplace(sample, project, np.line_progress(std::cref(*progress_sampler)));
+    } else {
+      fan.emplace(sample, project, np);
+    }
+  }
+};
+
+/// A Field's points, by input index.
+struct Field_point_map {
+  using key_type = std::size_t;
+  using value_type = Point;
+  using reference = const Point&;
+  using category = boost::readable_property_map_tag;
+  const Field* field;
+  friend const Point& get(const Field_point_map& m, std::size_t i) { return m.field->run.graph.point(m.field->vertex(i)); }
+};
+
+Map fan_map(const Field& a, const Field& b, long threads, const py::object& progress) {
+  dirfield::require_matching_discontinuities(a.discontinuities, b.discontinuities);
+  (void)a.vertex(0);  // builds the input-to-vertex table now, with the GIL held
+  Map out;
+  bool complete = true;
+  Long_call call(progress, threads);
+  out.mapped = call.run([&] {
+    const Fan_side first(a, call.progress()), second(b, call.progress());
+    complete = first.fan->complete() && second.fan->complete();
+    const dirfield::Surface_map<Fan_side::Fan, Fan_side::Fan> a_to_b(*first.fan, *second.fan);
+    out.unmatched_sources = a_to_b.unmatched_sources();
+    return dirfield::map_points(a_to_b, row_indices(a.size()), params::point_map(Field_point_map{&a}).callback(call.progress()));
+  });
+  out.second = b.run.graph;
+  if (!complete)
+    PyErr_WarnEx(PyExc_RuntimeWarning,
+                 "fan_map: a streamline fan stopped refining (the field bends its streamlines apart); points between "
+                 "its streamlines are interpolated coarsely", 1);
+  return out;
+}
+
 /// `values` (one row per point of the second surface: an (M,) or (M, K) array) read at the images, column by
 /// column (the library fits each component on its own, so a column at a time gives the same numbers).
 py::array_t<double> transfer(const Map& map, const py::array_t<double, py::array::forcecast>& values,
                              const std::string& mode, double fallback) {
-  const std::size_t m = map.second.graph.number_of_vertices();
+  const std::size_t m = map.second.number_of_vertices();
   if (values.ndim() < 1 || values.ndim() > 2 || std::size_t(values.shape(0)) != m)
     throw py::value_error("values: expected an (M,) or (M, K) array with M = " + std::to_string(m) +
                           " (one row per point of the second surface)");
@@ -95,7 +159,7 @@ py::array_t<double> transfer(const Map& map, const py::array_t<double, py::array
     std::vector<double> read;
     {
       py::gil_scoped_release release;
-      read = dirfield::transfer_attribute(map.mapped, map.second.graph, column, fallback, how);
+      read = dirfield::transfer_attribute(map.mapped, map.second, column, fallback, how);
     }
     for (std::size_t i = 0; i != read.size(); ++i) written[i * std::size_t(columns) + std::size_t(c)] = read[i];
   }
@@ -124,6 +188,9 @@ void bind_map(py::module_& m) {
           "(N,) bool: whether the point has an image")
       .def_property_readonly("unmapped", [](const Map& map) { return map.mapped.unmapped; },
                              "the number of points without an image")
+      .def_readonly("unmatched_sources", &Map::unmatched_sources,
+                    "by fans: the sources that reach their sinks in another order on the second surface (their points "
+                    "are unmapped); empty for surface_map")
       .def_property_readonly(
           "theta",
           [](const Map& map) { return column_array<double>(map.size(), [&](std::size_t i) { return map.mapped.coordinates[i].theta; }); },
@@ -139,6 +206,16 @@ void bind_map(py::module_& m) {
            "  (the nearest sample's value, for labels). fallback: the value of the unmapped points.\n"
            "Returns (N,) or (N, K) float64, one row per point of the first surface.");
 
+  m.def("fan_map", &fan_map, "field_a"_a, "field_b"_a, py::kw_only(), "threads"_a = 0, "progress"_a = py::none(),
+        "Maps the points of field_a's surface onto field_b's by streamline fans (the paper's map): a point goes\n"
+        "where the streamline leaving the matched source at its angle reaches the same progress. The fields need\n"
+        "the same numbers of sources and sinks (the i-th source of A goes with the i-th of B, likewise the\n"
+        "sinks), any number of each; compute them as `dirfield map --map-method fan` does with\n"
+        "direction_field(..., guide='harmonic', guide_weight=dirfield.MAP_GUIDE_WEIGHT): then progress runs by\n"
+        "the area-balanced potential. Warns (RuntimeWarning) where a fan stopped refining.\n"
+        "Returns a Map (as surface_map's; unmatched_sources lists the sources whose points are unmapped because\n"
+        "they reach their sinks in another order on B).");
+  m.attr("MAP_GUIDE_WEIGHT") = dirfield::map_guide_weight;
   m.def(
       "surface_map",
       [](const py::object& points_a, const py::object& points_b, const py::object& normals_a, const py::object& normals_b,

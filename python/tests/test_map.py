@@ -79,3 +79,36 @@ def test_graphs_built_once_give_the_map_and_the_polar_coordinates_of_the_points(
                                                                   sinks=poles["sinks_a"]).theta)
     with pytest.raises(ValueError, match="Graph"):
         dirfield.surface_map(graph_a, graph_b, normals_a=a, **poles)
+
+
+def test_fan_map_equals_the_program(cli, tmp_path):
+    """Two sphere samplings, two sources and two sinks on each: `dirfield map --map-method fan`'s images,
+    mapped flags, theta and t to the bit, from fields computed as the program computes them."""
+    a, b = sphere_samples(3000, seed=31), sphere_samples(4000, seed=32)
+    files = []
+    for name, p in (("a", a), ("b", b)):
+        files.append(tmp_path / f"{name}.xyz")
+        np.savetxt(files[-1], np.hstack([p, p]), fmt="%.17g")
+    s = 1 / np.sqrt(2)
+    sources = [((s, 0, s), 0.2), ((-s, 0, s), 0.2)]
+    sinks = [((s, 0, -s), 0.2), ((-s, 0, -s), 0.2)]
+    disc = [f"{x:.17g},{y:.17g},{z:.17g},{r}" for (x, y, z), r in sources + sinks]
+    out = tmp_path / "map.ply"
+    cli("map", files[0], files[1], out, "--map-method", "fan", "--threads", 2,
+        *[arg for side in ("a", "b") for k, d in enumerate(disc)
+          for arg in (f"--{side}-{'source' if k < 2 else 'sink'}", d)])
+    fields = []
+    for path in files:
+        points, normals = dirfield.read_points(str(path))
+        fields.append(dirfield.direction_field(points, normals, sources=sources, sinks=sinks, guide="harmonic",
+                                               guide_weight=dirfield.MAP_GUIDE_WEIGHT, threads=2))
+    m = dirfield.fan_map(*fields, threads=2)
+    _, c = read_ply_columns(out, ["mx", "my", "mz", "mapped", "theta", "t"])
+    assert np.array_equal(m.image.astype(np.float32), np.stack([c["mx"], c["my"], c["mz"]], axis=1))
+    assert np.array_equal(m.mapped, c["mapped"] == 1)
+    assert np.array_equal(m.theta.astype(np.float32), c["theta"]) and np.array_equal(m.t.astype(np.float32), c["t"])
+    assert m.unmatched_sources == [] and m.unmapped < len(a) // 10
+    mapped = m.mapped
+    assert np.abs(np.linalg.norm(m.image[mapped], axis=1) - 1).max() < 0.01
+    with pytest.raises(ValueError):
+        dirfield.fan_map(fields[0], dirfield.direction_field(b, b, sources=sources[:1], sinks=sinks))
