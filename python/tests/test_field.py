@@ -141,6 +141,14 @@ def test_bad_arguments_are_value_errors():
         dirfield.estimate_normals(line)
 
 
+def test_a_graph_beyond_the_size_guard_is_a_memory_error():
+    """A radius that takes every point as a neighbor: the library's size guard refuses the graph before
+    building it, as MemoryError with the library's message."""
+    p = sphere_samples(60000)
+    with pytest.raises(MemoryError, match="smaller radius"):
+        dirfield.direction_field(p, p, radius=10.0)
+
+
 def test_progress_sees_every_step_and_can_stop_the_call():
     p = sphere_samples(3000)
     seen = []
