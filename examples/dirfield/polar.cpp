@@ -28,21 +28,14 @@ std::vector<std::string> traced_only_options() {
 /// every point joining the one source to the one sink. The field: the discs' directions, the potential's gradient elsewhere.
 dirfield::Polar_coordinates harmonic_coordinates(Point_cloud& cloud, const Field_setup& setup, Field_run& run, Report& report) {
   namespace params = dirfield::parameters;
-  using Vertex = dirfield::Neighborhood_graph::Vertex;
-  const auto& ds = setup.discontinuities;
   report.stage("harmonic_polar");
-  dirfield::Harmonic_polar harmonic;
-  about_input(cloud, [&] { harmonic = dirfield::harmonic_polar(run.graph, run.field, params::discontinuities(ds)); });
-  report.stage("directions");
-  const auto np = params::point_map(cloud.point_map()).discontinuities(ds);
-  dirfield::initialize_directions(cloud.indices, run.graph, run.field, np.guide(std::cref(harmonic.potential.guide)));
-  const std::size_t n = run.graph.number_of_vertices();
-  std::vector<std::uint8_t> directed(n);
-  for (Vertex v = 0; v != n; ++v) directed[v] = run.field.is_constrained(v);
-  run.propagation.dist = dirfield::internal::seed_distances(run.graph, directed);
-  dirfield::Polar_coordinates polar = about_input(cloud, [&] { return dirfield::harmonic_polar_coordinates(run.graph, harmonic, ds); });
-  run.harmonic = std::move(harmonic.potential);
-  return polar;
+  dirfield::Harmonic_polar_field harmonic = about_input(cloud, [&] {
+    return dirfield::harmonic_polar_field(cloud.indices, run.graph, run.field,
+                                          params::point_map(cloud.point_map()).discontinuities(setup.discontinuities));
+  });
+  run.propagation.dist = std::move(harmonic.dist);
+  run.harmonic = std::move(harmonic.polar.potential);
+  return std::move(harmonic.coordinates);
 }
 
 /// The paper's polar coordinates: every point's streamline traced back to a source and on to a sink.

@@ -97,6 +97,7 @@ class Stage_clock {
   std::chrono::steady_clock::time_point begin_;
   bool running_ = false;
 };
+
 /// The graph `compute_direction_field` works on: a copy of the `neighborhood_graph` given, checked against
 /// `points`, or one built by `build_neighborhood_graph`.
 template <class ConcurrencyTag, class PointRange, class NamedParameters>

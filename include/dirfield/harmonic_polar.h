@@ -2,6 +2,7 @@
 // (beyond the paper; polar_parameterization.h traces the paper's).
 //
 //   dirfield::Harmonic_polar polar = dirfield::harmonic_polar(graph, field, np.discontinuities(ds));
+//   dirfield::Harmonic_polar_field f = dirfield::harmonic_polar_field(points, graph, field, np);  // + the field
 //
 // On one umbrella Laplacian built once: the harmonic potential u with its normalized gradient, the guide of
 // harmonic guidance (harmonic_guidance.h); theta, its conjugate angle (harmonic_angle.h); and t, the
@@ -17,6 +18,7 @@
 #include <dirfield/area_balanced_potential.h>
 #include <dirfield/harmonic_angle.h>
 #include <dirfield/harmonic_guidance.h>
+#include <dirfield/initial_directions.h>
 #include <dirfield/Polar_coordinates.h>
 #include <dirfield/propagate_directions.h>
 
@@ -132,6 +134,41 @@ inline Polar_coordinates harmonic_polar_coordinates(const Neighborhood_graph& gr
     out.theta[v] = float(polar.angle.theta[v]);
     out.t[v] = float(polar.t[v]);
   }
+  return out;
+}
+
+/// What `harmonic_polar_field` returns.
+struct Harmonic_polar_field {
+  Harmonic_polar polar;           ///< u with its gradient, theta and t
+  Polar_coordinates coordinates;  ///< `harmonic_polar_coordinates` of `polar`
+  Large_vector<double> dist;      ///< Eq. 1's graph distance from the points directed before (the discs)
+};
+
+/// Harmonic polar coordinates with the field along the potential's gradient, as `dirfield polar` computes
+/// them: `harmonic_polar`, then `initialize_directions` with the gradient as the guide (every point not
+/// directed by a source or sink takes the gradient's direction), and `harmonic_polar_coordinates`.
+///
+/// \tparam ConcurrencyTag as for `harmonic_polar`
+/// \tparam PointRange a model of `Range` of the points `graph` was built on
+/// \tparam NamedParameters a sequence of named parameters
+/// \param points the points \param graph their graph
+/// \param field a field on `graph` with no direction yet (its normals are used); directed on return
+/// \param np the named parameters of `harmonic_polar` (`discontinuities`, one source and one sink, is
+///   required) and of `initialize_directions` (`point_map`, ...); a `guide` given is ignored
+/// \returns the coordinates, and Eq. 1's distance from the points the discs directed
+/// \throws Invalid_input what `harmonic_polar` and `harmonic_polar_coordinates` throw
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange, class NamedParameters>
+Harmonic_polar_field harmonic_polar_field(const PointRange& points, const Neighborhood_graph& graph,
+                                          Direction_field& field, const NamedParameters& np) {
+  Harmonic_polar_field out;
+  out.polar = harmonic_polar<ConcurrencyTag>(graph, field, np);
+  initialize_directions(points, graph, field, parameters::extend(np).guide(std::cref(out.polar.potential.guide)));
+  const std::size_t n = graph.number_of_vertices();
+  std::vector<std::uint8_t> directed(n);
+  for (Neighborhood_graph::Vertex v = 0; v != n; ++v) directed[v] = field.is_constrained(v);
+  out.dist = internal::seed_distances(graph, directed);
+  out.coordinates = harmonic_polar_coordinates(
+      graph, out.polar, parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>()));
   return out;
 }
 

@@ -69,12 +69,18 @@ inline void add_discontinuities(const py::sequence& given, dirfield::Discontinui
   }
 }
 
+/// The rows of a normals array given for n points (a ValueError unless there are n).
+inline Rows3 normal_rows(const py::object& normals, std::size_t n) {
+  Rows3 rows(normals, "normals");
+  if (rows.size() != n)
+    throw py::value_error("normals: expected " + std::to_string(n) + " rows (one per point), got " + std::to_string(rows.size()));
+  return rows;
+}
+
 /// The normals to hand to the library: the given array's rows, or zeros to be estimated.
 inline std::vector<Vector> normals_of(const py::object& normals, std::size_t n) {
   if (normals.is_none()) return std::vector<Vector>(n, Vector(0, 0, 0));
-  const Rows3 rows(normals, "normals");
-  if (rows.size() != n)
-    throw py::value_error("normals: expected " + std::to_string(n) + " rows (one per point), got " + std::to_string(rows.size()));
+  const Rows3 rows = normal_rows(normals, n);
   std::vector<Vector> out(n);
   for (std::size_t i = 0; i != n; ++i) out[i] = rows.vector(i);
   return out;
@@ -183,12 +189,7 @@ struct Samples {
     if (graph && (radius || !normals.is_none()))
       throw py::value_error(name + ": a Graph has its own normals and radius (give neither with it)");
     require_positive(radius, radius_name);
-    if (!graph && !normals.is_none()) {
-      given_normals.emplace(normals, "normals");
-      if (given_normals->size() != rows.size())
-        throw py::value_error("normals: expected " + std::to_string(rows.size()) + " rows (one per point), got " +
-                              std::to_string(given_normals->size()));
-    }
+    if (!graph && !normals.is_none()) given_normals.emplace(normal_rows(normals, rows.size()));
     if (estimate) estimated.assign(rows.size(), Vector(0, 0, 0));
   }
   std::size_t size() const { return rows.size(); }

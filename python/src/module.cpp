@@ -194,8 +194,7 @@ struct Polar {
 };
 
 /// Harmonic polar coordinates as `dirfield polar` computes them with one source and one sink: normals
-/// (given or estimated), the graph, `harmonic_polar`, the field along the potential's gradient,
-/// `harmonic_polar_coordinates`.
+/// (given or estimated), the graph, then `harmonic_polar_field`.
 Polar polar_coordinates(const py::object& points, const py::object& normals, const py::sequence& sources,
                         const py::sequence& sinks, std::optional<double> radius, const std::string& orientation,
                         long threads, const py::object& progress) {
@@ -212,16 +211,11 @@ Polar polar_coordinates(const py::object& points, const py::object& normals, con
   out.coordinates = call.run([&] {
     samples.prepare(how, step, run);
     step("harmonic_polar");
-    dirfield::Harmonic_polar harmonic = dirfield::harmonic_polar(run.graph, run.field, params::discontinuities(ds));
-    step("directions");
-    dirfield::initialize_directions(indices, run.graph, run.field,
-                                    params::point_map(Row_point_map{&samples.rows}).discontinuities(ds).guide(std::cref(harmonic.potential.guide)));
-    std::vector<std::uint8_t> constrained(n);
-    for (dirfield::Neighborhood_graph::Vertex v = 0; v != n; ++v) constrained[v] = run.field.is_constrained(v);
-    run.propagation.dist = dirfield::internal::seed_distances(run.graph, constrained);
-    dirfield::Polar_coordinates coordinates = dirfield::harmonic_polar_coordinates(run.graph, harmonic, ds);
-    run.harmonic = std::move(harmonic.potential);
-    return coordinates;
+    dirfield::Harmonic_polar_field harmonic = dirfield::harmonic_polar_field(
+        indices, run.graph, run.field, params::point_map(Row_point_map{&samples.rows}).discontinuities(ds));
+    run.propagation.dist = std::move(harmonic.dist);
+    run.harmonic = std::move(harmonic.polar.potential);
+    return std::move(harmonic.coordinates);
   });
   return out;
 }

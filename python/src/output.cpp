@@ -20,13 +20,18 @@
 namespace dirfield_python {
 namespace {
 
-/// (N, 3) uint8 colors, checked.
-std::vector<dirfield::Color> colors_of_array(const py::object& object, std::size_t n) {
+/// `object` as an (N, 3) uint8 array of colors (a ValueError if it is not one).
+py::array checked_colors(const py::object& object, std::size_t n) {
   const auto array = py::cast<py::array>(object);
   if (!array.dtype().is(py::dtype::of<std::uint8_t>()) || array.ndim() != 2 || array.shape(1) != 3 ||
       std::size_t(array.shape(0)) != n)
     throw py::value_error("colors: expected an (" + std::to_string(n) + ", 3) uint8 array (red, green, blue in 0..255)");
-  const auto c = py::array_t<std::uint8_t>::ensure(array).unchecked<2>();
+  return array;
+}
+
+/// (N, 3) uint8 colors, checked.
+std::vector<dirfield::Color> colors_of_array(const py::object& object, std::size_t n) {
+  const auto c = py::array_t<std::uint8_t>::ensure(checked_colors(object, n)).unchecked<2>();
   std::vector<dirfield::Color> out(n);
   for (std::size_t i = 0; i != n; ++i) out[i] = {c(py::ssize_t(i), 0), c(py::ssize_t(i), 1), c(py::ssize_t(i), 2)};
   return out;
@@ -155,10 +160,7 @@ void write_ply(const std::string& path, const py::object& points, const py::obje
   const Rows3 rows(points, "points");
   const std::size_t n = rows.size();
   Ply_columns columns(n);
-  if (!colors.is_none()) {
-    colors_of_array(colors, n);  // checked: (N, 3) uint8
-    columns.add({"red", "green", "blue"}, colors);
-  }
+  if (!colors.is_none()) columns.add({"red", "green", "blue"}, checked_colors(colors, n));
   if (!directions.is_none()) columns.add({"dx", "dy", "dz"}, directions);
   for (const auto& [name, values] : properties) columns.add({py::cast<std::string>(name)}, values);
   const std::vector<Vector> normal = normals_of(normals, n);
