@@ -8,6 +8,7 @@
 #include <dirfield/compute_direction_field.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/harmonic_map.h>
+#include <dirfield/harmonic_polar.h>
 #include <dirfield/synthesize_texture.h>
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
@@ -32,6 +33,8 @@ struct Outcome {
   std::vector<std::array<std::uint8_t, 3>> colors;  ///< a texture synthesized on that field
   std::vector<test::Vector> exact, multiresolution;  ///< the other field methods' directions
   std::vector<double> theta;                          ///< the harmonic chart's angle
+  std::vector<double> polar_theta, polar_r;           ///< harmonic_polar_field's coordinates
+  std::vector<test::Vector> polar_directions;         ///< and its field
   double self_map = 0;                                ///< the farthest a sample moves, mapped by its chart onto itself
   std::size_t unmapped = 0;
   std::size_t read_back = 0;
@@ -65,6 +68,19 @@ void guided_field(PointRange& points, const NP& np, Outcome& out) {
   const auto input = dirfield::internal::copy_points(points, np);
   for (std::size_t i = 0; i != points.size(); ++i)
     out.self_map = std::max(out.self_map, std::sqrt(CGAL::squared_distance(self.image[i], input[i])));
+  // The harmonic polar coordinates with their field, on a new field of the same graph.
+  auto polar_field = dirfield::make_direction_field(points, result.graph, np);
+  const auto polar = dirfield::harmonic_polar_field(points, result.graph, polar_field, np.discontinuities(test::poles(0.2)));
+  out.polar_directions.resize(points.size());
+  out.polar_theta.resize(points.size());
+  out.polar_r.resize(points.size());
+  for (std::uint32_t v = 0; v != result.graph.number_of_vertices(); ++v) {
+    const std::size_t i = result.graph.input_index(v);
+    const auto& d = polar_field.direction(v);
+    out.polar_directions[i] = test::Vector(d.x(), d.y(), d.z());
+    out.polar_theta[i] = polar.coordinates.theta[v];
+    out.polar_r[i] = polar.coordinates.r[v];
+  }
   out.theta.resize(points.size());
   out.directions.resize(points.size());
   out.potential.resize(points.size());
@@ -118,9 +134,16 @@ void check_same_field(const Outcome& a, const Outcome& reference, double toleran
     worst = std::max(worst, test::angle_degrees(a.multiresolution[i], reference.multiresolution[i]));
     potential = std::max(potential, std::abs(a.potential[i] - reference.potential[i]));
   }
-  double theta = 0;
+  double theta = 0, r = 0;
   for (std::size_t i = 0; i != a.theta.size(); ++i)
     theta = std::max(theta, std::abs(std::remainder(a.theta[i] - reference.theta[i], 2 * M_PI)) * 180 / M_PI);
+  REQUIRE(a.polar_theta.size() == reference.polar_theta.size());
+  for (std::size_t i = 0; i != a.polar_theta.size(); ++i) {  // harmonic_polar_field
+    theta = std::max(theta, std::abs(std::remainder(a.polar_theta[i] - reference.polar_theta[i], 2 * M_PI)) * 180 / M_PI);
+    worst = std::max(worst, test::angle_degrees(a.polar_directions[i], reference.polar_directions[i]));
+    r = std::max(r, std::abs(a.polar_r[i] - reference.polar_r[i]));
+  }
+  CHECK(r < tolerance_degrees / 100);
   CHECK(worst < tolerance_degrees);
   CHECK(potential < tolerance_degrees / 100);
   CHECK(theta < tolerance_degrees);
