@@ -4,7 +4,8 @@
 // charts), and `dirfield field` on 1M uniform unit-sphere samples in an ASCII XYZ file with normals, a source
 // and a sink at the poles (radius 0.1). Each command runs three times at 2 threads; one JSON line per command
 // with the median and the fastest time and their ratio to CGAL's plain kNN query (k = 16, one thread) over
-// the same input's points, measured in the same run: the cost unit.
+// the same input's points, measured in the same run: the cost unit; for `dirfield field`, each stage's
+// median time from its --report too, and its ratio to the unit.
 //
 //   commands [--cli PATH] [--quick]    (default: the dirfield executable of this build; --quick changes nothing)
 //
@@ -19,6 +20,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <regex>
 
 namespace {
 
@@ -32,22 +35,50 @@ std::string disc(const dirfield::Discontinuity& d) {
   return s.str();
 }
 
-// One command, three times; its JSON line.
-void time_command(const std::string& name, const std::string& command, double knn_seconds) {
+/// The stages' seconds of a `--report` file ("stages_seconds": {"read": 0.2, ...}), in their order.
+std::vector<std::pair<std::string, double>> report_stages(const std::string& file) {
+  std::ifstream in(file);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t open = text.find('{', text.find("\"stages_seconds\""));
+  const std::size_t close = text.find('}', open);
+  if (open == std::string::npos || close == std::string::npos) throw std::runtime_error(file + ": no stages_seconds");
+  std::vector<std::pair<std::string, double>> out;
+  const std::regex entry("\"([a-z_]+)\": *([0-9.eE+-]+)");
+  const std::string stages = text.substr(open, close - open);
+  for (std::sregex_iterator i(stages.begin(), stages.end(), entry), end; i != end; ++i)
+    out.emplace_back((*i)[1].str(), std::stod((*i)[2].str()));
+  return out;
+}
+
+/// One command, three times; its JSON line. With a `report` file (the command writes it with --report),
+/// each stage's median seconds and its ratio to the cost unit too.
+void time_command(const std::string& name, const std::string& command, double knn_seconds, const std::string& report = "") {
+  std::map<std::string, std::vector<double>> stages;
+  std::vector<std::string> order;
   const auto m = bench::measure(3, [&] {
-    if (std::system((command + " > /dev/null").c_str()) != 0) throw std::runtime_error("failed: " + command);
+    if (std::system((command + (report.empty() ? "" : " --report " + report) + " > /dev/null").c_str()) != 0)
+      throw std::runtime_error("failed: " + command);
+    if (!report.empty())
+      for (const auto& [stage, seconds] : report_stages(report)) {
+        if (!stages.count(stage)) order.push_back(stage);
+        stages[stage].push_back(seconds);
+      }
   });
-  std::cout << bench::Json()
-                   .field("benchmark", "commands")
-                   .field("machine", bench::machine())
-                   .field("command", name)
-                   .field("threads", 2.)
-                   .field("seconds", m.seconds)
-                   .field("min_seconds", m.min_seconds)
-                   .field("knn_unit_seconds", knn_seconds)
-                   .field("knn_units", m.seconds / knn_seconds)
-                   .str()
-            << std::endl;
+  bench::Json json;
+  json.field("benchmark", "commands")
+      .field("machine", bench::machine())
+      .field("command", name)
+      .field("threads", 2.)
+      .field("seconds", m.seconds)
+      .field("min_seconds", m.min_seconds)
+      .field("knn_unit_seconds", knn_seconds)
+      .field("knn_units", m.seconds / knn_seconds);
+  for (const std::string& stage : order) {
+    std::vector<double>& t = stages[stage];
+    std::sort(t.begin(), t.end());
+    json.field("stage_" + stage + "_seconds", t[t.size() / 2]).field("stage_" + stage + "_knn_units", t[t.size() / 2] / knn_seconds);
+  }
+  std::cout << json.str() << std::endl;
 }
 
 }  // namespace
@@ -93,7 +124,7 @@ int main(int argc, char** argv) try {
   time_command("map", cli + " map " + bunny + " " + sphere + " " + (dir / "map.ply").string() + " --threads 2 --a-source " +
                           disc(on_bunny[0]) + " --a-sink " + disc(on_bunny[1]) + " --b-source 0,3,0,0.3,0,0,1 --b-sink 0,-3,0,0.3", knn);
   time_command("field 1M", cli + " field " + (dir / "sphere_1M.xyz").string() + " " + (dir / "field.ply").string() +
-                              " --threads 2 --source 0,0,1,0.1 --sink 0,0,-1,0.1", million_knn);
+                              " --threads 2 --source 0,0,1,0.1 --sink 0,0,-1,0.1", million_knn, (dir / "field.json").string());
   std::filesystem::remove_all(dir);
   return 0;
 } catch (const std::exception& e) {

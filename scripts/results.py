@@ -392,6 +392,12 @@ def field_section(results, doc):
             f"{secs(whole['seconds'])} (fastest {secs(whole['min_seconds'])}), {ratio(whole['knn_units'])} times "
             f"CGAL's plain kNN query over the same points (k = 16, one thread, {secs(whole['knn_unit_seconds'])} in "
             "the same run). `dirfield field --report FILE.json` writes each stage's time.")
+        stages = [k[len("stage_"):-len("_seconds")] for k in whole if k.startswith("stage_") and k.endswith("_seconds")]
+        if stages:
+            doc.append("Each stage, from the command's report (median of the 3 runs), in seconds and in kNN units:")
+            doc.append(table(["stage"] + [st.replace("_", " ") for st in stages],
+                             [["seconds"] + [secs(whole[f"stage_{st}_seconds"]) for st in stages],
+                              ["kNN units"] + [ratio(whole[f"stage_{st}_knn_units"], 3) for st in stages]]))
     else:
         doc.append("**The whole command.** " + missing(BENCH + "commands"))
     doc.append(

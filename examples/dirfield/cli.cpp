@@ -5,6 +5,8 @@
 
 #include <json.h>
 
+#include <dirfield/internal/parallel.h>
+
 #include <algorithm>
 #include <csignal>
 #include <cmath>
@@ -254,14 +256,19 @@ Point_cloud read_point_cloud(const std::string& filename) {
   Point_cloud cloud;
   cloud.filename = filename;
   cloud.has_normals = header.has_normals;
-  cloud.points.reserve(read.size());
-  cloud.normals.reserve(read.size());
-  for (const auto& [p, n] : read) {
-    cloud.points.emplace_back(p.x(), p.y(), p.z());
-    cloud.normals.push_back(header.has_normals ? Vector(n.x(), n.y(), n.z()) : Vector(0, 0, 0));
-  }
-  cloud.indices.resize(read.size());
-  for (std::size_t i = 0; i != read.size(); ++i) cloud.indices[i] = i;
+  const std::size_t n = read.size();
+  cloud.points.resize(n);
+  cloud.normals.resize(n);
+  cloud.indices.resize(n);
+  // In parallel: the first touch of the arrays' pages is a large part of the cost.
+  dirfield::internal::for_each_block<CGAL::Parallel_if_available_tag>(n, 1 << 16, [&](std::size_t, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto& [p, v] = read[i];
+      cloud.points[i] = Point(p.x(), p.y(), p.z());
+      cloud.normals[i] = header.has_normals ? Vector(v.x(), v.y(), v.z()) : Vector(0, 0, 0);
+      cloud.indices[i] = i;
+    }
+  });
   return cloud;
 }
 

@@ -129,13 +129,13 @@ class Thread_limit {
 /// An input point set with its normals (if the file has them), as index-addressed vectors.
 struct Point_cloud {
   std::string filename;
-  std::vector<Point> points;
-  std::vector<Vector> normals;
+  dirfield::Large_vector<Point> points;  // (huge pages: cheap to touch first)
+  dirfield::Large_vector<Vector> normals;
   bool has_normals = false;
-  std::vector<std::size_t> indices;  ///< 0..n-1: the range handed to dirfield's functions
+  dirfield::Large_vector<std::size_t> indices;  ///< 0..n-1: the range handed to dirfield's functions
 
-  auto point_map() const { return CGAL::make_property_map(points); }
-  auto normal_map() { return CGAL::make_property_map(normals); }
+  auto point_map() const { return CGAL::make_property_map(points.data()); }
+  auto normal_map() { return CGAL::make_property_map(normals.data()); }
 };
 
 Point_cloud read_point_cloud(const std::string& filename);

@@ -123,14 +123,21 @@ struct Field_turning {
   /// Whether the field cannot turn around any ring of v's neighbors: every one on v's sheet (the umbrella's
   /// candidates) is directed and its N-th power, in v's frame, within a quarter turn of v's own. A closed
   /// loop through values confined to an open half-plane winds zero times, so the umbrella need not be built.
+  /// (A neighbor within the quarter turn passes whatever its sheet, so the sheet is asked only of the others.)
   bool surely_regular(Vertex v) const {
     const Frame frame(field.normal(v));
     const Planar own = neighbor_power(field, frame, v, v, field.direction(v), options);
+    const auto on_sheet = [&](Vertex w) {
+      return same_sheet(field.normal(v), field.normal(w), graph.point(w) - graph.point(v), min_cos);
+    };
     for (const Vertex w : graph.neighbors(v)) {
-      if (!same_sheet(field.normal(v), field.normal(w), graph.point(w) - graph.point(v), min_cos)) continue;
-      if (!field.is_directed(w)) return false;
+      if (field.normal(v) * field.normal(w) < min_cos) continue;  // on no sheet of v's
+      if (!field.is_directed(w)) {
+        if (on_sheet(w)) return false;
+        continue;
+      }
       const Planar z = neighbor_power(field, frame, v, w, field.direction(w), options);
-      if (!(z.x * own.x + z.y * own.y > 0)) return false;
+      if (!(z.x * own.x + z.y * own.y > 0) && on_sheet(w)) return false;
     }
     return true;
   }

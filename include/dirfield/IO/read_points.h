@@ -182,10 +182,10 @@ class Cerr_capture {
 };
 
 /// Reads and checks the points of `filename` in working precision.
-inline std::vector<std::pair<Point, Vector>> read_checked(const std::string& filename, Point_file_header& header) {
+inline Large_vector<std::pair<Point, Vector>> read_checked(const std::string& filename, Point_file_header& header) {
   header = read_header(filename);
   using Point_and_normal = std::pair<Point, Vector>;
-  std::vector<Point_and_normal> read;
+  Large_vector<Point_and_normal> read;
   bool ok = false;
   std::string cgal_message;
   if (header.format == "xyz" || header.format == "pwn")  // plain lines at memory speed, else CGAL's reader

@@ -1,9 +1,10 @@
 // Internal: XYZ and PWN text at memory speed. The file is read in one go, cut into blocks at line ends,
 // and the blocks are parsed in parallel with std::from_chars (correctly rounded, as the stream extraction
-// CGAL's reader uses, so the values are the same to the bit). Only plain lines are taken this way: blank
-// lines, '#' comments and lines of exactly 3 (or, with normals, 6) decimal numbers. Anything else (a point
-// count on the first line, a missing or extra number, "inf", a '+' sign) makes the fast path give up, and
-// CGAL's reader reads the file as before, with its answer and its errors.
+// CGAL's reader uses, so the values are the same to the bit), each straight into its place in the output.
+// Only plain lines are taken this way: blank lines, '#' comments and lines of exactly 3 (or, with normals,
+// 6) decimal numbers. Anything else (a point count on the first line, a missing or extra number, "inf", a
+// '+' sign) makes the fast path give up, and CGAL's reader reads the file instead, with its answer and its
+// errors.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
 #ifndef DIRFIELD_INTERNAL_IO_XYZ_TEXT_H
@@ -29,31 +30,19 @@
 namespace dirfield {
 namespace internal {
 
-/// Whether [p, end) is a plain decimal number: digits, at most one point, an optional exponent.
-inline bool plain_number(const char* p, const char* end) {
-  if (p != end && *p == '-') ++p;
-  bool digits = false;
-  while (p != end && *p >= '0' && *p <= '9') ++p, digits = true;
-  if (p != end && *p == '.') {
-    ++p;
-    while (p != end && *p >= '0' && *p <= '9') ++p, digits = true;
-  }
-  if (!digits) return false;
-  if (p != end && (*p == 'e' || *p == 'E')) {
-    ++p;
-    if (p != end && (*p == '-' || *p == '+')) ++p;
-    if (p == end || *p < '0' || *p > '9') return false;
-    while (p != end && *p >= '0' && *p <= '9') ++p;
-  }
-  return p == end;
-}
-
 inline bool xyz_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
-/// Parses the lines of [begin, end) into `out`; false at the first line the fast path does not take.
-inline bool parse_xyz_lines(const char* begin, const char* end, int numbers,
-                            std::vector<std::pair<Point, Vector>>& out) {
+/// One row of an XYZ or PWN file.
+using Xyz_row = std::pair<Point, Vector>;
+
+/// Parses the lines of [begin, end) into `out` (room for one row per line); the number of rows, or
+/// `std::size_t(-1)` at the first line the fast path does not take. A number is taken as std::from_chars
+/// reads it, and only if it starts with a digit, '-' or '.' (no "inf", "nan" or '+': CGAL's reader decides
+/// those) and ends at a space or the line's end.
+inline std::size_t parse_xyz_lines(const char* begin, const char* end, int numbers, Xyz_row* out) {
+  constexpr std::size_t refused = std::size_t(-1);
   double v[6];
+  std::size_t rows = 0;
   for (const char* line = begin; line < end;) {
     const char* stop = static_cast<const char*>(std::memchr(line, '\n', std::size_t(end - line)));
     if (!stop) stop = end;
@@ -64,25 +53,25 @@ inline bool parse_xyz_lines(const char* begin, const char* end, int numbers,
       while (true) {
         while (p != stop && xyz_space(*p)) ++p;
         if (p == stop) break;
-        const char* token = p;
-        while (p != stop && !xyz_space(*p)) ++p;
-        if (count == numbers || !plain_number(token, p)) return false;
-        const auto [last, error] = std::from_chars(token, p, v[count]);
+        if (count == numbers || !(*p == '-' || *p == '.' || (*p >= '0' && *p <= '9'))) return refused;
+        const auto [last, error] = std::from_chars(p, stop, v[count]);
         // (Subnormal values: the stream extraction may refuse them; CGAL's reader decides.)
-        if (error != std::errc() || last != p || (v[count] != 0 && std::abs(v[count]) < DBL_MIN)) return false;
+        if (error != std::errc() || (last != stop && !xyz_space(*last)) || (v[count] != 0 && std::abs(v[count]) < DBL_MIN))
+          return refused;
+        p = last;
         ++count;
       }
-      if (count != numbers) return false;
-      out.emplace_back(Point(v[0], v[1], v[2]), numbers == 6 ? Vector(v[3], v[4], v[5]) : CGAL::NULL_VECTOR);
+      if (count != numbers) return refused;
+      out[rows++] = {Point(v[0], v[1], v[2]), numbers == 6 ? Vector(v[3], v[4], v[5]) : CGAL::NULL_VECTOR};
     }
     line = stop + 1;
   }
-  return true;
+  return rows;
 }
 
-/// Reads an XYZ or PWN file whose lines hold `numbers` (3 or 6) numbers each, in parallel blocks; false
-/// (and `out` empty) if any line is not plain.
-inline bool read_xyz_text(const std::string& filename, int numbers, std::vector<std::pair<Point, Vector>>& out) {
+/// Reads an XYZ or PWN file whose lines hold `numbers` (3 or 6) numbers each, in parallel blocks parsed
+/// straight into `out`; false (and `out` empty) if any line is not plain.
+inline bool read_xyz_text(const std::string& filename, int numbers, Large_vector<Xyz_row>& out) {
   out.clear();
   std::ifstream in(filename, std::ios::binary | std::ios::ate);
   if (!in) return false;
@@ -105,20 +94,30 @@ inline bool read_xyz_text(const std::string& filename, int numbers, std::vector<
     starts.push_back(cut + 1);
   }
   starts.push_back(text.size());
-  std::vector<std::vector<std::pair<Point, Vector>>> parts(starts.size() - 1);
-  std::atomic<bool> plain{true};
-  for_each_block<CGAL::Parallel_if_available_tag>(parts.size(), 1, [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i != end; ++i) {
-      const char *first = text.data() + starts[i], *last = text.data() + starts[i + 1];
-      parts[i].reserve(std::size_t(std::count(first, last, '\n')) + 1);
-      if (!parse_xyz_lines(first, last, numbers, parts[i])) plain = false;
-    }
+  const std::size_t blocks = starts.size() - 1;
+  // Room for one row per line: each block writes its rows from its first line's place on.
+  std::vector<std::size_t> first(blocks + 1, 0), rows(blocks, 0);
+  for_each_index<CGAL::Parallel_if_available_tag>(blocks, [&](std::size_t i) {
+    first[i + 1] = std::size_t(std::count(text.data() + starts[i], text.data() + starts[i + 1], '\n')) + 1;
   });
-  if (!plain) return false;
-  std::size_t total = 0;
-  for (const auto& part : parts) total += part.size();
-  out.reserve(total);
-  for (const auto& part : parts) out.insert(out.end(), part.begin(), part.end());
+  for (std::size_t i = 0; i != blocks; ++i) first[i + 1] += first[i];
+  out.resize(first.back());
+  std::atomic<bool> plain{true};
+  for_each_index<CGAL::Parallel_if_available_tag>(blocks, [&](std::size_t i) {
+    rows[i] = parse_xyz_lines(text.data() + starts[i], text.data() + starts[i + 1], numbers, out.data() + first[i]);
+    if (rows[i] == std::size_t(-1)) plain = false;
+  });
+  if (!plain) {
+    out.clear();
+    return false;
+  }
+  // Close the gaps blank lines and comments left.
+  std::size_t total = rows[0];
+  for (std::size_t i = 1; i != blocks; ++i) {
+    if (total != first[i]) std::copy(out.begin() + std::ptrdiff_t(first[i]), out.begin() + std::ptrdiff_t(first[i] + rows[i]), out.begin() + std::ptrdiff_t(total));
+    total += rows[i];
+  }
+  out.resize(total);
   return true;
 }
 

@@ -34,14 +34,15 @@ struct Umbrella_triangle {
 /// degrees. Along an arc whose normal turns by a, the chord rises by about a / 2 (exactly, on a circle); a
 /// point that projects near v but lies far above or below it is on another sheet with the same facing (the
 /// top of the lower lip under the top of the upper one), and would enter the projected triangulation as
-/// v's nearest neighbor.
+/// v's nearest neighbor. Without trigonometry: with a = acos(c), the rise's sine |nv . d| / |d| is compared
+/// with sin(a + 30 degrees) = c / 2 + sin(a) sqrt(3) / 2 (always within when a + 30 degrees reaches 90).
 inline bool same_sheet(const Vector& nv, const Vector& nw, const Vector& d, double min_cos) {
   const double c = nv * nw;
   if (c < min_cos) return false;
+  if (c <= 0.5) return true;
   const double length = std::sqrt(d.squared_length());
-  if (!(length > 0)) return true;
-  const double rise = std::asin(std::min(1., std::abs(nv * d) / length));
-  return rise <= std::acos(std::clamp(c, -1., 1.)) + M_PI / 6;
+  const double sine = std::sqrt(std::max(0., 1 - c * c));
+  return std::abs(nv * d) <= (0.5 * c + 0.5 * std::sqrt(3.) * sine) * length;
 }
 
 /// Builds umbrellas, reusing its triangulation between calls (one builder per thread).
