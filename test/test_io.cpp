@@ -259,7 +259,7 @@ TEST_CASE("render: blended splats show a smooth function on a sphere without ste
 TEST_CASE("IO: XYZ text read in parallel blocks gives CGAL's reader's values to the bit", "[io]") {
   // Numbers in every form a file may hold them, several blocks' worth of lines, blank lines and comments;
   // then files the fast path leaves to CGAL's reader (a point count, '+' signs, a comment after a point,
-  // a line of 4 numbers), which must read the same as CGAL's reader or fail the same way.
+  // a line of 4 numbers, "-inf" and "-nan"), which must read the same as CGAL's reader or fail the same way.
   const std::string dir = test::scratch_folder("xyz_text");
   std::mt19937 rng(8);
   std::uniform_real_distribution<double> uniform(-1e3, 1e3);
@@ -281,6 +281,8 @@ TEST_CASE("IO: XYZ text read in parallel blocks gives CGAL's reader's values to 
   test::write_text(dir + "/fallback_plus.xyz", "+1 2 3\n4 +5e+1 6\n");
   test::write_text(dir + "/fallback_comment.xyz", "1 2 3 # a point\n4 5 6\n");
   test::write_text(dir + "/bad_four.xyz", "1 2 3 4\n");
+  test::write_text(dir + "/bad_inf.xyz", "1 2 3 0 0 -inf\n4 5 6 0 0 1\n");  // std::from_chars would take these
+  test::write_text(dir + "/bad_nan.xyz", "1 2 3 0 0 1\n-nan 5 6 0 0 1\n");
   for (const std::string name :
        {"plain.xyz", "normals.xyz", "fallback_count.xyz", "fallback_plus.xyz", "fallback_comment.xyz"}) {
     INFO(name);
@@ -294,5 +296,6 @@ TEST_CASE("IO: XYZ text read in parallel blocks gives CGAL's reader's values to 
       different += ours[i].first != cgal[i].first || (name == "normals.xyz" && ours[i].second != cgal[i].second);
     CHECK(different == 0);
   }
-  CHECK_THROWS_WITH(read(dir + "/bad_four.xyz"), Catch::Matchers::Contains("malformed or truncated xyz file"));
+  for (const std::string bad : {"bad_four.xyz", "bad_inf.xyz", "bad_nan.xyz"})  // as CGAL's reader refuses them
+    CHECK_THROWS_WITH(read(dir + "/" + bad), Catch::Matchers::Contains("malformed or truncated xyz file"));
 }

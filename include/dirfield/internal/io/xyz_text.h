@@ -32,13 +32,16 @@ namespace internal {
 
 inline bool xyz_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
+/// Whether a decimal number's digits start at p (a digit, or a point): not "inf", "nan", '+' or a second '-'.
+inline bool starts_number(const char* p, const char* end) { return p != end && (*p == '.' || (*p >= '0' && *p <= '9')); }
+
 /// One row of an XYZ or PWN file.
 using Xyz_row = std::pair<Point, Vector>;
 
 /// Parses the lines of [begin, end) into `out` (room for one row per line); the number of rows, or
 /// `std::size_t(-1)` at the first line the fast path does not take. A number is taken as std::from_chars
-/// reads it, and only if it starts with a digit, '-' or '.' (no "inf", "nan" or '+': CGAL's reader decides
-/// those) and ends at a space or the line's end.
+/// reads it, and only if its digits start it (after an optional '-': no "inf", "nan" or '+', which CGAL's
+/// reader decides) and a space or the line's end follows it.
 inline std::size_t parse_xyz_lines(const char* begin, const char* end, int numbers, Xyz_row* out) {
   constexpr std::size_t refused = std::size_t(-1);
   double v[6];
@@ -53,7 +56,7 @@ inline std::size_t parse_xyz_lines(const char* begin, const char* end, int numbe
       while (true) {
         while (p != stop && xyz_space(*p)) ++p;
         if (p == stop) break;
-        if (count == numbers || !(*p == '-' || *p == '.' || (*p >= '0' && *p <= '9'))) return refused;
+        if (count == numbers || !starts_number(p + (*p == '-'), stop)) return refused;
         const auto [last, error] = std::from_chars(p, stop, v[count]);
         // (Subnormal values: the stream extraction may refuse them; CGAL's reader decides.)
         if (error != std::errc() || (last != stop && !xyz_space(*last)) || (v[count] != 0 && std::abs(v[count]) < DBL_MIN))
