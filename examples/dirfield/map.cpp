@@ -6,16 +6,12 @@
 #include "commands.h"
 #include "field_options.h"
 
-#include <dirfield/Field_sampler.h>
-#include <dirfield/Scalar_sampler.h>
-#include <dirfield/Streamline_fan.h>
 #include <dirfield/Surface_map.h>
 #include <dirfield/harmonic_map.h>
 #include <dirfield/prepare_map_surface.h>
 
 #include <algorithm>
 #include <iostream>
-#include <memory>
 #include <optional>
 
 namespace cli {
@@ -30,11 +26,7 @@ struct Side {
   Field_setup setup;
   Field_run run;
   std::optional<dirfield::Harmonic_chart> chart;
-  std::unique_ptr<dirfield::Field_sampler> sample;
-  std::unique_ptr<dirfield::MLS_projection> project;
-  dirfield::internal::Large_vector<double> progress;  // the area-balanced potential, as prepare_map_surface
-  std::unique_ptr<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>> progress_sampler;
-  std::unique_ptr<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>> fan;
+  dirfield::Map_fan streamlines;  // the fan over run's field, as prepare_map_surface builds it
 
   Side(const std::string& file, const Arguments& args, const std::string& prefix) : cloud(read_point_cloud(file)) {
     setup = parse_field_options(args, cloud.points.size(), prefix);
@@ -57,18 +49,8 @@ struct Side {
       std::cerr << "map: warning: " << cloud.filename << ": " << run.spurious
                 << " singularities besides the sources and sinks (saddles, where there are several of each?)\n";
     about_input(cloud, [&] {
-      sample = std::make_unique<dirfield::Field_sampler>(run.graph, run.field);
-      project = std::make_unique<dirfield::MLS_projection>(run.graph, run.field.normals());
       const auto np = dirfield::parameters::discontinuities(setup.discontinuities).callback(report.progress());
-      if (run.harmonic) {  // progress along the streamlines by the area-balanced potential, as prepare_map_surface
-        progress = dirfield::area_balanced_potential(run.graph, run.field, run.harmonic->potential);
-        progress_sampler = std::make_unique<dirfield::Scalar_sampler<dirfield::internal::Large_vector<double>>>(
-            run.graph, run.field.normals(), progress);
-        fan = std::make_unique<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>>(
-            *sample, *project, np.line_progress(std::cref(*progress_sampler)));
-      } else {
-        fan = std::make_unique<dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>>(*sample, *project, np);
-      }
+      streamlines = dirfield::build_map_fan(run.graph, run.field, run.harmonic ? &*run.harmonic : nullptr, np);
     });
   }
 };
@@ -85,14 +67,14 @@ Map_method map_method(const Arguments& args, const Side& a) {
 template <class NamedParameters>
 dirfield::Mapped_points map_by_fans(const Side& a, const Side& b, const NamedParameters& np, Report& report) {
   for (const Side* side : {&a, &b})
-    if (!side->fan->complete() && !side->fan->cancelled())
+    if (!side->streamlines.fan->complete() && !side->streamlines.fan->cancelled())
       std::cerr << "map: warning: " << side->cloud.filename << ": the streamline fan stopped refining at "
                 << dirfield::default_maximum_fan_lines << " streamlines (the field bends them apart); points between "
                 << "its streamlines are interpolated coarsely\n";
-  const dirfield::Surface_map a_to_b(*a.fan, *b.fan);
+  const dirfield::Surface_map a_to_b(*a.streamlines.fan, *b.streamlines.fan);
   for (const std::size_t s : a_to_b.unmatched_sources())
     std::cerr << "map: warning: source " << s << " reaches its sinks in another order on the second surface; its points are unmapped\n";
-  report.count("fan_streamlines", double(a.fan->number_of_lines() + b.fan->number_of_lines()));
+  report.count("fan_streamlines", double(a.streamlines.fan->number_of_lines() + b.streamlines.fan->number_of_lines()));
   return dirfield::map_points(a_to_b, a.cloud.indices, np);
 }
 

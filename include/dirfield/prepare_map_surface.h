@@ -36,25 +36,72 @@
 
 namespace dirfield {
 
-/// One surface made ready to be mapped by a `Surface_map`: its direction field, with the field sampler, the
-/// MLS projection and the streamline fan over it, and the singularities found in the field.
-struct Map_surface {
+/// The streamline fan over one computed field, what a `Surface_map` is built from, with what it stands on.
+struct Map_fan {
   using Fan = Streamline_fan<Field_sampler, MLS_projection>;  ///< the type of `fan`
 
   // Held by pointer: each refers to the ones before it, and a move must not change their addresses.
-  std::unique_ptr<Direction_field_result> field;  ///< the graph, the field and what computing them reported
   std::unique_ptr<Field_sampler> sample;    ///< the field sampler over the field
   std::unique_ptr<MLS_projection> project;  ///< the MLS projection onto the points' surface
-  /// with harmonic guidance: the area-balanced potential (area_balanced_potential.h), per graph vertex
+  /// with a harmonic potential: that potential balanced by area (area_balanced_potential.h), per graph vertex
   std::unique_ptr<Large_vector<double>> progress;
   std::unique_ptr<Scalar_sampler<Large_vector<double>>> progress_sampler;  ///< `progress` anywhere
-  std::unique_ptr<Fan> fan;  ///< the streamline fan from the sources, what a `Surface_map` is built from
+  std::unique_ptr<Fan> fan;  ///< the streamline fan from the sources
+};
+
+/// One surface made ready to be mapped by a `Surface_map`: its direction field, the `Map_fan` over it, and
+/// the singularities found in the field.
+struct Map_surface {
+  using Fan = Map_fan::Fan;  ///< the type of `fan`
+
+  std::unique_ptr<Direction_field_result> field;  ///< the graph, the field and what computing them reported
+  // The fan's parts (see Map_fan), after the field they refer to, so that they are destroyed first.
+  std::unique_ptr<Field_sampler> sample;                                   ///< as in `Map_fan`
+  std::unique_ptr<MLS_projection> project;                                 ///< as in `Map_fan`
+  std::unique_ptr<Large_vector<double>> progress;                          ///< as in `Map_fan`
+  std::unique_ptr<Scalar_sampler<Large_vector<double>>> progress_sampler;  ///< as in `Map_fan`
+  std::unique_ptr<Fan> fan;                                                ///< as in `Map_fan`
   std::vector<Singularity> singularities;  ///< all that were found, the user's discontinuities included
   std::vector<Singularity> spurious;       ///< those away from every discontinuity
 };
 
 /// The guide weight `prepare_map_surface` relaxes with unless `guide_weight` is given.
 constexpr double map_guide_weight = 10;
+
+/// Builds the streamline fan over a computed field and what it stands on: the field sampler and the MLS
+/// projection over `graph` and `field` (which must outlive the result), then the fan, whose progress along
+/// its streamlines is `harmonic`'s potential balanced by area (`area_balanced_potential`, smoothing 0.02,
+/// sampled by a `Scalar_sampler`) where `harmonic` is given and `line_progress` is not. Every named
+/// parameter is passed on to each step.
+///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`
+/// \tparam NamedParameters a sequence of named parameters
+/// \param graph, field the computed field and its graph
+/// \param harmonic the harmonic guidance that guided the field, or null
+/// \param np the named parameters of `Field_sampler`, `MLS_projection`, `area_balanced_potential`,
+///   `Scalar_sampler` and `Streamline_fan` (`discontinuities`, `callback`, ...)
+/// \throws Invalid_input what those steps throw
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
+          class NamedParameters = parameters::Default_named_parameters>
+Map_fan build_map_fan(const Neighborhood_graph& graph, const Direction_field& field, const Harmonic_guidance* harmonic,
+                      const NamedParameters& np = parameters::default_values()) {
+  Map_fan out;
+  out.sample = std::make_unique<Field_sampler>(graph, field, np);
+  out.project = std::make_unique<MLS_projection>(graph, field.normals(), np);
+  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::line_progress_t>::value) {
+    if (harmonic) {
+      out.progress = std::make_unique<Large_vector<double>>(
+          area_balanced_potential<ConcurrencyTag>(graph, field, harmonic->potential, 0.02, np));
+      out.progress_sampler =
+          std::make_unique<Scalar_sampler<Large_vector<double>>>(graph, field.normals(), *out.progress, np);
+      out.fan = std::make_unique<Map_fan::Fan>(*out.sample, *out.project,
+                                               parameters::extend(np).line_progress(std::cref(*out.progress_sampler)));
+      return out;
+    }
+  }
+  out.fan = std::make_unique<Map_fan::Fan>(*out.sample, *out.project, np);
+  return out;
+}
 
 /// Makes `points` ready to be mapped: `compute_direction_field` (with `Guidance::harmonic` unless `guidance`
 /// is given, and `guide_weight` map_guide_weight unless given), `find_singularities`, then the field sampler,
@@ -180,20 +227,13 @@ Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = 
   s.singularities = find_singularities<ConcurrencyTag>(s.field->graph, s.field->field, np);
   for (const Singularity& x : s.singularities)
     if (!at_discontinuity(x, discontinuities, s.field->graph.radius())) s.spurious.push_back(x);
-  s.sample = std::make_unique<Field_sampler>(s.field->graph, s.field->field, np);
-  s.project = std::make_unique<MLS_projection>(s.field->graph, s.field->field.normals(), np);
-  if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::line_progress_t>::value) {
-    if (s.field->harmonic) {
-      s.progress = std::make_unique<Large_vector<double>>(
-          area_balanced_potential<ConcurrencyTag>(s.field->graph, s.field->field, s.field->harmonic->potential, 0.02, np));
-      s.progress_sampler = std::make_unique<Scalar_sampler<Large_vector<double>>>(
-          s.field->graph, s.field->field.normals(), *s.progress, np);
-      s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project,
-                                                 parameters::extend(np).line_progress(std::cref(*s.progress_sampler)));
-      return s;
-    }
-  }
-  s.fan = std::make_unique<Map_surface::Fan>(*s.sample, *s.project, np);
+  Map_fan parts = build_map_fan<ConcurrencyTag>(s.field->graph, s.field->field,
+                                                s.field->harmonic ? &*s.field->harmonic : nullptr, np);
+  s.sample = std::move(parts.sample);
+  s.project = std::move(parts.project);
+  s.progress = std::move(parts.progress);
+  s.progress_sampler = std::move(parts.progress_sampler);
+  s.fan = std::move(parts.fan);
   return s;
 }
 

@@ -8,12 +8,7 @@
 #include "call.h"
 #include "common.h"
 
-#include <dirfield/Field_sampler.h>
-#include <dirfield/MLS_projection.h>
-#include <dirfield/Scalar_sampler.h>
-#include <dirfield/Streamline_fan.h>
 #include <dirfield/Surface_map.h>
-#include <dirfield/area_balanced_potential.h>
 #include <dirfield/harmonic_map.h>
 #include <dirfield/prepare_map_surface.h>
 
@@ -79,29 +74,11 @@ Map surface_map(const Map_arguments& a, long threads, const py::object& progress
   return out;
 }
 
-/// One surface's streamline fan over a computed field, as `dirfield map --map-method fan` builds it: with a
-/// harmonic guide, progress along the streamlines by the area-balanced potential. Not movable: the fan
-/// keeps references to the sampler and the projection.
-struct Fan_side {
-  using Fan = dirfield::Streamline_fan<dirfield::Field_sampler, dirfield::MLS_projection>;
-  dirfield::Field_sampler sample;
-  dirfield::MLS_projection project;
-  dirfield::Large_vector<double> progress;
-  std::optional<dirfield::Scalar_sampler<dirfield::Large_vector<double>>> progress_sampler;
-  std::optional<Fan> fan;
-
-  Fan_side(const Field& f, const std::function<bool(double)>& callback)
-      : sample(f.run.graph, f.run.field), project(f.run.graph, f.run.field.normals()) {
-    const auto np = params::discontinuities(f.discontinuities).callback(callback);
-    if (f.run.harmonic) {
-      progress = dirfield::area_balanced_potential(f.run.graph, f.run.field, f.run.harmonic->potential);
-      progress_sampler.emplace(f.run.graph, f.run.field.normals(), progress);
-      fan.emplace(sample, project, np.line_progress(std::cref(*progress_sampler)));
-    } else {
-      fan.emplace(sample, project, np);
-    }
-  }
-};
+/// One surface's streamline fan over a computed field, as `dirfield map --map-method fan` builds it.
+dirfield::Map_fan fan_over(const Field& f, const std::function<bool(double)>& callback) {
+  return dirfield::build_map_fan(f.run.graph, f.run.field, f.run.harmonic ? &*f.run.harmonic : nullptr,
+                                 params::discontinuities(f.discontinuities).callback(callback));
+}
 
 /// A Field's points, by input index.
 struct Field_point_map {
@@ -120,9 +97,9 @@ Map fan_map(const Field& a, const Field& b, long threads, const py::object& prog
   bool complete = true;
   Long_call call(progress, threads);
   out.mapped = call.run([&] {
-    const Fan_side first(a, call.progress()), second(b, call.progress());
+    const dirfield::Map_fan first = fan_over(a, call.progress()), second = fan_over(b, call.progress());
     complete = first.fan->complete() && second.fan->complete();
-    const dirfield::Surface_map<Fan_side::Fan, Fan_side::Fan> a_to_b(*first.fan, *second.fan);
+    const dirfield::Surface_map<dirfield::Map_fan::Fan, dirfield::Map_fan::Fan> a_to_b(*first.fan, *second.fan);
     out.unmatched_sources = a_to_b.unmatched_sources();
     return dirfield::map_points(a_to_b, row_indices(a.size()), params::point_map(Field_point_map{&a}).callback(call.progress()));
   });

@@ -22,6 +22,7 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -33,17 +34,18 @@ namespace internal {
 inline bool xyz_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 /// Whether a decimal number's digits start at p (a digit, or a point): not "inf", "nan", '+' or a second '-'.
-inline bool starts_number(const char* p, const char* end) { return p != end && (*p == '.' || (*p >= '0' && *p <= '9')); }
+inline bool starts_number(const char* p, const char* end) {
+  return p != end && (*p == '.' || (*p >= '0' && *p <= '9'));
+}
 
 /// One row of an XYZ or PWN file.
 using Xyz_row = std::pair<Point, Vector>;
 
-/// Parses the lines of [begin, end) into `out` (room for one row per line); the number of rows, or
-/// `std::size_t(-1)` at the first line the fast path does not take. A number is taken as std::from_chars
+/// Parses the lines of [begin, end) into `out` (room for one row per line); the number of rows, or none at
+/// the first line the fast path does not take. A number is taken as std::from_chars
 /// reads it, and only if its digits start it (after an optional '-': no "inf", "nan" or '+', which CGAL's
 /// reader decides) and a space or the line's end follows it.
-inline std::size_t parse_xyz_lines(const char* begin, const char* end, int numbers, Xyz_row* out) {
-  constexpr std::size_t refused = std::size_t(-1);
+inline std::optional<std::size_t> parse_xyz_lines(const char* begin, const char* end, int numbers, Xyz_row* out) {
   double v[6];
   std::size_t rows = 0;
   for (const char* line = begin; line < end;) {
@@ -56,15 +58,15 @@ inline std::size_t parse_xyz_lines(const char* begin, const char* end, int numbe
       while (true) {
         while (p != stop && xyz_space(*p)) ++p;
         if (p == stop) break;
-        if (count == numbers || !starts_number(p + (*p == '-'), stop)) return refused;
+        if (count == numbers || !starts_number(p + (*p == '-'), stop)) return std::nullopt;
         const auto [last, error] = std::from_chars(p, stop, v[count]);
         // (Subnormal values: the stream extraction may refuse them; CGAL's reader decides.)
-        if (error != std::errc() || (last != stop && !xyz_space(*last)) || (v[count] != 0 && std::abs(v[count]) < DBL_MIN))
-          return refused;
+        const bool subnormal = v[count] != 0 && std::abs(v[count]) < DBL_MIN;
+        if (error != std::errc() || (last != stop && !xyz_space(*last)) || subnormal) return std::nullopt;
         p = last;
         ++count;
       }
-      if (count != numbers) return refused;
+      if (count != numbers) return std::nullopt;
       out[rows++] = {Point(v[0], v[1], v[2]), numbers == 6 ? Vector(v[3], v[4], v[5]) : CGAL::NULL_VECTOR};
     }
     line = stop + 1;
@@ -107,8 +109,13 @@ inline bool read_xyz_text(const std::string& filename, int numbers, Large_vector
   out.resize(first.back());
   std::atomic<bool> plain{true};
   for_each_index<CGAL::Parallel_if_available_tag>(blocks, [&](std::size_t i) {
-    rows[i] = parse_xyz_lines(text.data() + starts[i], text.data() + starts[i + 1], numbers, out.data() + first[i]);
-    if (rows[i] == std::size_t(-1)) plain = false;
+    const char* block_begin = text.data() + starts[i];
+    const char* block_end = text.data() + starts[i + 1];
+    const auto parsed = parse_xyz_lines(block_begin, block_end, numbers, out.data() + first[i]);
+    if (parsed)
+      rows[i] = *parsed;
+    else
+      plain = false;
   });
   if (!plain) {
     out.clear();
@@ -117,7 +124,8 @@ inline bool read_xyz_text(const std::string& filename, int numbers, Large_vector
   // Close the gaps blank lines and comments left.
   std::size_t total = rows[0];
   for (std::size_t i = 1; i != blocks; ++i) {
-    if (total != first[i]) std::copy(out.begin() + std::ptrdiff_t(first[i]), out.begin() + std::ptrdiff_t(first[i] + rows[i]), out.begin() + std::ptrdiff_t(total));
+    const auto from = out.begin() + std::ptrdiff_t(first[i]);
+    if (total != first[i]) std::copy(from, from + std::ptrdiff_t(rows[i]), out.begin() + std::ptrdiff_t(total));
     total += rows[i];
   }
   out.resize(total);
