@@ -73,7 +73,7 @@ void run(const std::string& name, const std::vector<Point>& points, const std::v
                    .field("relaxation_peak_rise_bytes_per_point", relaxation.peak_rise_bytes / n)
                    .field("field_bytes_per_point", double(field->size()) * (2 * sizeof(Vector) + 1) / n)
                    .field("harmonic_guidance_seconds", harmonic_time.seconds)
-                   .field("harmonic_solver", harmonic->direct ? "cholesky" : "conjugate gradients")
+                   .field("harmonic_solver", harmonic->direct ? "cholesky" : "multigrid conjugate gradients")
                    .field("harmonic_iterations", double(harmonic->iterations))
                    .field("harmonic_peak_rise_bytes_per_point", harmonic_time.peak_rise_bytes / n)
                    .field("principal_curvatures_seconds", curvature_time.seconds)

@@ -514,9 +514,11 @@ def guides_section(results, doc):
         doc.append(table(["input", "neighbors", "harmonic guidance", "its solver", "its peak rise",
                           "principal curvatures (40 nearest)"], rows))
         doc.append(
-            "Harmonic guidance's time is mostly Eigen's sparse LDLT factorization (AMD ordering) and the umbrellas' "
-            "Delaunay triangulations. The direct solver serves up to 4,000,000 unknowns; beyond, where the factor "
-            "would take too much memory, conjugate gradients with incomplete Cholesky take over.")
+            "Up to 200,000 unknowns harmonic guidance solves by Eigen's sparse LDLT factorization (AMD ordering); "
+            "above, by conjugate gradients preconditioned by smoothed-aggregation multigrid, whose iterations "
+            "cover every solve (the first, the two that settle the flux inside the discs, and the double-double "
+            "refinement). The rest of its time is the umbrellas' Delaunay triangulations, built for the weights "
+            "and again for the gradient.")
 
 
 def clean_run(r):

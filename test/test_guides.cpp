@@ -228,36 +228,47 @@ TEST_CASE("guides: harmonic guidance follows the gradient to the end of a dead e
                                                    dirfield::Discontinuity::sink(test::Point(-r, 0, 0.1), 0.02)};
   const auto graph = dirfield::build_neighborhood_graph(tube, params::point_map(pm));
   const auto field = dirfield::make_direction_field(tube, graph, params::point_map(pm).normal_map(nm));
-  const auto harmonic = dirfield::harmonic_guidance(graph, field, params::discontinuities(ds));
-  CHECK(harmonic.components_without_boundary == 0);
-  CHECK(harmonic.residual < 1e-20);
-  std::size_t counted = 0, off = 0, missing = 0;
-  double worst = 0;
-  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
-    const auto& p = graph.point(v);
-    if (p.z() < 0.4 || p.z() > length - 0.2) continue;
-    ++counted;
-    const double theta = std::atan2(p.y(), p.x());
-    const test::Vector truth = std::cos(theta) * test::Vector(0, 0, 1) + std::sin(theta) * test::Vector(-std::sin(theta), std::cos(theta), 0);
-    const auto& g = harmonic.guide.direction[v];
-    if (g == CGAL::NULL_VECTOR) {
-      ++missing;
-      continue;
+  // Both solvers: the factorization, and conjugate gradients with the multigrid (the default at scale).
+  for (const auto solver : {dirfield::Harmonic_solver::direct, dirfield::Harmonic_solver::iterative}) {
+    INFO((solver == dirfield::Harmonic_solver::direct ? "direct" : "multigrid") << " solver");
+    const auto harmonic = dirfield::harmonic_guidance(graph, field, params::discontinuities(ds).harmonic_solver(solver));
+    CHECK(harmonic.direct == (solver == dirfield::Harmonic_solver::direct));
+    CHECK(harmonic.components_without_boundary == 0);
+    CHECK(harmonic.residual < 1e-20);
+    std::size_t counted = 0, off = 0, missing = 0;
+    double worst = 0;
+    for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+      const auto& p = graph.point(v);
+      if (p.z() < 0.4 || p.z() > length - 0.2) continue;
+      ++counted;
+      const double theta = std::atan2(p.y(), p.x());
+      const test::Vector truth = std::cos(theta) * test::Vector(0, 0, 1) + std::sin(theta) * test::Vector(-std::sin(theta), std::cos(theta), 0);
+      const auto& g = harmonic.guide.direction[v];
+      if (g == CGAL::NULL_VECTOR) {
+        ++missing;
+        continue;
+      }
+      const double degrees = std::acos(std::clamp(g * truth / std::sqrt(truth.squared_length()), -1., 1.)) * 180 / M_PI;
+      worst = std::max(worst, degrees);
+      off += degrees > 10;
     }
-    const double degrees = std::acos(std::clamp(g * truth / std::sqrt(truth.squared_length()), -1., 1.)) * 180 / M_PI;
-    worst = std::max(worst, degrees);
-    off += degrees > 10;
+    WARN("dead-end tube, " << (harmonic.direct ? "direct" : "multigrid") << " solver: " << counted << " points between z = 0.4 and 1.8, the guide " << worst
+         << " degrees from the analytic gradient at worst, " << off << " more than 10 degrees off");
+    CHECK(counted > 5500);
+    CHECK(missing == 0);
+    CHECK(off == 0);
+    CHECK(dirfield::count_spurious(dirfield::find_singularities(graph, [&] {
+      auto guided = field;
+      for (Vertex v = 0; v != graph.number_of_vertices(); ++v) guided.set_direction(v, harmonic.guide.direction[v]);
+      return guided;
+    }()), ds, graph.radius()) == 0);
+    if (!harmonic.direct) {  // the multigrid's parallel sums: the same potential on one thread
+      const auto sequential = dirfield::harmonic_guidance<CGAL::Sequential_tag>(
+          graph, field, params::discontinuities(ds).harmonic_solver(solver));
+      CHECK(sequential.potential == harmonic.potential);
+      CHECK(sequential.potential_low == harmonic.potential_low);
+    }
   }
-  WARN("dead-end tube: " << counted << " points between z = 0.4 and 1.8, the guide " << worst
-       << " degrees from the analytic gradient at worst, " << off << " more than 10 degrees off");
-  CHECK(counted > 5500);
-  CHECK(missing == 0);
-  CHECK(off == 0);
-  CHECK(dirfield::count_spurious(dirfield::find_singularities(graph, [&] {
-    auto guided = field;
-    for (Vertex v = 0; v != graph.number_of_vertices(); ++v) guided.set_direction(v, harmonic.guide.direction[v]);
-    return guided;
-  }()), ds, graph.radius()) == 0);
 }
 
 TEST_CASE("guides: the harmonic angle on the sphere is the potential's conjugate", "[guides][angle]") {

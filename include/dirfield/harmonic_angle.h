@@ -194,7 +194,7 @@ inline double source_flux(const Neighborhood_graph& graph, const Large_vector<do
 /// x's free values solved from its fixed ones (already in x) and the offsets, in double precision.
 template <class ConcurrencyTag>
 void solve_free(const Neighborhood_graph& graph, const Large_vector<double>& weight, const Laplace_system& system,
-                Laplace_solver& solver, std::vector<Double_double>& x, const Large_vector<double>* jump) {
+                Laplace_solver<ConcurrencyTag>& solver, std::vector<Double_double>& x, const Large_vector<double>* jump) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
   const Eigen::VectorXd free = solver.solve(double_double_residual<ConcurrencyTag>(graph, weight, system, x, jump), zero);
   for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
@@ -218,7 +218,7 @@ double solve_between_discs(const Neighborhood_graph& graph, const Large_vector<d
     g[v] = double(discs.disc[v]);
   }
   if (system.unknowns == 0) return 0;
-  Laplace_solver solver(system.matrix, direct_solve(np, system.unknowns));
+  Laplace_solver<ConcurrencyTag> solver(system.matrix, direct_solve(np, system.unknowns));
   result.direct = solver.direct();
   const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
   solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
@@ -242,7 +242,7 @@ double solve_with_vortices(const Neighborhood_graph& graph, const Large_vector<d
   pin.fixed[cut.path.back()] = 0;
   const Laplace_system system = laplace_system(graph, weight, pin, solved);
   if (system.unknowns == 0) return 0;
-  Laplace_solver solver(system.matrix, direct_solve(np, system.unknowns));
+  Laplace_solver<ConcurrencyTag> solver(system.matrix, direct_solve(np, system.unknowns));
   result.direct = solver.direct();
   const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
   solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);

@@ -27,9 +27,11 @@
 // sheets that face alike (a tail against a rump) the estimate can still turn: doc/design.md says how far the
 // guarantee above carries on point clouds.
 //
-// Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 4,000,000 free
-// points, conjugate gradients with an incomplete Cholesky preconditioner above (tolerance 1e-10), and also
-// where the factorization fails (`Harmonic_guidance::direct` then says false).
+// Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 200,000 free
+// points; above, where the factor's fill makes it slower and larger than an iterative solve, conjugate
+// gradients preconditioned by smoothed-aggregation multigrid (internal/solvers/Laplace_multigrid.h,
+// tolerance 1e-10 per solve, the double-double refinement on top), also where the factorization fails
+// (`Harmonic_guidance::direct` then says false).
 // Components of the Laplacian with no source and no sink get u = 0.5 and no direction (the result counts them);
 // at least one source and one sink are required.
 //
@@ -42,6 +44,7 @@
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/solvers/Double_double.h>
+#include <dirfield/internal/solvers/Laplace_multigrid.h>
 #include <dirfield/internal/field/Edge_weights.h>
 #include <dirfield/internal/fitting/Quadratic_fit.h>
 #include <dirfield/internal/surface/local_triangulation.h>
@@ -49,18 +52,18 @@
 #include <dirfield/internal/surface/umbrella_laplacian.h>
 #include <dirfield/parameters.h>
 
-#include <Eigen/IterativeLinearSolvers>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace dirfield {
 
 /// How `harmonic_guidance` solves the Laplace system (named parameter `harmonic_solver`): `direct` by
-/// sparse Cholesky, `iterative` by preconditioned conjugate gradients, `automatic` (default) direct up to
-/// 4,000,000 free points and iterative above.
+/// sparse Cholesky, `iterative` by conjugate gradients preconditioned by algebraic multigrid, `automatic`
+/// (default) direct up to 200,000 free points and iterative above.
 enum class Harmonic_solver { automatic, direct, iterative };
 
 /// What `harmonic_guidance` returns: the harmonic potential (0 on the sources' rims, 1 on the sinks'), its
@@ -147,31 +150,28 @@ inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Larg
   return system;
 }
 
-/// The sparse Cholesky factorization of a Laplace system, or conjugate gradients preconditioned by an
-/// incomplete one.
+/// The sparse Cholesky factorization of a Laplace system, or conjugate gradients preconditioned by algebraic
+/// multigrid.
+template <class ConcurrencyTag>
 class Laplace_solver {
  public:
-  /// Factors `matrix` if `direct`; where that fails (a pivot lost to rounding), conjugate gradients instead
-  /// (`direct()` then says false).
+  /// Factors `matrix` (its lower triangle) if `direct`; otherwise, or where the factorization fails (a pivot
+  /// lost to rounding), builds the multigrid of conjugate gradients (`direct()` then says false).
   Laplace_solver(const Eigen::SparseMatrix<double>& matrix, bool direct) : direct_(direct) {
     if (direct_) {
       cholesky_.compute(matrix);
       direct_ = cholesky_.info() == Eigen::Success;
     }
-    if (!direct_) {
-      gradients_.setTolerance(1e-10);
-      gradients_.setMaxIterations(20000);
-      gradients_.compute(matrix);
-      if (gradients_.info() != Eigen::Success) throw Invalid_input("harmonic guidance: the Laplacian could not be factored");
-    }
+    if (!direct_) multigrid_.emplace(matrix);
   }
 
   bool direct() const { return direct_; }
 
+  /// The solution of `rhs`; conjugate gradients start from `guess` and stop at a residual of 1e-10 of |rhs|.
   Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess) {
     if (direct_) return cholesky_.solve(rhs);
-    Eigen::VectorXd x = gradients_.solveWithGuess(rhs, guess);
-    iterations += std::size_t(gradients_.iterations());
+    Eigen::VectorXd x = guess;
+    iterations += multigrid_->solve(rhs, x, 1e-10, 2000);
     return x;
   }
 
@@ -180,14 +180,13 @@ class Laplace_solver {
  private:
   bool direct_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> cholesky_;
-  Eigen::ConjugateGradient<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::IncompleteCholesky<double>> gradients_;
+  std::optional<Laplace_multigrid<ConcurrencyTag>> multigrid_;
 };
 
-/// Whether `harmonic_solver` in np asks for the sparse Cholesky factorization for this many unknowns.
 template <class NamedParameters>
 bool direct_solve(const NamedParameters& np, std::size_t unknowns) {
   const Harmonic_solver choice = parameters::value_or(np, internal_np::harmonic_solver, Harmonic_solver::automatic);
-  return choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 4000000);
+  return choice == Harmonic_solver::direct || (choice == Harmonic_solver::automatic && unknowns <= 200000);
 }
 
 /// -L_fb u_b: the right-hand side from the fixed values.
@@ -257,7 +256,7 @@ Eigen::VectorXd double_double_residual(const Neighborhood_graph& graph, const La
 /// `jump` as in `double_double_residual`.
 template <class ConcurrencyTag>
 double refine_in_double_double(const Neighborhood_graph& graph, const Large_vector<double>& weight,
-                               const Laplace_system& system, Laplace_solver& solver, std::vector<Double_double>& u,
+                               const Laplace_system& system, Laplace_solver<ConcurrencyTag>& solver, std::vector<Double_double>& u,
                                const Large_vector<double>* jump = nullptr) {
   const Eigen::VectorXd zero = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
   double previous = std::numeric_limits<double>::infinity();
@@ -361,7 +360,7 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
   std::vector<Double_double>& u = solution.value;
   u.assign(n, 0.5);
   if (system.unknowns > 0) {
-    Laplace_solver solver(system.matrix, result.direct);
+    Laplace_solver<ConcurrencyTag> solver(system.matrix, result.direct);
     result.direct = solver.direct();
     Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
     free = solver.solve(boundary_terms(graph, weight, system, boundary), free);
@@ -410,8 +409,9 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
 ///   \cgalParamNEnd
 ///   \cgalParamNBegin{harmonic_solver}
 ///     \cgalParamDescription{how the Laplace system is solved: sparse Cholesky, conjugate gradients
-///       (tolerance 1e-10, at most 20,000 iterations), or the first up to 4,000,000 unknowns and the second
-///       above; conjugate gradients also where the factorization fails}
+///       preconditioned by smoothed-aggregation multigrid (tolerance 1e-10, at most 2,000 iterations per
+///       solve), or the first up to 200,000 unknowns and the second above; conjugate gradients also where the
+///       factorization fails}
 ///     \cgalParamType{`Harmonic_solver`}
 ///     \cgalParamDefault{`Harmonic_solver::automatic`}
 ///   \cgalParamNEnd

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <type_traits>
+#include <vector>
 
 #ifdef CGAL_LINKED_WITH_TBB
 #include <tbb/blocked_range.h>
@@ -50,6 +51,23 @@ void for_each_block(std::size_t n, std::size_t block_size, const Body& body) {
   }
 #endif
   for (std::size_t b = 0; b != blocks; ++b) run(b);
+}
+
+/// The block size of the solvers' deterministic sums.
+constexpr std::size_t solver_block = 4096;
+
+/// Sums `term(v)` over [0, n) per block, blocks added in order.
+template <class ConcurrencyTag, class Term>
+double block_sum(std::size_t n, const Term& term) {
+  std::vector<double> partial((n + solver_block - 1) / solver_block, 0.);
+  for_each_block<ConcurrencyTag>(n, solver_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
+    double s = 0;
+    for (std::size_t v = begin; v != end; ++v) s += term(v);
+    partial[b] = s;
+  });
+  double s = 0;
+  for (double p : partial) s += p;
+  return s;
 }
 
 /// Calls `body(i)` for every i in [0, n); `body` must write only slot i.

@@ -44,23 +44,6 @@ using Complex_array = std::vector<Complex>;
 inline Complex to_complex(const Planar& z) { return {z.x, z.y}; }
 inline Planar to_planar(const Complex& z) { return {z.real(), z.imag()}; }
 
-/// The block size of the solver's deterministic sums.
-constexpr std::size_t solver_block = 4096;
-
-/// Sums `term(v)` over [0, n) per block, blocks added in order.
-template <class ConcurrencyTag, class Term>
-double block_sum(std::size_t n, const Term& term) {
-  std::vector<double> partial((n + solver_block - 1) / solver_block, 0.);
-  for_each_block<ConcurrencyTag>(n, solver_block, [&](std::size_t b, std::size_t begin, std::size_t end) {
-    double s = 0;
-    for (std::size_t v = begin; v != end; ++v) s += term(v);
-    partial[b] = s;
-  });
-  double s = 0;
-  for (double p : partial) s += p;
-  return s;
-}
-
 class Smoothness_system {
  public:
   template <class ConcurrencyTag>
