@@ -210,7 +210,7 @@ double solve_between_discs(const Neighborhood_graph& graph, const Large_vector<d
                            const Disc_angles& discs, const std::vector<std::uint8_t>& solved, const NamedParameters& np,
                            Harmonic_angle& result, std::vector<Double_double>& theta) {
   const std::size_t n = graph.number_of_vertices();
-  const Laplace_system system = laplace_system(graph, weight, discs.boundary, solved);
+  Laplace_system system = laplace_system(graph, weight, discs.boundary, solved);
   std::vector<Double_double> g(n, 0.);
   for (Neighborhood_graph::Vertex v = 0; v != n; ++v) {
     if (discs.disc[v] < 0) continue;
@@ -218,7 +218,7 @@ double solve_between_discs(const Neighborhood_graph& graph, const Large_vector<d
     g[v] = double(discs.disc[v]);
   }
   if (system.unknowns == 0) return 0;
-  Laplace_solver<ConcurrencyTag> solver(system.matrix, direct_solve(np, system.unknowns));
+  Laplace_solver<ConcurrencyTag> solver(std::move(system.matrix), direct_solve(np, system.unknowns));
   result.direct = solver.direct();
   const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
   solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
@@ -240,9 +240,9 @@ double solve_with_vortices(const Neighborhood_graph& graph, const Large_vector<d
   Harmonic_boundary pin;
   pin.fixed.assign(graph.number_of_vertices(), std::numeric_limits<double>::quiet_NaN());
   pin.fixed[cut.path.back()] = 0;
-  const Laplace_system system = laplace_system(graph, weight, pin, solved);
+  Laplace_system system = laplace_system(graph, weight, pin, solved);
   if (system.unknowns == 0) return 0;
-  Laplace_solver<ConcurrencyTag> solver(system.matrix, direct_solve(np, system.unknowns));
+  Laplace_solver<ConcurrencyTag> solver(std::move(system.matrix), direct_solve(np, system.unknowns));
   result.direct = solver.direct();
   const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
   solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);

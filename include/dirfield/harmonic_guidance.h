@@ -57,6 +57,7 @@
 
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace dirfield {
@@ -120,7 +121,7 @@ inline Harmonic_boundary harmonic_boundary(const Neighborhood_graph& graph,
 struct Laplace_system {
   std::vector<std::int64_t> row;       ///< per vertex: its unknown, or -1
   std::size_t unknowns = 0;
-  Eigen::SparseMatrix<double> matrix;  ///< the lower triangle of L_ff
+  Eigen::SparseMatrix<double> matrix;  ///< the lower triangle of L_ff (the solver takes it)
 };
 
 inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Large_vector<double>& weight,
@@ -131,20 +132,27 @@ inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Larg
   system.row.assign(n, -1);
   for (Vertex v = 0; v != n; ++v)
     if (!boundary.is_fixed(v) && solved[v]) system.row[v] = std::int64_t(system.unknowns++);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(graph.number_of_edges() / 2 + system.unknowns);
-  for (Vertex v = 0; v != n; ++v) {
-    const std::int64_t r = system.row[v];
-    if (r < 0) continue;
-    double diagonal = 0;
-    std::size_t e = graph.first_edge(v);
-    for (const Vertex w : graph.neighbors(v)) {
-      const double wvw = weight[e++];
-      diagonal += wvw;
-      if (wvw != 0 && system.row[w] >= 0 && system.row[w] < r) entries.emplace_back(r, system.row[w], -wvw);
+  // The lower triangle's entries: the edges of nonzero weight between unknowns (most weights are zero: an
+  // umbrella holds a few of the graph's neighbors), counted first so that the list takes no more room.
+  const auto lower_entries = [&](auto&& entry) {
+    for (Vertex v = 0; v != n; ++v) {
+      const std::int64_t r = system.row[v];
+      if (r < 0) continue;
+      double diagonal = 0;
+      std::size_t e = graph.first_edge(v);
+      for (const Vertex w : graph.neighbors(v)) {
+        const double wvw = weight[e++];
+        diagonal += wvw;
+        if (wvw != 0 && system.row[w] >= 0 && system.row[w] < r) entry(r, system.row[w], -wvw);
+      }
+      entry(r, r, diagonal);
     }
-    entries.emplace_back(r, r, diagonal);
-  }
+  };
+  std::size_t count = 0;
+  lower_entries([&](std::int64_t, std::int64_t, double) { ++count; });
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(count);
+  lower_entries([&](std::int64_t r, std::int64_t c, double value) { entries.emplace_back(r, c, value); });
   system.matrix.resize(Eigen::Index(system.unknowns), Eigen::Index(system.unknowns));
   system.matrix.setFromTriplets(entries.begin(), entries.end());
   return system;
@@ -156,13 +164,15 @@ template <class ConcurrencyTag>
 class Laplace_solver {
  public:
   /// Factors `matrix` (its lower triangle) if `direct`; otherwise, or where the factorization fails (a pivot
-  /// lost to rounding), builds the multigrid of conjugate gradients (`direct()` then says false).
-  Laplace_solver(const Eigen::SparseMatrix<double>& matrix, bool direct) : direct_(direct) {
+  /// lost to rounding), builds the multigrid of conjugate gradients (`direct()` then says false). Takes the
+  /// matrix: its room is given back once the factor or the multigrid's own copy is built.
+  Laplace_solver(Eigen::SparseMatrix<double>&& matrix, bool direct) : direct_(direct) {
     if (direct_) {
       cholesky_.compute(matrix);
       direct_ = cholesky_.info() == Eigen::Success;
     }
-    if (!direct_) multigrid_.emplace(matrix);
+    if (!direct_) multigrid_.emplace(std::move(matrix));
+    matrix = Eigen::SparseMatrix<double>();
   }
 
   bool direct() const { return direct_; }
@@ -360,7 +370,7 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
   std::vector<Double_double>& u = solution.value;
   u.assign(n, 0.5);
   if (system.unknowns > 0) {
-    Laplace_solver<ConcurrencyTag> solver(system.matrix, result.direct);
+    Laplace_solver<ConcurrencyTag> solver(std::move(solution.system.matrix), result.direct);
     result.direct = solver.direct();
     Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
     free = solver.solve(boundary_terms(graph, weight, system, boundary), free);

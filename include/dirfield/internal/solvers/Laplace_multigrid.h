@@ -29,9 +29,11 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 namespace dirfield {
@@ -84,7 +86,8 @@ inline std::vector<int> aggregates(const Row_matrix& a, int& count) {
   for (Eigen::Index i = 0; i != n; ++i) {  // roots whose strong neighbors are all free
     if (aggregate[std::size_t(i)] >= 0) continue;
     bool free = true;
-    for (Row_matrix::InnerIterator it(a, i); it && free; ++it) free = !strong(i, it) || aggregate[std::size_t(it.col())] < 0;
+    for (Row_matrix::InnerIterator it(a, i); it && free; ++it)
+      free = !strong(i, it) || aggregate[std::size_t(it.col())] < 0;
     if (!free) continue;
     aggregate[std::size_t(i)] = count;
     for (Row_matrix::InnerIterator it(a, i); it; ++it)
@@ -129,28 +132,38 @@ Row_matrix smoothed_interpolation(const Row_matrix& a, const Eigen::VectorXd& in
   int count = 0;
   const std::vector<int> aggregate = aggregates(a, count);
   const double omega = (4. / 3.) / jacobi_radius<ConcurrencyTag>(a, inverse_diagonal);
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(std::size_t(a.nonZeros()));
+  // Row by row: the aggregates of the row's neighbors, each once, in column order.
+  std::vector<int> start = {0}, column;
+  std::vector<double> value;
+  std::vector<std::pair<int, double>> row;
   for (Eigen::Index i = 0; i != a.rows(); ++i) {
-    const int row = int(i);
-    entries.emplace_back(row, aggregate[std::size_t(i)], 1.);
+    row.assign(1, {aggregate[std::size_t(i)], 1.});
     for (Row_matrix::InnerIterator it(a, i); it; ++it)
-      entries.emplace_back(row, aggregate[std::size_t(it.col())], -omega * inverse_diagonal[i] * it.value());
+      row.emplace_back(aggregate[std::size_t(it.col())], -omega * inverse_diagonal[i] * it.value());
+    std::stable_sort(row.begin(), row.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    for (std::size_t k = 0; k != row.size(); ++k) {
+      if (k == 0 || row[k].first != row[k - 1].first) {
+        column.push_back(row[k].first);
+        value.push_back(0);
+      }
+      value.back() += row[k].second;
+    }
+    start.push_back(int(column.size()));
   }
-  Row_matrix p(a.rows(), count);
-  p.setFromTriplets(entries.begin(), entries.end());  // (sums the entries of one aggregate)
-  p.prune(0.);
-  return p;
+  const Eigen::Index entries = Eigen::Index(value.size());
+  return Eigen::Map<const Row_matrix>(a.rows(), count, entries, start.data(), column.data(), value.data());
 }
 
 /// Conjugate gradients preconditioned by the V-cycle, for one symmetric M-matrix.
 template <class ConcurrencyTag>
 class Laplace_multigrid {
  public:
-  /// Builds the levels of `lower`, the lower triangle of the matrix (as `Laplace_system` holds it).
-  explicit Laplace_multigrid(const Eigen::SparseMatrix<double>& lower, std::size_t coarsest_rows = 2000) {
+  /// Builds the levels of `lower`, the lower triangle of the matrix (as `Laplace_system` holds it), which
+  /// it empties once it has its own copy.
+  explicit Laplace_multigrid(Eigen::SparseMatrix<double>&& lower, std::size_t coarsest_rows = 2000) {
     levels_.emplace_back();
     levels_[0].a = Row_matrix(lower.selfadjointView<Eigen::Lower>());
+    lower = Eigen::SparseMatrix<double>();
     while (true) {
       Level& fine = levels_.back();
       fine.inverse_diagonal = fine.a.diagonal().cwiseInverse();
@@ -164,7 +177,8 @@ class Laplace_multigrid {
       levels_.back().a = std::move(coarse);
     }
     coarsest_.compute(Eigen::SparseMatrix<double>(levels_.back().a));
-    if (coarsest_.info() != Eigen::Success) throw std::runtime_error("Laplace_multigrid: the coarsest level is singular");
+    if (coarsest_.info() != Eigen::Success)
+      throw std::runtime_error("Laplace_multigrid: the coarsest level is singular");
   }
 
   std::size_t levels() const { return levels_.size(); }
@@ -219,7 +233,8 @@ class Laplace_multigrid {
   void smooth(Level& level) {
     level.scratch.resize(level.a.rows());
     for_each_row<ConcurrencyTag>(level.a.rows(), [&](Eigen::Index i) {
-      level.scratch[i] = level.x[i] + jacobi_weight * level.inverse_diagonal[i] * (level.b[i] - row_times(level.a, i, level.x));
+      const double residual = level.b[i] - row_times(level.a, i, level.x);
+      level.scratch[i] = level.x[i] + jacobi_weight * level.inverse_diagonal[i] * residual;
     });
     level.x.swap(level.scratch);
   }
@@ -232,13 +247,19 @@ class Laplace_multigrid {
       return;
     }
     level.x.resize(n);
-    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) { level.x[i] = jacobi_weight * level.inverse_diagonal[i] * level.b[i]; });
+    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
+      level.x[i] = jacobi_weight * level.inverse_diagonal[i] * level.b[i];
+    });
     smooth(level);  // (the first sweep from zero was the line above)
     level.scratch.resize(n);
-    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) { level.scratch[i] = level.b[i] - row_times(level.a, i, level.x); });
+    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
+      level.scratch[i] = level.b[i] - row_times(level.a, i, level.x);
+    });
     multiply<ConcurrencyTag>(level.r, level.scratch, levels_[l + 1].b);
     cycle(l + 1);
-    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) { level.x[i] += row_times(level.p, i, levels_[l + 1].x); });
+    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
+      level.x[i] += row_times(level.p, i, levels_[l + 1].x);
+    });
     smooth(level);
     smooth(level);
   }

@@ -66,7 +66,8 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
                                       std::size_t& open_umbrellas, std::vector<double>* area = nullptr) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
-  Large_vector<double> local(graph.number_of_edges(), 0.);
+  // Per edge: first the weight in its first end's umbrella, then, in place, the symmetric weight.
+  Large_vector<double> weight(graph.number_of_edges(), 0.);
   std::vector<std::uint8_t> open(n, 0);
   if (area) area->assign(n, 0.);
   auto edge = [&](Vertex v, Vertex w) {  // the index of edge (v, w): neighbor lists are sorted
@@ -84,42 +85,51 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
         const Planar origin{0, 0};
         // Capped: an angle under half a degree comes from collinear samples (a ring, a straight crease),
         // and its cotangent would swamp the row and the factorization's precision.
-        local[edge(v, t.a)] += 0.5 * std::min(cotangent(origin, t.pa, t.pb), maximum_cotangent);  // angle at b
-        local[edge(v, t.b)] += 0.5 * std::min(cotangent(origin, t.pb, t.pa), maximum_cotangent);  // angle at a
+        weight[edge(v, t.a)] += 0.5 * std::min(cotangent(origin, t.pa, t.pb), maximum_cotangent);  // angle at b
+        weight[edge(v, t.b)] += 0.5 * std::min(cotangent(origin, t.pb, t.pa), maximum_cotangent);  // angle at a
       }
       open[v] = !closed;
     }
   });
   open_umbrellas = std::size_t(std::count(open.begin(), open.end(), std::uint8_t(1)));
-  Large_vector<double> symmetric(local.size(), 0.);
-  for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
-    const auto v = Vertex(i);
-    std::size_t e = graph.first_edge(v);
-    for (const auto w : graph.neighbors(v)) {
-      symmetric[e] = std::max(0., std::min(local[e], local[edge(w, v)]));
-      ++e;
+  // In place, each edge once from its smaller end: the smaller of its two umbrella weights (never
+  // negative). An edge whose smaller weight is nothing but whose mean is positive is kept aside with that
+  // mean, per block in order, for the bridging below.
+  struct Bridge {
+    Vertex v, w;
+    double mean;
+  };
+  std::vector<std::vector<Bridge>> bridges((n + 1023) / 1024);
+  for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t b, std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i != end; ++i) {
+      const auto v = Vertex(i);
+      std::size_t e = graph.first_edge(v);
+      for (const auto w : graph.neighbors(v)) {
+        if (w > v) {
+          const std::size_t back = edge(w, v);
+          const double smaller = std::max(0., std::min(weight[e], weight[back]));
+          const double mean = 0.5 * (weight[e] + weight[back]);
+          if (smaller == 0 && mean > 0) bridges[b].push_back({v, w, mean});
+          weight[e] = weight[back] = smaller;
+        }
+        ++e;
+      }
     }
   });
   // Where the sampling's density jumps, the points on one side may see none of the other's in their
   // umbrellas, and the smaller weights would cut a cluster off the rest (or a point that almost coincides
   // with another off everything). Every edge between two such pieces takes the mean of its two ends'
   // weights instead, so the Laplacian is as connected as the umbrellas are.
-  const std::vector<std::uint32_t> piece = positive_components(graph, symmetric);
-  for (Vertex v = 0; v != n; ++v) {
-    std::size_t e = graph.first_edge(v);
-    for (const auto w : graph.neighbors(v)) {
-      if (w > v && piece[v] != piece[w]) {
-        const std::size_t back = edge(w, v);
-        symmetric[e] = symmetric[back] = std::max(0., 0.5 * (local[e] + local[back]));
-      }
-      ++e;
-    }
-  }
+  const std::vector<std::uint32_t> piece = positive_components(graph, weight);
+  for (const std::vector<Bridge>& block : bridges)
+    for (const Bridge& bridge : block)
+      if (piece[bridge.v] != piece[bridge.w])
+        weight[edge(bridge.v, bridge.w)] = weight[edge(bridge.w, bridge.v)] = bridge.mean;
   // A piece still apart (no umbrella around it has positive weight toward it: points on a crease sampled
   // by rings, duplicates) joins its neighbors whose normals agree by a fixed weight, small against the
   // cotangent weights of a regular umbrella (about 0.5 to 1).
-  if (n == 0) return symmetric;
-  const std::vector<std::uint32_t> still = positive_components(graph, symmetric);
+  if (n == 0) return weight;
+  const std::vector<std::uint32_t> still = positive_components(graph, weight);
   std::vector<std::size_t> piece_size(n, 0);
   for (const auto p : still) ++piece_size[p];
   const std::size_t largest = *std::max_element(piece_size.begin(), piece_size.end());
@@ -128,11 +138,11 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
     for (const auto w : graph.neighbors(v)) {
       if (still[v] != still[w] && (piece_size[still[v]] < largest || piece_size[still[w]] < largest) &&
           field.normal(v) * field.normal(w) >= min_cos)
-        symmetric[e] = symmetric[edge(w, v)] = 0.1;
+        weight[e] = weight[edge(w, v)] = 0.1;
       ++e;
     }
   }
-  return symmetric;
+  return weight;
 }
 
 }  // namespace internal
