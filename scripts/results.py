@@ -1141,7 +1141,7 @@ def scaling_section(results, doc, scaling_tsv):
                        per_point(r.get("normal_estimation_peak_rise_bytes_per_point"))] for r in lines]))
     field = results.bench("field")
     if field:
-        doc.append("Harmonic guidance's Cholesky factorization rises by "
+        doc.append("Harmonic guidance (the umbrellas' weights on every edge, and the factor or the multigrid) rises by "
                    + span([r["harmonic_peak_rise_bytes_per_point"] for r in field], sig)
                    + f" bytes per point on `{BENCH}field`'s inputs (above).")
 

@@ -80,6 +80,7 @@ constexpr double map_guide_weight = 10;
 /// \param harmonic the harmonic guidance that guided the field, or null
 /// \param np the named parameters of `Field_sampler`, `MLS_projection`, `area_balanced_potential`,
 ///   `Scalar_sampler` and `Streamline_fan` (`discontinuities`, `callback`, ...)
+/// \returns the sampler, the projection, the progress (with `harmonic`) and the fan
 /// \throws Invalid_input what those steps throw
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
