@@ -42,9 +42,9 @@ inline bool starts_number(const char* p, const char* end) {
 using Xyz_row = std::pair<Point, Vector>;
 
 /// Parses the lines of [begin, end) into `out` (room for one row per line); the number of rows, or none at
-/// the first line the fast path does not take. A number is taken as std::from_chars
-/// reads it, and only if its digits start it (after an optional '-': no "inf", "nan" or '+', which CGAL's
-/// reader decides) and a space or the line's end follows it.
+/// the first line the fast path does not take. A number is taken as std::from_chars reads it, and only if
+/// its digits start it (after an optional '-': no "inf", "nan" or '+', which CGAL's reader decides) and a
+/// space or the line's end follows it.
 inline std::optional<std::size_t> parse_xyz_lines(const char* begin, const char* end, int numbers, Xyz_row* out) {
   double v[6];
   std::size_t rows = 0;

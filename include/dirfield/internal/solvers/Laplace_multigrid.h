@@ -41,12 +41,10 @@ namespace internal {
 
 using Row_matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
 
-/// Calls `body(i)` for every row i in [0, n), in parallel blocks.
+/// `for_each_index` over the rows [0, n), with Eigen's index type.
 template <class ConcurrencyTag, class Body>
 void for_each_row(Eigen::Index n, const Body& body) {
-  for_each_block<ConcurrencyTag>(std::size_t(n), 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i != end; ++i) body(Eigen::Index(i));
-  });
+  for_each_index<ConcurrencyTag>(std::size_t(n), [&](std::size_t i) { body(Eigen::Index(i)); });
 }
 
 /// Row i of A times x.
