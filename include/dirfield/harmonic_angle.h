@@ -31,6 +31,7 @@
 #include <dirfield/internal/surface/harmonic_cut.h>
 
 #include <cmath>
+#include <optional>
 #include <vector>
 
 namespace dirfield {
@@ -201,16 +202,25 @@ void solve_free(const Neighborhood_graph& graph, const Large_vector<double>& wei
     if (system.row[v] >= 0) x[v] = x[v] + free[system.row[v]];
 }
 
+/// A solver built for the same edge weights, and the unknowns it was built for (`Laplace_system::row`): a
+/// system with the same unknowns has the same matrix, and is solved by it instead of a new one.
+template <class ConcurrencyTag>
+struct Laplace_reuse {
+  const std::vector<std::int64_t>* row = nullptr;
+  Laplace_solver<ConcurrencyTag>* solver = nullptr;
+};
+
 /// The angle with the discs' values prescribed: theta_0 (the sink's constant 0) and g (0 in the source, 1 in
-/// the sink, no cut) from one factorization, then theta = theta_0 + c g with c such that no net flux of theta
-/// leaves the source (the conjugate's level lines cross its rim, none ends there). Returns the residual's norm
-/// relative to the first right-hand side's.
+/// the sink, no cut) from one factorization (`reuse`'s where its unknowns are these), then theta = theta_0 +
+/// c g with c such that no net flux of theta leaves the source (the conjugate's level lines cross its rim,
+/// none ends there). Returns the residual's norm relative to the first right-hand side's.
 template <class ConcurrencyTag, class NamedParameters>
 double solve_between_discs(const Neighborhood_graph& graph, const Large_vector<double>& weight, const Harmonic_cut& cut,
                            const Disc_angles& discs, const std::vector<std::uint8_t>& solved, const NamedParameters& np,
-                           Harmonic_angle& result, std::vector<Double_double>& theta) {
+                           Laplace_reuse<ConcurrencyTag> reuse, Harmonic_angle& result,
+                           std::vector<Double_double>& theta) {
   const std::size_t n = graph.number_of_vertices();
-  Laplace_system system = laplace_system(graph, weight, discs.boundary, solved);
+  Laplace_system system = laplace_unknowns(discs.boundary, solved);
   std::vector<Double_double> g(n, 0.);
   for (Neighborhood_graph::Vertex v = 0; v != n; ++v) {
     if (discs.disc[v] < 0) continue;
@@ -218,7 +228,12 @@ double solve_between_discs(const Neighborhood_graph& graph, const Large_vector<d
     g[v] = double(discs.disc[v]);
   }
   if (system.unknowns == 0) return 0;
-  Laplace_solver<ConcurrencyTag> solver(std::move(system.matrix), direct_solve(np, system.unknowns));
+  std::optional<Laplace_solver<ConcurrencyTag>> own;
+  if (!reuse.solver || *reuse.row != system.row) {
+    laplace_matrix(graph, weight, system);
+    own.emplace(std::move(system.matrix), direct_solve(np, system.unknowns));
+  }
+  Laplace_solver<ConcurrencyTag>& solver = own ? *own : *reuse.solver;
   result.direct = solver.direct();
   const double rhs = double_double_residual<ConcurrencyTag>(graph, weight, system, theta, &cut.jump).norm();
   solve_free<ConcurrencyTag>(graph, weight, system, solver, theta, &cut.jump);
@@ -250,10 +265,12 @@ double solve_with_vortices(const Neighborhood_graph& graph, const Large_vector<d
   return rhs > 0 ? residual / rhs : 0;
 }
 
-/// `harmonic_angle` on the Laplacian of edge weights `weight` (the umbrellas' of the same graph and field).
+/// `harmonic_angle` on the Laplacian of edge weights `weight` (the umbrellas' of the same graph and field);
+/// `reuse`, a solver already built on `weight`, where the discs' unknowns are its own.
 template <class ConcurrencyTag, class NamedParameters>
 Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_field& field,
-                           const Large_vector<double>& weight, const NamedParameters& np) {
+                           const Large_vector<double>& weight, const NamedParameters& np,
+                           Laplace_reuse<ConcurrencyTag> reuse = {}) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   const std::vector<Discontinuity> discontinuities =
@@ -281,7 +298,7 @@ Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_fiel
                                         disc_normal(graph, field, sink, result.solved, field.normal(end)));
   std::vector<Double_double> theta(n, 0.);
   if (discs.in_source > 0 && discs.in_sink > 0) {
-    result.residual = solve_between_discs<ConcurrencyTag>(graph, weight, *cut, discs, result.solved, np, result, theta);
+    result.residual = solve_between_discs<ConcurrencyTag>(graph, weight, *cut, discs, result.solved, np, reuse, result, theta);
   } else {
     result.residual = solve_with_vortices<ConcurrencyTag>(graph, weight, *cut, result.solved, np, result, theta);
   }

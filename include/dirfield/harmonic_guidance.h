@@ -56,6 +56,7 @@
 #include <Eigen/SparseCore>
 
 #include <limits>
+#include <memory>
 #include <optional>
 #include <utility>
 #include <vector>
@@ -124,14 +125,20 @@ struct Laplace_system {
   Eigen::SparseMatrix<double> matrix;  ///< the lower triangle of L_ff (the solver takes it)
 };
 
-inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Large_vector<double>& weight,
-                                     const Harmonic_boundary& boundary, const std::vector<std::uint8_t>& solved) {
-  using Vertex = Neighborhood_graph::Vertex;
-  const std::size_t n = graph.number_of_vertices();
+/// The unknowns of the Laplace system over the free points of the `solved` components (no matrix yet).
+inline Laplace_system laplace_unknowns(const Harmonic_boundary& boundary, const std::vector<std::uint8_t>& solved) {
+  const std::size_t n = boundary.fixed.size();
   Laplace_system system;
   system.row.assign(n, -1);
-  for (Vertex v = 0; v != n; ++v)
+  for (Neighborhood_graph::Vertex v = 0; v != n; ++v)
     if (!boundary.is_fixed(v) && solved[v]) system.row[v] = std::int64_t(system.unknowns++);
+  return system;
+}
+
+/// The lower triangle of L_ff over `system`'s unknowns, into `system.matrix`.
+inline void laplace_matrix(const Neighborhood_graph& graph, const Large_vector<double>& weight, Laplace_system& system) {
+  using Vertex = Neighborhood_graph::Vertex;
+  const std::size_t n = graph.number_of_vertices();
   // The lower triangle's entries: the edges of nonzero weight between unknowns (most weights are zero: an
   // umbrella holds a few of the graph's neighbors), counted first so that the list takes no more room.
   const auto lower_entries = [&](auto&& entry) {
@@ -155,6 +162,12 @@ inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Larg
   lower_entries([&](std::int64_t r, std::int64_t c, double value) { entries.emplace_back(r, c, value); });
   system.matrix.resize(Eigen::Index(system.unknowns), Eigen::Index(system.unknowns));
   system.matrix.setFromTriplets(entries.begin(), entries.end());
+}
+
+inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Large_vector<double>& weight,
+                                     const Harmonic_boundary& boundary, const std::vector<std::uint8_t>& solved) {
+  Laplace_system system = laplace_unknowns(boundary, solved);
+  laplace_matrix(graph, weight, system);
   return system;
 }
 
@@ -341,11 +354,13 @@ struct Harmonic_solution {
 };
 
 /// The harmonic potential on the Laplacian of edge weights `weight` (see `harmonic_guidance`); fills `result`'s
-/// potential, its low parts and the solve's figures (not the guide), and returns the solution.
+/// potential, its low parts and the solve's figures (not the guide), and returns the solution. With `keep`,
+/// hands over its solver (null if nothing was solved), for another system with the same unknowns.
 template <class ConcurrencyTag, class NamedParameters>
 Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_vector<double>& weight,
                                   const std::vector<Discontinuity>& discontinuities, const NamedParameters& np,
-                                  Harmonic_guidance& result) {
+                                  Harmonic_guidance& result,
+                                  std::unique_ptr<Laplace_solver<ConcurrencyTag>>* keep = nullptr) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   Harmonic_solution solution;
@@ -370,7 +385,8 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
   std::vector<Double_double>& u = solution.value;
   u.assign(n, 0.5);
   if (system.unknowns > 0) {
-    Laplace_solver<ConcurrencyTag> solver(std::move(solution.system.matrix), result.direct);
+    auto owned = std::make_unique<Laplace_solver<ConcurrencyTag>>(std::move(solution.system.matrix), result.direct);
+    Laplace_solver<ConcurrencyTag>& solver = *owned;
     result.direct = solver.direct();
     Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
     free = solver.solve(boundary_terms(graph, weight, system, boundary), free);
@@ -386,6 +402,7 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
     const double residual = refine_in_double_double<ConcurrencyTag>(graph, weight, system, solver, u);
     result.residual = rhs > 0 ? residual / rhs : 0;
     result.iterations = solver.iterations;
+    if (keep) *keep = std::move(owned);
   }
   result.potential.resize(n);
   result.potential_low.resize(n);
