@@ -49,18 +49,15 @@ struct Map_fan {
   std::unique_ptr<Fan> fan;  ///< the streamline fan from the sources
 };
 
-/// One surface made ready to be mapped by a `Surface_map`: its direction field, the `Map_fan` over it, and
-/// the singularities found in the field.
-struct Map_surface {
-  using Fan = Map_fan::Fan;  ///< the type of `fan`
-
+/// The computed field a `Map_surface` stands on: its first base, so that it is built before the fan's parts
+/// that refer to it and destroyed after them.
+struct Map_surface_field {
   std::unique_ptr<Direction_field_result> field;  ///< the graph, the field and what computing them reported
-  // The fan's parts (see Map_fan), after the field they refer to, so that they are destroyed first.
-  std::unique_ptr<Field_sampler> sample;                                   ///< as in `Map_fan`
-  std::unique_ptr<MLS_projection> project;                                 ///< as in `Map_fan`
-  std::unique_ptr<Large_vector<double>> progress;                          ///< as in `Map_fan`
-  std::unique_ptr<Scalar_sampler<Large_vector<double>>> progress_sampler;  ///< as in `Map_fan`
-  std::unique_ptr<Fan> fan;                                                ///< as in `Map_fan`
+};
+
+/// One surface made ready to be mapped by a `Surface_map`: its direction field (`field`), the `Map_fan` over
+/// it (`sample`, `project`, `progress`, `progress_sampler`, `fan`), and the singularities found in the field.
+struct Map_surface : Map_surface_field, Map_fan {
   std::vector<Singularity> singularities;  ///< all that were found, the user's discontinuities included
   std::vector<Singularity> spurious;       ///< those away from every discontinuity
 };
@@ -228,13 +225,8 @@ Map_surface prepare_map_surface(PointRange& points, const NamedParameters& np = 
   s.singularities = find_singularities<ConcurrencyTag>(s.field->graph, s.field->field, np);
   for (const Singularity& x : s.singularities)
     if (!at_discontinuity(x, discontinuities, s.field->graph.radius())) s.spurious.push_back(x);
-  Map_fan parts = build_map_fan<ConcurrencyTag>(s.field->graph, s.field->field,
-                                                s.field->harmonic ? &*s.field->harmonic : nullptr, np);
-  s.sample = std::move(parts.sample);
-  s.project = std::move(parts.project);
-  s.progress = std::move(parts.progress);
-  s.progress_sampler = std::move(parts.progress_sampler);
-  s.fan = std::move(parts.fan);
+  static_cast<Map_fan&>(s) = build_map_fan<ConcurrencyTag>(s.field->graph, s.field->field,
+                                                           s.field->harmonic ? &*s.field->harmonic : nullptr, np);
   return s;
 }
 
