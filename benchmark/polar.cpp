@@ -1,5 +1,8 @@
 // Benchmark: polar coordinates for every point (`polar_parameterization`), reusing streamlines (the
-// default) and tracing every point, against the time to compute the field they come from.
+// default) and tracing every point, against the time to compute the field they come from; and harmonic
+// polar coordinates (`harmonic_polar_field`, what `dirfield polar` computes with one source and one sink)
+// against CGAL's plain kNN query over the same points (k = 16, one thread) in the same run, the cost unit,
+// with the peak memory they add per point.
 //
 //   polar [--quick | --large]     one JSON object per line: one per input and method
 //                                  (--quick: no 1M sphere; --large: the 1M sphere only)
@@ -14,6 +17,7 @@
 #include <dirfield/MLS_projection.h>
 #include <dirfield/estimate_normals.h>
 #include <dirfield/harmonic_guidance.h>
+#include <dirfield/harmonic_polar.h>
 #include <dirfield/initial_directions.h>
 #include <dirfield/polar_parameterization.h>
 #include <dirfield/relax_directions.h>
@@ -31,12 +35,41 @@ namespace params = dirfield::parameters;
 using bench::Point;
 using Vector = dirfield::internal::Vector;
 
+/// Harmonic polar coordinates on `graph` from a fresh field: seconds, kNN units, peak rise per point.
+template <class NamedParameters>
+void harmonic(const std::string& name, const std::vector<Point>& points, const std::vector<std::size_t>& ids,
+              const dirfield::Neighborhood_graph& graph, const std::vector<dirfield::Discontinuity>& discontinuities,
+              const NamedParameters& np) {
+  const double knn = bench::plain_knn_seconds(points, 16);
+  std::optional<dirfield::Direction_field> field = dirfield::make_direction_field(ids, graph, np);
+  std::optional<dirfield::Harmonic_polar_field> polar;
+  bench::reset_peak();
+  const double before = bench::current_bytes();
+  const auto time = bench::measure(1, [&] {
+    polar = dirfield::harmonic_polar_field(ids, graph, *field, np.discontinuities(discontinuities));
+  });
+  const double n = double(points.size());
+  std::cout << bench::Json()
+                   .field("benchmark", "polar_harmonic")
+                   .field("input", name)
+                   .field("points", n)
+                   .field("seconds", time.seconds)
+                   .field("knn_unit_seconds", knn)
+                   .field("knn_units", time.seconds / knn)
+                   .field("peak_rise_bytes_per_point", (bench::peak_bytes() - before) / n)
+                   .field("direct", polar->polar.potential.direct ? 1. : 0.)
+                   .field("machine", bench::machine())
+                   .str()
+            << std::endl;
+}
+
 void run(const std::string& name, const std::vector<Point>& points, std::vector<Vector> normals,
          const std::vector<dirfield::Discontinuity>& discontinuities, bool trace_every_point) {
   std::vector<std::size_t> ids(points.size());
   std::iota(ids.begin(), ids.end(), std::size_t(0));
   const auto np = params::point_map(CGAL::make_property_map(points)).normal_map(CGAL::make_property_map(normals));
   const auto graph = dirfield::build_neighborhood_graph(ids, np);
+  harmonic(name, points, ids, graph, discontinuities, np);
   std::optional<dirfield::Direction_field> field;
   const auto field_time = bench::measure(1, [&] {
     field = dirfield::make_direction_field(ids, graph, np);

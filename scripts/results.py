@@ -720,6 +720,19 @@ def surface_section(results, doc):
                 for r in polar_lines]
         doc.append(table(["input", "method", "points", "field", "polar coordinates", "per point", "polar / field",
                           "traced", "without a source", "without a sink"], rows))
+    harmonic = results.bench("polar_harmonic")
+    if not harmonic:
+        doc.append(missing(BENCH + "polar", "Harmonic polar coordinates"))
+    else:
+        doc.append(f"`{BENCH}polar`, harmonic polar coordinates (`harmonic_polar_field`, what `dirfield polar` computes "
+                   "with one source and one sink: the potential, its gradient as the field, the angle and t), from the "
+                   "graph, against CGAL's plain kNN query over the same points (k = 16, one thread) in the same run:")
+        rows = [["bunny" if r["input"] == "bunny" else "sphere " + points_name(r["points"]), count(r["points"]),
+                 secs(r["seconds"]), secs(r["knn_unit_seconds"]), ratio(r["knn_units"]),
+                 per_point(r["peak_rise_bytes_per_point"]),
+                 "sparse Cholesky" if r["direct"] else "multigrid conjugate gradients"] for r in harmonic]
+        doc.append(table(["input", "points", "harmonic polar coordinates", "kNN unit", "/ kNN", "peak rise", "solver"],
+                         rows))
 
 
 def map_section(results, doc):
