@@ -4,8 +4,8 @@
 // against CGAL's plain kNN query over the same points (k = 16, one thread) in the same run, the cost unit,
 // with the peak memory they add per point.
 //
-//   polar [--quick | --large]     one JSON object per line: one per input and method
-//                                  (--quick: no 1M sphere; --large: the 1M sphere only)
+//   polar [--quick | --large | --harmonic]   one JSON object per line: one per input and method
+//          (--quick: no 1M sphere; --large: the 1M sphere only; --harmonic: harmonic coordinates only)
 //
 // Inputs: the bunny's vertices with estimated normals, a source on the head and a sink under the feet; unit
 // sphere samples with exact normals, a source and a sink at the poles (radius 0.1), 100k (both methods) and
@@ -64,12 +64,13 @@ void harmonic(const std::string& name, const std::vector<Point>& points, const s
 }
 
 void run(const std::string& name, const std::vector<Point>& points, std::vector<Vector> normals,
-         const std::vector<dirfield::Discontinuity>& discontinuities, bool trace_every_point) {
+         const std::vector<dirfield::Discontinuity>& discontinuities, bool trace_every_point, bool harmonic_only) {
   std::vector<std::size_t> ids(points.size());
   std::iota(ids.begin(), ids.end(), std::size_t(0));
   const auto np = params::point_map(CGAL::make_property_map(points)).normal_map(CGAL::make_property_map(normals));
   const auto graph = dirfield::build_neighborhood_graph(ids, np);
   harmonic(name, points, ids, graph, discontinuities, np);
+  if (harmonic_only) return;
   std::optional<dirfield::Direction_field> field;
   const auto field_time = bench::measure(1, [&] {
     field = dirfield::make_direction_field(ids, graph, np);
@@ -110,11 +111,11 @@ std::vector<dirfield::Discontinuity> poles() {
           dirfield::Discontinuity::sink(Point(0, 0, -1), 0.1)};
 }
 
-void sphere(std::size_t n, bool trace_every_point) {
+void sphere(std::size_t n, bool trace_every_point, bool harmonic_only) {
   const auto points = bench::sphere(n);
   std::vector<Vector> normals;
   for (const Point& p : points) normals.push_back(p - CGAL::ORIGIN);
-  run("sphere_" + std::to_string(n / 1000) + "k", points, normals, poles(), trace_every_point);
+  run("sphere_" + std::to_string(n / 1000) + "k", points, normals, poles(), trace_every_point, harmonic_only);
 }
 
 }  // namespace
@@ -122,8 +123,9 @@ void sphere(std::size_t n, bool trace_every_point) {
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
   const bool large = argc > 1 && std::strcmp(argv[1], "--large") == 0;
+  const bool harmonic_only = argc > 1 && std::strcmp(argv[1], "--harmonic") == 0;
   if (large) {
-    sphere(1000000, false);
+    sphere(1000000, false, false);
     return 0;
   }
   if (dirfield_data::available("meshes/bunny00.off")) {
@@ -135,8 +137,8 @@ int main(int argc, char** argv) {
     run("bunny", bunny, normals,
         {dirfield::Discontinuity::source(Point(-0.33, 0.296, 0.13), 0.05),
          dirfield::Discontinuity::sink(Point(-0.26, -0.49, 0), 0.05)},
-        true);
+        true, harmonic_only);
   }
-  sphere(100000, true);
-  if (!quick) sphere(1000000, false);
+  sphere(100000, true, harmonic_only);
+  if (!quick) sphere(1000000, false, harmonic_only);
 }
