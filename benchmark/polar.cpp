@@ -41,12 +41,12 @@ void harmonic(const std::string& name, const std::vector<Point>& points, const s
               const dirfield::Neighborhood_graph& graph, const std::vector<dirfield::Discontinuity>& discontinuities,
               const NamedParameters& np) {
   const double knn = bench::plain_knn_seconds(points, 16);
-  std::optional<dirfield::Direction_field> field = dirfield::make_direction_field(ids, graph, np);
+  dirfield::Direction_field field = dirfield::make_direction_field(ids, graph, np);
   std::optional<dirfield::Harmonic_polar_field> polar;
   bench::reset_peak();
   const double before = bench::current_bytes();
   const auto time = bench::measure(1, [&] {
-    polar = dirfield::harmonic_polar_field(ids, graph, *field, np.discontinuities(discontinuities));
+    polar = dirfield::harmonic_polar_field(ids, graph, field, np.discontinuities(discontinuities));
   });
   const double n = double(points.size());
   std::cout << bench::Json()

@@ -642,6 +642,11 @@ def optimum_section(results, doc):
     doc.append(text)
 
 
+def polar_input(r):
+    """The input of a line of benchmark/polar: the bunny, or the sphere with its size."""
+    return "bunny" if r["input"] == "bunny" else "sphere " + points_name(r["points"])
+
+
 def surface_section(results, doc):
     doc.append("## Projection, streamlines, polar coordinates, iso-contours")
     doc.append(f"`{TESTS} \"[surface]\" -s`, on the unit sphere (20k samples) unless stated:")
@@ -713,7 +718,7 @@ def surface_section(results, doc):
         doc.append(missing(BENCH + "polar"))
     else:
         doc.append(f"`{BENCH}polar`: both tracing methods; the field is harmonic guidance and 10 guided passes.")
-        rows = [["bunny" if r["input"] == "bunny" else "sphere " + points_name(r["points"]), r["method"],
+        rows = [[polar_input(r), r["method"],
                  count(r["points"]), secs(r["field_seconds"]), secs(r["polar_seconds"]),
                  sig(r["polar_microseconds_per_point"]) + " us", ratio(r["polar_over_field"]),
                  count(r["traced_points"]), count(r["without_source"]), count(r["without_sink"])]
@@ -727,7 +732,7 @@ def surface_section(results, doc):
         doc.append(f"`{BENCH}polar`, harmonic polar coordinates (`harmonic_polar_field`, what `dirfield polar` computes "
                    "with one source and one sink: the potential, its gradient as the field, the angle and t), from the "
                    "graph, against CGAL's plain kNN query over the same points (k = 16, one thread) in the same run:")
-        rows = [["bunny" if r["input"] == "bunny" else "sphere " + points_name(r["points"]), count(r["points"]),
+        rows = [[polar_input(r), count(r["points"]),
                  secs(r["seconds"]), secs(r["knn_unit_seconds"]), ratio(r["knn_units"]),
                  per_point(r["peak_rise_bytes_per_point"]),
                  "sparse Cholesky" if r["direct"] else "multigrid conjugate gradients"] for r in harmonic]
