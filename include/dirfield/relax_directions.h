@@ -262,7 +262,8 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   std::vector<Vertex> update_order;  // (only the sequential Gauss-Seidel passes follow it)
   if constexpr (!parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
     const auto& given = CGAL::parameters::get_parameter_reference(np, internal_np::update_order);
-    update_order.assign(given.begin(), given.end());
+    update_order.reserve(n);
+    for (const auto v : given) update_order.push_back(Vertex(v));  // (assign() here trips GCC 12's -Wnonnull)
     if (update_order.size() != n) throw Invalid_input("update_order must list every vertex once");
   } else if (relaxation_order == Relaxation_order::gauss_seidel) {
     update_order.resize(n);
