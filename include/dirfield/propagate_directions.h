@@ -12,6 +12,10 @@
 //  - a vertex whose estimate vanishes is deferred, and taken again as soon as one more of its neighbors is
 //    directed. A vertex that is never resolved gets, at the end, the direction of its nearest directed
 //    neighbor projected onto its tangent plane (or its frame's first axis): the result counts these fallbacks.
+// In the geodesic order every arrival time is known before the front moves, so the order of conquest is
+// fixed in advance; the front then goes by levels of that order (internal/field/wavefront_levels.h: no two
+// vertices of a level are neighbors), each level's estimates in parallel, from the same neighbors as one by
+// one. The graph-distance order keeps the heap: its keys settle as the front moves.
 // The result gives every vertex its dist, the shortest-path distance through the graph from the nearest
 // initially directed vertex (Eq. 1, exactly Dijkstra's), and the order in which it was directed (seeds first).
 //
@@ -22,6 +26,7 @@
 #include <dirfield/Direction_field.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/field/wavefront_levels.h>
 #include <dirfield/internal/fitting/Planar_fit.h>
 #include <dirfield/internal/field/direction_estimate.h>
 #include <dirfield/parameters.h>
@@ -164,8 +169,9 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 /// The wavefront: gives every undirected vertex a direction from its directed neighbors, in the order in
 /// which the front reaches it from the initially directed ones. A vertex whose estimate vanishes is deferred
 /// until one more neighbor is directed; one never resolved gets its nearest directed neighbor's direction
-/// (a fallback). The wavefront itself is sequential; with a parallel tag its preparation (weights,
-/// Dijkstra's distances and their smoothing) runs in parallel.
+/// (a fallback). With a parallel tag its preparation (weights, Dijkstra's distances and their smoothing)
+/// runs in parallel, and in the geodesic order the front's levels too; the graph-distance order's front is
+/// sequential.
 ///
 /// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
 ///   the result does not depend on it
@@ -271,37 +277,47 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
       result.order[v] = next_order++;
       ++result.seeds;
     }
-  for (Vertex v = 0; v != n; ++v)
-    if (settled[v]) relax(v);
+  if (!geodesic_order)
+    for (Vertex v = 0; v != n; ++v)
+      if (settled[v]) relax(v);
 
-  const std::size_t report_every = std::max<std::size_t>(1, n / 100);
-  while (!border.empty()) {
-    const Vertex u = border.top();
-    border.pop();
-    if (!settled[u]) {
-      settled[u] = 1;
-      relax(u);
-    }
-    const Vector d =
-        internal::estimate_direction(graph, field, weights, u, options, [](Vertex) { return true; }).direction;
-    if (d == CGAL::NULL_VECTOR) {
-      deferred[u] = 1;
-      ++result.deferrals;
-      continue;
-    }
-    field.set_direction(u, d);
-    result.order[u] = next_order++;
-    ++result.resolved;
-    // A deferred neighbor may now have a direction: take it again at the current front.
-    for (const Vertex w : graph.neighbors(u))
-      if (deferred[w] && !field.is_directed(w)) {
-        deferred[w] = 0;
-        key[w] = key[u];
-        border.push(w);
+  if (geodesic_order) {
+    // The keys are known: the front goes by levels of its dependency order (internal/field/wavefront_levels.h).
+    const internal::Level_front_report levels = internal::direct_by_levels<ConcurrencyTag>(
+        graph, field, weights, options, key, result.dist, is_seed, result.order, next_order, callback);
+    result.resolved = levels.resolved;
+    result.deferrals = levels.deferrals;
+    result.cancelled = levels.cancelled;
+  } else {
+    const std::size_t report_every = std::max<std::size_t>(1, n / 100);
+    while (!border.empty()) {
+      const Vertex u = border.top();
+      border.pop();
+      if (!settled[u]) {
+        settled[u] = 1;
+        relax(u);
       }
-    if (callback && next_order % report_every == 0 && !callback(double(next_order) / double(n))) {
-      result.cancelled = true;
-      break;
+      const Vector d =
+          internal::estimate_direction(graph, field, weights, u, options, [](Vertex) { return true; }).direction;
+      if (d == CGAL::NULL_VECTOR) {
+        deferred[u] = 1;
+        ++result.deferrals;
+        continue;
+      }
+      field.set_direction(u, d);
+      result.order[u] = next_order++;
+      ++result.resolved;
+      // A deferred neighbor may now have a direction: take it again at the current front.
+      for (const Vertex w : graph.neighbors(u))
+        if (deferred[w] && !field.is_directed(w)) {
+          deferred[w] = 0;
+          key[w] = key[u];
+          border.push(w);
+        }
+      if (callback && next_order % report_every == 0 && !callback(double(next_order) / double(n))) {
+        result.cancelled = true;
+        break;
+      }
     }
   }
 
