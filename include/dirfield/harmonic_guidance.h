@@ -10,8 +10,9 @@
 // across the limb's tip falls below a double's resolution of u itself, the solve's rounding becomes its
 // gradient, and singularities appear where the continuous gradient has none. The solution is therefore
 // refined in double-double arithmetic (internal/solvers/Double_double.h): the residual is computed in 32 digits and
-// the correction solved with the same factorization until it stops changing u, and the gradient is taken
-// from differences of those values. A harmonic function on a sphere with one source and one sink (an
+// the correction solved with the same factorization until it no longer changes any point's differences to
+// its neighbors (by a millionth of them: the gradient's direction to a microradian), and the gradient is
+// taken from differences of those values. Where u is not flat that is one round. A harmonic function on a sphere with one source and one sink (an
 // annulus) has no critical point at all, so what the rounding hid is all there is.
 //
 // Inside a discontinuity u is not constant but continues as the logarithm of the distance to the center,
@@ -55,6 +56,8 @@
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -273,10 +276,38 @@ Eigen::VectorXd double_double_residual(const Neighborhood_graph& graph, const La
   return residual;
 }
 
+/// Whether adding `correction` (per unknown) to `u` changes each point's differences to its neighbors (with
+/// `jump`'s offsets) by at most `share` of the largest of them: then no gradient taken from those differences
+/// turns by more than about `share` radians, and refining further cannot change the guide.
+template <class ConcurrencyTag>
+bool locally_negligible(const Neighborhood_graph& graph, const Laplace_system& system, const std::vector<Double_double>& u,
+                        const Eigen::VectorXd& correction, const Large_vector<double>* jump, double share) {
+  const std::size_t n = graph.number_of_vertices();
+  std::vector<std::uint8_t> negligible(n, 1);
+  for_each_index<ConcurrencyTag>(n, [&](std::size_t i) {
+    const auto v = Neighborhood_graph::Vertex(i);
+    if (system.row[v] < 0) return;
+    const double cv = correction[system.row[v]];
+    double change = 0, spread = 0;
+    std::size_t e = graph.first_edge(v);
+    for (const auto w : graph.neighbors(v)) {
+      change = std::max(change, std::abs((system.row[w] >= 0 ? correction[system.row[w]] : 0.) - cv));
+      spread = std::max(spread, std::abs((jump ? u[w] - u[v] + (*jump)[e] : u[w] - u[v]).value()));
+      ++e;
+    }
+    negligible[v] = change <= share * spread;
+  });
+  return std::all_of(negligible.begin(), negligible.end(), [](std::uint8_t x) { return x != 0; });
+}
+
+/// A correction that turns no gradient by more than this many radians ends the refinement.
+constexpr double negligible_turn = 1e-6;
+
 /// Refines the free values of `u` (a solution of `system` in double precision) by corrections solved with
-/// `solver` from double-double residuals, until a correction no longer changes them (below 1e-30, about a
-/// double-double's resolution of values of order 1) or no longer shrinks. Returns the last residual's norm.
-/// `jump` as in `double_double_residual`.
+/// `solver` from double-double residuals, until a correction is `locally_negligible` (far into a limb, where
+/// u's differences are below a double's resolution of u, that takes the extra digits; elsewhere one round),
+/// no longer changes u (below 1e-30, about a double-double's resolution of values of order 1) or no longer
+/// shrinks. Returns the last residual's norm. `jump` as in `double_double_residual`.
 template <class ConcurrencyTag>
 double refine_in_double_double(const Neighborhood_graph& graph, const Large_vector<double>& weight,
                                const Laplace_system& system, Laplace_solver<ConcurrencyTag>& solver, std::vector<Double_double>& u,
@@ -288,9 +319,10 @@ double refine_in_double_double(const Neighborhood_graph& graph, const Large_vect
     const Eigen::VectorXd correction = solver.solve(residual, zero);
     const double change = correction.lpNorm<Eigen::Infinity>();
     if (!(change < 0.5 * previous)) return residual.norm();  // no longer converging (or not finite): keep u
+    const bool last = locally_negligible<ConcurrencyTag>(graph, system, u, correction, jump, negligible_turn);
     for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v)
       if (system.row[v] >= 0) u[v] = u[v] + correction[system.row[v]];
-    if (change <= 1e-30) break;
+    if (last || change <= 1e-30) break;
     previous = change;
   }
   return double_double_residual<ConcurrencyTag>(graph, weight, system, u, jump).norm();
@@ -298,10 +330,11 @@ double refine_in_double_double(const Neighborhood_graph& graph, const Large_vect
 
 /// The potential's normalized tangential gradient at every solved free point (zero elsewhere): the quadratic
 /// fit's where it is well determined and within 90 degrees of the umbrella's piecewise-linear one, else the
-/// latter. Differences of `u` are taken in double-double.
+/// latter. Differences of `u` are taken in double-double. The umbrellas are `store`'s where it kept them.
 template <class ConcurrencyTag>
 Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction_field& field,
-                                const Laplace_system& system, const std::vector<Double_double>& u, double min_cos) {
+                                const Laplace_system& system, const std::vector<Double_double>& u, double min_cos,
+                                const Umbrella_store* store = nullptr) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   Vector_array direction(n, Vector(0, 0, 0));
@@ -309,13 +342,18 @@ Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction
   const auto difference = [&](Vertex a, Vertex v) { return (u[a] - u[v]).value(); };
   for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
     Umbrella_builder builder(min_cos);
+    std::vector<Umbrella_triangle> kept;
     for (std::size_t i = begin; i != end; ++i) {
       const auto v = Vertex(i);
       if (system.row[v] < 0) continue;
+      const Frame frame(field.normal(v));
       bool closed;
+      if (store && store->kept(v)) store->umbrella(graph, frame, v, kept);
+      const std::vector<Umbrella_triangle>& umbrella =
+          store && store->kept(v) ? kept : builder.build(graph, field, v, closed);
       Planar sum;
       double total = 0;
-      for (const Umbrella_triangle& t : builder.build(graph, field, v, closed)) {
+      for (const Umbrella_triangle& t : umbrella) {
         const double da = difference(t.a, v), db = difference(t.b, v);
         const double det = t.pa.x * t.pb.y - t.pa.y * t.pb.x;  // twice the area
         if (!(det > 0)) continue;
@@ -324,7 +362,6 @@ Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction
         total += det;
       }
       if (!(total > 0) || !(sum.squared_length() > 0)) continue;
-      const Frame frame(field.normal(v));
       Quadratic_fit fit;  // offsets in units of h
       fit.add({0, 0}, 0, 1);
       for (const Vertex w : graph.neighbors(v)) {
@@ -463,10 +500,11 @@ Harmonic_guidance harmonic_guidance(const Neighborhood_graph& graph, const Direc
       parameters::value_or(np, internal_np::discontinuities, std::vector<Discontinuity>());
   const double min_cos = internal::normal_agreement_cos(np);
   Harmonic_guidance result;
+  internal::Umbrella_store umbrellas;
   const Large_vector<double> weight =
-      internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, result.open_umbrellas);
+      internal::umbrella_weights<ConcurrencyTag>(graph, field, min_cos, result.open_umbrellas, nullptr, &umbrellas);
   const internal::Harmonic_solution u = internal::solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, result);
-  result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos);
+  result.guide.direction = internal::potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos, &umbrellas);
   result.guide.symmetry = 1;
   return result;
 }

@@ -47,12 +47,15 @@ Harmonic_polar harmonic_coordinates(const Neighborhood_graph& graph, const Direc
   const double min_cos = normal_agreement_cos(np);
   Harmonic_polar out;
   std::vector<double> area;
-  const Large_vector<double> weight = umbrella_weights<ConcurrencyTag>(graph, field, min_cos, out.potential.open_umbrellas, &area);
+  Umbrella_store umbrellas;  // (kept only for the gradient)
+  const Large_vector<double> weight = umbrella_weights<ConcurrencyTag>(graph, field, min_cos, out.potential.open_umbrellas,
+                                                                       &area, with_gradient ? &umbrellas : nullptr);
   // The angle's system has the potential's unknowns where no sample sits at a disc's center: one solver.
   std::unique_ptr<Laplace_solver<ConcurrencyTag>> solver;
   const Harmonic_solution u = solve_potential<ConcurrencyTag>(graph, weight, discontinuities, np, out.potential, &solver);
   if (with_gradient) {
-    out.potential.guide.direction = potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos);
+    out.potential.guide.direction = potential_gradient<ConcurrencyTag>(graph, field, u.system, u.value, min_cos, &umbrellas);
+    umbrellas = {};
     out.potential.guide.symmetry = 1;
   }
   out.angle = solve_angle<ConcurrencyTag>(graph, field, weight, np, Laplace_reuse<ConcurrencyTag>{&u.system.row, solver.get()});

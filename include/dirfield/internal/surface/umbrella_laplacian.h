@@ -16,6 +16,7 @@
 #include <dirfield/internal/parallel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -58,12 +59,79 @@ inline double umbrella_area(const std::vector<Umbrella_triangle>& umbrella) {
   return area;
 }
 
+/// Every point's umbrella, kept by `umbrella_weights` for a second use (the potential's piecewise-linear
+/// gradient) instead of a second triangulation: each triangle (v, a, b) as the positions of a and b in v's
+/// neighbor list. `umbrella` recomputes their tangent-frame coordinates by the builder's arithmetic, to the
+/// same values.
+class Umbrella_store {
+ public:
+  using Vertex = Neighborhood_graph::Vertex;
+
+  /// Whether v's umbrella is kept (its neighbor list is short enough for the positions).
+  bool kept(Vertex v) const { return !first_.empty() && kept_[v] != 0; }
+
+  /// v's umbrella, as `Umbrella_builder::build` gave it, into `out`. \pre `kept(v)`
+  void umbrella(const Neighborhood_graph& graph, const Frame& frame, Vertex v, std::vector<Umbrella_triangle>& out) const {
+    out.clear();
+    const auto list = graph.neighbors(v);
+    for (std::uint32_t k = first_[v]; k != first_[v + 1]; ++k) {
+      const Vertex a = list[corners_[k][0]], b = list[corners_[k][1]];
+      out.push_back({a, b, frame.coordinates(graph.point(a) - graph.point(v)), frame.coordinates(graph.point(b) - graph.point(v))});
+    }
+  }
+
+  /// Keeps the umbrellas recorded by blocks of consecutive vertices (`Recorder`s, in vertex order).
+  struct Recorder {
+    std::vector<std::uint32_t> count;                   // per vertex of the block; 0xFFFFFFFF: not kept
+    std::vector<std::array<std::uint16_t, 2>> corners;  // the block's triangles, in vertex order
+    void add(const Neighborhood_graph& graph, Vertex v, const std::vector<Umbrella_triangle>& umbrella) {
+      const auto list = graph.neighbors(v);
+      const auto position = [&](Vertex w) { return std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin()); };
+      const std::size_t before = corners.size();
+      for (const Umbrella_triangle& t : umbrella) {
+        const std::size_t a = position(t.a), b = position(t.b);
+        if (a > 0xFFFF || b > 0xFFFF) {
+          corners.resize(before);
+          count.push_back(0xFFFFFFFF);
+          return;
+        }
+        corners.push_back({std::uint16_t(a), std::uint16_t(b)});
+      }
+      count.push_back(std::uint32_t(corners.size() - before));
+    }
+  };
+  void assign(std::size_t n, const std::vector<Recorder>& blocks) {
+    std::size_t total = 0;
+    for (const Recorder& r : blocks) total += r.corners.size();
+    if (total >= 0xFFFFFFFF) return;  // (not kept: the gradient builds its umbrellas again)
+    first_.assign(n + 1, 0);
+    kept_.assign(n, 1);
+    corners_.reserve(total);
+    std::size_t v = 0;
+    for (const Recorder& r : blocks) {
+      corners_.insert(corners_.end(), r.corners.begin(), r.corners.end());
+      for (const std::uint32_t c : r.count) {
+        kept_[v] = c != 0xFFFFFFFF;
+        first_[v + 1] = first_[v] + (kept_[v] ? c : 0);
+        ++v;
+      }
+    }
+  }
+
+ private:
+  Large_vector<std::uint32_t> first_;
+  Large_vector<std::array<std::uint16_t, 2>> corners_;
+  std::vector<std::uint8_t> kept_;
+};
+
 /// The symmetric cotangent weights of the graph's edges (CSR order), from the points' umbrellas: the smaller of
 /// the two ends' weights (their mean between pieces the smaller would cut apart), clamped at 0. With `area`,
-/// also each point's `umbrella_area` (the same umbrellas, built once).
+/// also each point's `umbrella_area`, and with `store` the umbrellas themselves (the same umbrellas, built
+/// once).
 template <class ConcurrencyTag>
 Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Direction_field& field, double min_cos,
-                                      std::size_t& open_umbrellas, std::vector<double>* area = nullptr) {
+                                      std::size_t& open_umbrellas, std::vector<double>* area = nullptr,
+                                      Umbrella_store* store = nullptr) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   // Per edge: first the weight in its first end's umbrella, then, in place, the symmetric weight.
@@ -74,13 +142,15 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
     const auto list = graph.neighbors(v);
     return graph.first_edge(v) + std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
   };
-  for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t, std::size_t begin, std::size_t end) {
+  std::vector<Umbrella_store::Recorder> recorders(store ? (n + 1023) / 1024 : 0);
+  for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t block, std::size_t begin, std::size_t end) {
     Umbrella_builder builder(min_cos);
     for (std::size_t i = begin; i != end; ++i) {
       const auto v = Vertex(i);
       bool closed;
       const std::vector<Umbrella_triangle>& umbrella = builder.build(graph, field, v, closed);
       if (area) (*area)[v] = umbrella_area(umbrella);
+      if (store) recorders[block].add(graph, v, umbrella);
       for (const Umbrella_triangle& t : umbrella) {
         const Planar origin{0, 0};
         // Capped: an angle under half a degree comes from collinear samples (a ring, a straight crease),
@@ -92,6 +162,8 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
     }
   });
   open_umbrellas = std::size_t(std::count(open.begin(), open.end(), std::uint8_t(1)));
+  if (store) store->assign(n, recorders);
+  recorders = {};
   // In place, each edge once from its smaller end: the smaller of its two umbrella weights (never
   // negative). An edge whose smaller weight is nothing but whose mean is positive is kept aside with that
   // mean, per block in order, for the bridging below.
