@@ -12,13 +12,17 @@
 // finder reports (`count_spurious`), those counted on the mesh's triangles (`mesh_singularities`), the
 // Laplacian's components without a source or a sink, and the time; then, with the angle of `harmonic_angle`,
 // the mesh's triangles whose image under (u, theta) is turned over or of zero area (`coordinate_flips`, away
-// from the discs), and the angle's time (or why it has no solution); then the harmonic map (harmonic_map.h)
+// from the discs), and the angle's time (or why it has no solution); how ragged the map's chart (t and theta)
+// is on the mesh (`roughness`, map_quality.h, away from the discs), beside the coordinate functions' (the
+// largest of x, y, z) and the mesh's own harmonic potential's (`mesh_harmonic_potential`: as smooth, with
+// the same uneven gradient); then the harmonic map (harmonic_map.h)
 // of the shape onto three spheres (radius 0.5 with 10,000 random samples, 1 with 30,000, 5 with 100,000; a
 // source and a sink at the poles) and back: the mesh's triangles flipped against the sphere's orientation (in
 // all, and with no corner in a disc), unmapped points, the images' signed and unsigned areas over the
 // sphere's, and the share of points the round trip brings back within 1% of the diagonal. A last line sums
 // them, with the number of maps outside the targets (at most 0.1% flipped, none outside the discs, none
-// unmapped, areas within 1% and 2%, 99.9% of the round trips).
+// unmapped, areas within 1% and 2%, 99.9% of the round trips), and the runs whose chart is rougher than 1.2
+// times the coordinate functions, or than 1.2 times the larger of theirs and the mesh potential's.
 #include "bench_common.h"
 
 #include <dirfield/compute_direction_field.h>
@@ -53,6 +57,10 @@ struct Totals {
   std::size_t maps = 0, map_triangles = 0, map_flipped = 0, map_flipped_outside = 0, unmapped = 0;
   std::size_t maps_failing = 0;  // above 0.1% flipped, any flipped outside the discs or unmapped, coverage or round trip off
   double worst_signed = 0, worst_unsigned = 0, worst_round_trip = 1;
+  // Roughness of t and theta over the coordinate functions', and over the larger of theirs and the mesh's
+  // own harmonic potential's; runs above 1.2 times each.
+  double worst_rough_t = 0, worst_rough_theta = 0, worst_rough_t_smooth = 0, worst_rough_theta_smooth = 0;
+  std::size_t rough_runs = 0, rough_runs_smooth = 0;
 };
 
 // A sphere the shapes are mapped onto: random samples with exact normals, a source and a sink at its poles
@@ -192,6 +200,34 @@ void run(const Corpus_mesh& mesh, const std::string& placement_name, const dirfi
       graph, result.field, dirfield::area_balanced_potential(graph, result.field, result.harmonic->potential), angle.theta);
   std::vector<std::vector<std::size_t>> faces;
   for (const auto& f : mesh.triangles) faces.push_back({f[0], f[1], f[2]});
+  // How ragged the chart's coordinates are on the mesh, against the coordinate functions' and against the
+  // mesh's own harmonic potential (smooth, with the same uneven gradient).
+  std::vector<double> t(points.size()), theta(points.size());
+  for (dirfield::Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    t[graph.input_index(v)] = chart.t(v);
+    theta[graph.input_index(v)] = chart.theta(v);
+  }
+  const auto near_disc = [&](std::size_t i) {
+    return dirfield_programs::near_discontinuity(mesh, std::uint32_t(i), ds, graph.radius());
+  };
+  const auto rough = [&](const std::vector<double>& f, double period) {
+    return dirfield_programs::roughness(points.size(), faces, [&](std::size_t i) { return f[i]; }, period, near_disc);
+  };
+  const double coordinates = dirfield_programs::coordinate_roughness(mesh.vertices, faces, near_disc);
+  const std::vector<double> exact = dirfield_programs::mesh_harmonic_potential(mesh.vertices, faces, ds);
+  const double potential = exact.empty() ? std::numeric_limits<double>::quiet_NaN() : rough(exact, 0.);
+  const double rough_t = rough(t, 0.), rough_theta = rough(theta, 2 * M_PI);
+  const double smooth = std::max(coordinates, potential);
+  totals.worst_rough_t = std::max(totals.worst_rough_t, rough_t / coordinates);
+  totals.worst_rough_theta = std::max(totals.worst_rough_theta, rough_theta / coordinates);
+  totals.worst_rough_t_smooth = std::max(totals.worst_rough_t_smooth, rough_t / smooth);
+  totals.worst_rough_theta_smooth = std::max(totals.worst_rough_theta_smooth, rough_theta / smooth);
+  totals.rough_runs += !(std::max(rough_t, rough_theta) <= 1.2 * coordinates);
+  totals.rough_runs_smooth += !(std::max(rough_t, rough_theta) <= 1.2 * smooth);
+  line.field("roughness_t", rough_t)
+      .field("roughness_theta", rough_theta)
+      .field("roughness_coordinates", coordinates)
+      .field("roughness_mesh_potential", potential);
   std::string maps;
   for (const Sphere& sphere : spheres)
     maps += (maps.empty() ? "" : ", ") + map_onto(mesh, faces, points, chart, ds, sphere, totals).str();
@@ -260,6 +296,12 @@ int main(int argc, char** argv) try {
                    .field("map_worst_unsigned_area_error", totals.worst_unsigned)
                    .field("map_worst_round_trip", totals.worst_round_trip)
                    .field("maps_failing", double(totals.maps_failing))
+                   .field("worst_roughness_t_over_coordinates", totals.worst_rough_t)
+                   .field("worst_roughness_theta_over_coordinates", totals.worst_rough_theta)
+                   .field("runs_rougher_than_1.2_coordinates", double(totals.rough_runs))
+                   .field("worst_roughness_t_over_smooth", totals.worst_rough_t_smooth)
+                   .field("worst_roughness_theta_over_smooth", totals.worst_rough_theta_smooth)
+                   .field("runs_rougher_than_1.2_smooth", double(totals.rough_runs_smooth))
                    .field("machine", bench::machine())
                    .str()
             << std::endl;

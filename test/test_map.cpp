@@ -233,12 +233,39 @@ TEST_CASE("map: the harmonic map takes the bunny onto spheres and placements its
   const std::vector<dirfield::Discontinuity> on_sphere = {
       dirfield::Discontinuity::source(test::Point(0, radius, 0), 0.1 * radius).with_reference(test::Vector(0, 0, 1)),
       dirfield::Discontinuity::sink(test::Point(0, -radius, 0), 0.1 * radius)};
-  const auto chart = [](std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds) {
+  std::vector<std::size_t> bunny_index;  // the input index of each of the bunny chart's samples
+  const auto chart = [](std::vector<Point_with_normal>& points, const std::vector<dirfield::Discontinuity>& ds,
+                        std::vector<std::size_t>* input_index = nullptr) {
     const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(points, params::point_map(pm));
     const dirfield::Direction_field field = dirfield::make_direction_field(points, graph, params::point_map(pm).normal_map(nm));
+    for (Vertex v = 0; input_index && v != graph.number_of_vertices(); ++v) input_index->push_back(graph.input_index(v));
     return dirfield::harmonic_chart(graph, field, params::discontinuities(ds));
   };
-  const dirfield::Harmonic_chart a = chart(bunny, on_bunny), b = chart(sphere, on_sphere);
+  const dirfield::Harmonic_chart a = chart(bunny, on_bunny, &bunny_index), b = chart(sphere, on_sphere);
+  // The chart's coordinates on the bunny's mesh are no rougher than smooth functions on it: the coordinate
+  // functions, and the mesh's own harmonic potential, whose gradient is as uneven as theirs (where it is
+  // large, near a disc, the roughness measure's global scale reads it as rough).
+  std::vector<double> t(bunny.size()), theta(bunny.size());
+  for (Vertex v = 0; v != a.size(); ++v) t[bunny_index[v]] = a.t(v), theta[bunny_index[v]] = a.theta(v);
+  const double margin = 0.01 * data.diagonal();
+  const auto near_disc = [&](std::size_t i) {
+    for (const auto& d : on_bunny)
+      if (std::sqrt(CGAL::squared_distance(dirfield::internal::to_work_point(data.vertices[i]), d.center)) <= d.radius + margin)
+        return true;
+    return false;
+  };
+  const auto rough = [&](const std::vector<double>& f, double period) {
+    return dirfield_programs::roughness(bunny.size(), data.faces, [&](std::size_t i) { return f[i]; }, period, near_disc);
+  };
+  const double coordinates = dirfield_programs::coordinate_roughness(data.vertices, data.faces, near_disc);
+  const std::vector<double> exact = dirfield_programs::mesh_harmonic_potential(data.vertices, data.faces, on_bunny);
+  REQUIRE(exact.size() == bunny.size());
+  const double potential = rough(exact, 0.), rough_t = rough(t, 0.), rough_theta = rough(theta, 2 * M_PI);
+  WARN("roughness on the bunny's mesh (99th percentile of |umbrella Laplacian| over the median edge difference): t "
+       << rough_t << ", theta " << rough_theta << "; the coordinate functions at most " << coordinates
+       << ", the mesh's own harmonic potential " << potential);
+  CHECK(rough_t <= 1.2 * std::max(coordinates, potential));
+  CHECK(rough_theta <= 1.2 * std::max(coordinates, potential));
   const auto m = dirfield::map_points(a, b, bunny, params::point_map(pm));
   const auto cover = dirfield_programs::sphere_cover(data.vertices, data.faces, m, on_bunny);
   std::vector<test::Point> images;
