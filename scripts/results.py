@@ -440,8 +440,10 @@ def field_section(results, doc):
                 for r in lines]
         doc.append(table(["input", "neighbors", "wavefront", "10 Jacobi passes", "wavefront + passes", "/ CGAL kNN",
                           "peak rise: wavefront / passes"], rows))
-        doc.append("The wavefront is sequential: a heap orders the front. Dijkstra's distances run beside the edge "
-                   "weights; relaxation is parallel and computes the energy from the same sums as the update.")
+        doc.append("In the default (geodesic) order the arrival times are known before the front moves: the front "
+                   "goes by levels of its order of conquest, each level's estimates in parallel (Eq. 1's order keeps "
+                   "a heap, sequential). Dijkstra's distances run beside the edge weights; relaxation is parallel "
+                   "and computes the energy from the same sums as the update.")
 
 
 def guides_section(results, doc):
@@ -517,8 +519,9 @@ def guides_section(results, doc):
             "Up to 200,000 unknowns harmonic guidance solves by Eigen's sparse LDLT factorization (AMD ordering); "
             "above, by conjugate gradients preconditioned by smoothed-aggregation multigrid, whose iterations "
             "cover every solve (the first, the two that settle the flux inside the discs, and the double-double "
-            "refinement). The rest of its time is the umbrellas' Delaunay triangulations, built for the weights "
-            "and again for the gradient.")
+            "refinement, which stops once a correction turns no gradient by a microradian). The rest of its time "
+            "is the umbrellas' Delaunay triangulations, built once for the weights and the gradient, and the "
+            "gradient's fits.")
 
 
 def clean_run(r):
@@ -808,6 +811,7 @@ def map_section(results, doc):
             f"({count(harmonic['flipped_outside_discs'])} outside the discs), area / 4 pi signed "
             f"{ratio(harmonic['signed_area'], 4)}, unsigned {ratio(harmonic['unsigned_area'], 4)}.")
     corpus_fields_maps(results, doc)
+    corpus_fields_roughness(results, doc)
     commands = {r["command"]: r for r in results.bench("commands")}
     text = "Speed. "
     if "map" in commands:
@@ -880,12 +884,56 @@ def corpus_fields_maps(results, doc):
         differ = []
         for key, value in (("maps", total_maps), ("map_triangles", total_triangles), ("map_flipped", flipped),
                            ("maps_failing", failing)):
-            if key in summary and int(summary[key]) != int(value):
+            # (the summary's numbers are printed to 6 significant digits)
+            if key in summary and abs(summary[key] - value) > 5e-6 * max(abs(value), 1):
                 differ.append(f"{key} {count(summary[key])} against {count(value)}")
         if differ:
             doc.append("The benchmark's summary line differs from the sum of its run lines ("
                        + "; ".join(differ) + "): the results file holds lines of more than one run.")
 
+
+
+def corpus_fields_roughness(results, doc):
+    runs = [r for r in results.corpus_fields_runs() if "roughness_t" in r]
+    if not runs:
+        return
+    infinite = float("inf")
+    for r in runs:  # null: not finite (t or theta constant along most edges, a zero median)
+        for key in ("roughness_t", "roughness_theta", "roughness_coordinates", "roughness_mesh_potential"):
+            if r[key] is None:
+                r[key] = infinite
+    def ratios(key, reference):
+        return sorted(r[key] / reference(r) for r in runs)
+    coordinates = lambda r: r["roughness_coordinates"]
+    smooth = lambda r: max(r["roughness_coordinates"], r["roughness_mesh_potential"])
+    def above(reference):
+        return sum(1 for r in runs if max(r["roughness_t"], r["roughness_theta"]) > 1.2 * reference(r))
+    shapes = []
+    for r in runs:
+        if r["shape"] not in shapes:
+            shapes.append(r["shape"])
+    within_smooth = [name for name in shapes
+                     if all(max(r["roughness_t"], r["roughness_theta"]) <= 1.2 * smooth(r) for r in runs if r["shape"] == name)]
+    def worst_and_median(values):
+        finite = [v for v in values if v != infinite]
+        return f"{sig(finite[-1])} (median {sig(values[len(values) // 2])})"
+    doc.append(
+        f"**Roughness of the chart.** The same runs ({count(len(runs))}), on each mesh away from the discs: the 99th "
+        "percentile over the vertices of |the umbrella Laplacian of f| over the median |f_i - f_j| along the edges "
+        "(`roughness`, examples/common/map_quality.h), for the chart's t and theta. Against the coordinate functions "
+        f"(the largest of x, y and z): t at most {worst_and_median(ratios('roughness_t', coordinates))} times theirs, "
+        f"theta at most {worst_and_median(ratios('roughness_theta', coordinates))}; {count(above(coordinates))} runs "
+        f"above 1.2 times (of them {count(sum(1 for r in runs if r['roughness_t'] == infinite))} with t constant "
+        "along most edges, where the measure has no scale and the worst figures leave them out). The measure's scale is one median over the whole mesh, so a smooth function whose gradient "
+        "is large in places (near a disc, across a neck) reads as rough there: the mesh's own harmonic potential "
+        "between the same discs (its cotangent Laplacian, no point cloud) is the smooth reference with that "
+        "gradient. Against the larger of the two references: t at most "
+        f"{worst_and_median(ratios('roughness_t', smooth))}, theta at most "
+        f"{worst_and_median(ratios('roughness_theta', smooth))}; {count(above(smooth))} runs above 1.2 times; every run "
+        f"within it on {join_and(within_smooth) if within_smooth else 'no shape'}. "
+        f"`{TESTS} \"map: the harmonic map takes the bunny onto spheres and placements its fan map folded on\"` "
+        "requires t and theta on the bunny at most 1.2 times the larger reference, for the test's placement and "
+        "with the source on an ear's tip.")
 
 def texture_blocks(results):
     """The texture lines in blocks, one per exemplar and mode: accelerated, one pass, exhaustive."""
