@@ -14,8 +14,10 @@
 // fixed start. The coarse matrix is the Galerkin product P^T A P. Levels are added until one has at most
 // `coarsest_rows` rows (solved by sparse Cholesky) or shrinks by less than a fifth.
 //
-// The V-cycle smooths by two damped Jacobi sweeps (weight 2/3) before and after the coarse correction; the
-// same sweeps on both sides make it a symmetric preconditioner.
+// The V-cycle smooths before and after the coarse correction by two Chebyshev steps for D^-1 A over the upper
+// part of its spectrum, [rho / 20, 1.1 rho] (rho from the power iteration above): the error the coarse level
+// cannot represent is damped more evenly than by damped Jacobi sweeps, at the same two products with A. The
+// same polynomial on both sides makes it a symmetric preconditioner.
 //
 // Deterministic at any thread count: every parallel loop writes its own rows, and the dot products add fixed
 // blocks in order (block_sum); the setup is sequential.
@@ -124,12 +126,12 @@ double jacobi_radius(const Row_matrix& a, const Eigen::VectorXd& inverse_diagona
   return radius;
 }
 
-/// The smoothed interpolation P = (I - omega D^-1 A) P_0 from the aggregates of `a`.
-template <class ConcurrencyTag>
-Row_matrix smoothed_interpolation(const Row_matrix& a, const Eigen::VectorXd& inverse_diagonal) {
+/// The smoothed interpolation P = (I - omega D^-1 A) P_0 from the aggregates of `a`, `radius` the spectral
+/// radius of D^-1 A.
+inline Row_matrix smoothed_interpolation(const Row_matrix& a, const Eigen::VectorXd& inverse_diagonal, double radius) {
   int count = 0;
   const std::vector<int> aggregate = aggregates(a, count);
-  const double omega = (4. / 3.) / jacobi_radius<ConcurrencyTag>(a, inverse_diagonal);
+  const double omega = (4. / 3.) / radius;
   // Row by row: the aggregates of the row's neighbors, each once, in column order.
   std::vector<int> start = {0}, column;
   std::vector<double> value;
@@ -166,7 +168,8 @@ class Laplace_multigrid {
       Level& fine = levels_.back();
       fine.inverse_diagonal = fine.a.diagonal().cwiseInverse();
       if (std::size_t(fine.a.rows()) <= coarsest_rows) break;
-      Row_matrix p = smoothed_interpolation<ConcurrencyTag>(fine.a, fine.inverse_diagonal);
+      fine.radius = jacobi_radius<ConcurrencyTag>(fine.a, fine.inverse_diagonal);
+      Row_matrix p = smoothed_interpolation(fine.a, fine.inverse_diagonal, fine.radius);
       if (double(p.cols()) > 0.8 * double(fine.a.rows())) break;
       fine.r = p.transpose();
       Row_matrix coarse = Row_matrix(fine.r * fine.a) * p;
@@ -217,7 +220,8 @@ class Laplace_multigrid {
     Row_matrix a;
     Row_matrix p, r;  ///< interpolation from the next level, and its transpose (restriction)
     Eigen::VectorXd inverse_diagonal;
-    Eigen::VectorXd b, x, scratch;  ///< the V-cycle's right-hand side, solution and work space
+    double radius = 1;  ///< the spectral radius of D^-1 A (not needed on the coarsest level)
+    Eigen::VectorXd b, x, residual, step;  ///< the V-cycle's right-hand side and solution, and work space
   };
 
   /// z = one V-cycle on A z = r from z = 0.
@@ -227,14 +231,29 @@ class Laplace_multigrid {
     z.swap(levels_[0].x);
   }
 
-  /// One damped Jacobi sweep on level.x.
-  void smooth(Level& level) {
-    level.scratch.resize(level.a.rows());
-    for_each_row<ConcurrencyTag>(level.a.rows(), [&](Eigen::Index i) {
-      const double residual = level.b[i] - row_times(level.a, i, level.x);
-      level.scratch[i] = level.x[i] + jacobi_weight * level.inverse_diagonal[i] * residual;
+  /// Two Chebyshev steps for D^-1 A over [radius / 20, 1.1 radius] on level.x, from x = 0 if `from_zero`
+  /// (see the file comment); the two products with A are the residual (none from zero) and the second step's.
+  void smooth(Level& level, bool from_zero) {
+    const Eigen::Index n = level.a.rows();
+    const double upper = 1.1 * level.radius, lower = level.radius / 20;
+    const double theta = 0.5 * (upper + lower), delta = 0.5 * (upper - lower), sigma = theta / delta;
+    const double rho = 1 / sigma, next = 1 / (2 * sigma - rho);
+    level.x.resize(n);
+    level.residual.resize(n);
+    level.step.resize(n);
+    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
+      const double r = from_zero ? level.b[i] : level.b[i] - row_times(level.a, i, level.x);
+      level.residual[i] = level.inverse_diagonal[i] * r;
+      level.step[i] = level.residual[i] / theta;
     });
-    level.x.swap(level.scratch);
+    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
+      level.x[i] = (from_zero ? 0. : level.x[i]) + level.step[i];
+      level.residual[i] -= level.inverse_diagonal[i] * row_times(level.a, i, level.step);
+    });
+    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
+      level.step[i] = next * rho * level.step[i] + 2 * next / delta * level.residual[i];
+      level.x[i] += level.step[i];
+    });
   }
 
   void cycle(std::size_t l) {
@@ -244,25 +263,18 @@ class Laplace_multigrid {
       level.x = coarsest_.solve(level.b);
       return;
     }
-    level.x.resize(n);
+    smooth(level, true);
     for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
-      level.x[i] = jacobi_weight * level.inverse_diagonal[i] * level.b[i];
+      level.residual[i] = level.b[i] - row_times(level.a, i, level.x);
     });
-    smooth(level);  // (the first sweep from zero was the line above)
-    level.scratch.resize(n);
-    for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
-      level.scratch[i] = level.b[i] - row_times(level.a, i, level.x);
-    });
-    multiply<ConcurrencyTag>(level.r, level.scratch, levels_[l + 1].b);
+    multiply<ConcurrencyTag>(level.r, level.residual, levels_[l + 1].b);
     cycle(l + 1);
     for_each_row<ConcurrencyTag>(n, [&](Eigen::Index i) {
       level.x[i] += row_times(level.p, i, levels_[l + 1].x);
     });
-    smooth(level);
-    smooth(level);
+    smooth(level, false);
   }
 
-  static constexpr double jacobi_weight = 2. / 3.;
   std::vector<Level> levels_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> coarsest_;
 };
