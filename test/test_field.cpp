@@ -286,6 +286,35 @@ TEST_CASE("field: the same seed gives the same field at 1 and 2 threads", "[fiel
 #endif
 }
 
+TEST_CASE("field: the parts seeded at random split exactly where the normals disagree", "[field][determinism]") {
+  // A sphere whose normals point out above the equator and in below it: two parts over agreeing neighbors.
+  Indexed cloud(test::sphere_samples(6000, 43));
+  const dirfield::Neighborhood_graph graph = dirfield::build_neighborhood_graph(cloud.ids, cloud.np());
+  dirfield::Vector_array normals;
+  std::size_t upper = 0;
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v) {
+    const dirfield::Vector radial = graph.point(v) - CGAL::ORIGIN;
+    normals.push_back(radial.z() >= 0 ? radial : -radial);
+    upper += radial.z() >= 0 ? 1 : 0;
+  }
+  const dirfield::Direction_field field(normals, 1);
+  using dirfield::internal::agreeing_components;
+  // Every edge counted: the graph's own components, numbered the same way.
+  const dirfield::Graph_components all = agreeing_components<CGAL::Parallel_tag>(graph, field, -1);
+  const dirfield::Graph_components bfs = graph.connected_components();
+  CHECK(all.component_of == bfs.component_of);
+  CHECK(all.size == bfs.size);
+  const dirfield::Graph_components split = agreeing_components<CGAL::Parallel_tag>(graph, field, 0.5);
+  REQUIRE(split.count() == 2);
+  CHECK(split.component_of[0] == 0);
+  CHECK(split.size[0] == (graph.point(0).z() >= 0 ? upper : graph.number_of_vertices() - upper));
+  for (Vertex v = 0; v != graph.number_of_vertices(); ++v)
+    REQUIRE((split.component_of[v] == split.component_of[0]) == ((graph.point(v).z() >= 0) == (graph.point(0).z() >= 0)));
+  const dirfield::Graph_components sequential = agreeing_components<CGAL::Sequential_tag>(graph, field, 0.5);
+  CHECK(sequential.component_of == split.component_of);
+  CHECK(sequential.size == split.size);
+}
+
 TEST_CASE("field: the bunny from a source on the head to a sink under the feet", "[field][data]") {
   DIRFIELD_REQUIRE_DATA("meshes/bunny00.off");
   std::vector<Point_with_normal> bunny;

@@ -16,6 +16,7 @@
 #include <dirfield/errors.h>
 #include <dirfield/internal/kernel.h>
 #include <dirfield/internal/fitting/tangent.h>
+#include <dirfield/internal/parallel.h>
 #include <dirfield/parameters.h>
 
 #include <cmath>
@@ -114,6 +115,8 @@ class Direction_field {
 /// A field on `graph` with the normals of `points` and the symmetry `symmetry_order`. No vertex is directed
 /// yet.
 ///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
 /// \tparam PointRange a model of \ref PointRange
 /// \tparam NamedParameters a sequence of named parameters
 /// \param points the range `graph` was built from
@@ -138,7 +141,8 @@ class Direction_field {
 /// \returns the field, with the normals normalized, in graph order
 /// \throws Invalid_input if `points` and `graph` differ in size, a normal is zero or not finite, or
 ///   `symmetry_order` is not 1, 2 or 4
-template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
 Direction_field make_direction_field(const PointRange& points, const Neighborhood_graph& graph,
                                      const NamedParameters& np = parameters::default_values()) {
   using Helper = internal::Np_helper<PointRange, NamedParameters>;
@@ -149,14 +153,16 @@ Direction_field make_direction_field(const PointRange& points, const Neighborhoo
   auto normal_map = Helper::get_normal_map(points, np);
   std::vector<Vector> by_input;
   by_input.reserve(points.size());
-  for (const auto& element : points) by_input.push_back(internal::to_work_vector(get(normal_map, element)));
-  Vector_array normals(points.size());
-  for (Neighborhood_graph::Vertex v = 0; v != graph.number_of_vertices(); ++v) {
-    normals[v] = by_input[graph.input_index(v)];
-    const double l2 = normals[v].squared_length();
+  for (const auto& element : points) {
+    by_input.push_back(internal::to_work_vector(get(normal_map, element)));
+    const double l2 = by_input.back().squared_length();
     if (!(l2 > 0) || !std::isfinite(l2))
-      throw Invalid_input("normal " + std::to_string(graph.input_index(v)) + " is zero or not finite");
+      throw Invalid_input("normal " + std::to_string(by_input.size() - 1) + " is zero or not finite");
   }
+  Vector_array normals(points.size());
+  internal::for_each_index<ConcurrencyTag>(normals.size(), [&](std::size_t v) {
+    normals[v] = by_input[graph.input_index(Neighborhood_graph::Vertex(v))];  // (a gather: in parallel)
+  });
   return Direction_field(std::move(normals), parameters::value_or(np, internal_np::symmetry_order, 1));
 }
 

@@ -302,7 +302,7 @@ Direction_field_result compute_direction_field(PointRange& points,
   clock.start("normals");
   if constexpr (Helper::has_normal_map()) {
     result.normals = prepare_normals<ConcurrencyTag>(points, np);
-    result.field = make_direction_field(points, result.graph, np);
+    result.field = make_direction_field<ConcurrencyTag>(points, result.graph, np);
   } else {
     // No normal map: estimate the normals into a map of our own.
     std::vector<Vector> normals(points.size(), Vector(0, 0, 0));
@@ -317,7 +317,7 @@ Direction_field_result compute_direction_field(PointRange& points,
                          .normal_neighbors(parameters::value_or(np, internal_np::normal_neighbors, default_normal_neighbors))
                          .symmetry_order(parameters::value_or(np, internal_np::symmetry_order, 1));
     result.normals = estimate_normals<ConcurrencyTag>(indices, own);
-    result.field = make_direction_field(indices, result.graph, own);
+    result.field = make_direction_field<ConcurrencyTag>(indices, result.graph, own);
   }
   const Guidance guidance = parameters::value_or(np, internal_np::guidance, Guidance::none);
   const Guide* guide = nullptr;
@@ -336,7 +336,7 @@ Direction_field_result compute_direction_field(PointRange& points,
   const Field_method method = parameters::value_or(np, internal_np::field_method, Field_method::wavefront_relaxation);
   const auto steps = [&](const auto& steps_np) {
     clock.start("initial_directions");
-    result.initialization = initialize_directions(points, result.graph, result.field, steps_np);
+    result.initialization = initialize_directions<ConcurrencyTag>(points, result.graph, result.field, steps_np);
     if (method != Field_method::wavefront_relaxation) {
       // No wavefront: dist is still Eq. 1's, the graph distance from the initially directed points.
       result.propagation.dist = internal::seed_distances(result.graph, internal::directed_vertices(result.field));
@@ -350,15 +350,16 @@ Direction_field_result compute_direction_field(PointRange& points,
                                                            parameters::extend(steps_np).multiresolution(true));
     } else {
       clock.start("wavefront");
-      result.propagation = propagate_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+      internal::Edge_weights weights;  // the wavefront's, for the relaxation too
+      result.propagation = internal::propagate_directions<ConcurrencyTag>(result.graph, result.field, steps_np, weights);
       clock.start("relaxation");
       if constexpr (parameters::is_default_parameter<NamedParameters, internal_np::update_order_t>::value) {
         std::vector<Neighborhood_graph::Vertex> conquest(result.graph.number_of_vertices());
         for (Neighborhood_graph::Vertex v = 0; v != conquest.size(); ++v) conquest[result.propagation.order[v]] = v;
-        result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field,
-                                                             parameters::extend(steps_np).update_order(std::cref(conquest)));
+        result.relaxation = internal::relax_directions<ConcurrencyTag>(
+            result.graph, result.field, parameters::extend(steps_np).update_order(std::cref(conquest)), std::move(weights));
       } else {
-        result.relaxation = relax_directions<ConcurrencyTag>(result.graph, result.field, steps_np);
+        result.relaxation = internal::relax_directions<ConcurrencyTag>(result.graph, result.field, steps_np, std::move(weights));
       }
     }
   };

@@ -169,7 +169,7 @@ Harmonic_polar_field harmonic_polar_field(const PointRange& points, const Neighb
                                           Direction_field& field, const NamedParameters& np) {
   Harmonic_polar_field out;
   out.polar = harmonic_polar<ConcurrencyTag>(graph, field, np);
-  initialize_directions(points, graph, field, parameters::extend(np).guide(std::cref(out.polar.potential.guide)));
+  initialize_directions<ConcurrencyTag>(points, graph, field, parameters::extend(np).guide(std::cref(out.polar.potential.guide)));
   const std::size_t n = graph.number_of_vertices();
   std::vector<std::uint8_t> directed(n);
   for (Neighborhood_graph::Vertex v = 0; v != n; ++v) directed[v] = field.is_constrained(v);

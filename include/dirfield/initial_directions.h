@@ -22,6 +22,7 @@
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/field/Edge_weights.h>
+#include <dirfield/internal/field/agreeing_components.h>
 #include <dirfield/parameters.h>
 
 #include <cstdint>
@@ -41,35 +42,6 @@ struct Initialization_result {
   std::vector<Neighborhood_graph::Vertex> seeds;    ///< every directed vertex, in vertex order
 };
 
-namespace internal {
-
-/// Components of the graph restricted to edges whose normals agree.
-inline Graph_components agreeing_components(const Neighborhood_graph& graph, const Direction_field& field,
-                                             double min_normal_cos) {
-  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
-  Graph_components c;
-  c.component_of.assign(graph.number_of_vertices(), none);
-  std::vector<Neighborhood_graph::Vertex> queue;
-  for (Neighborhood_graph::Vertex seed = 0; seed != graph.number_of_vertices(); ++seed) {
-    if (c.component_of[seed] != none) continue;
-    const auto id = std::uint32_t(c.size.size());
-    queue.assign(1, seed);
-    c.component_of[seed] = id;
-    for (std::size_t head = 0; head != queue.size(); ++head) {
-      const auto u = queue[head];
-      for (const auto w : graph.neighbors(u))
-        if (c.component_of[w] == none && field.normal(u) * field.normal(w) >= min_normal_cos) {
-          c.component_of[w] = id;
-          queue.push_back(w);
-        }
-    }
-    c.size.push_back(queue.size());
-  }
-  return c;
-}
-
-}  // namespace internal
-
 /// Gives `field` the directions the wavefront grows from, in this order: the points inside the
 /// `discontinuities` (constrained unless the discontinuity is free), the user's directions (`direction_map`;
 /// constrained where `point_is_constrained_map` says so, by default all), the `guide`'s direction at every
@@ -77,6 +49,8 @@ inline Graph_components agreeing_components(const Neighborhood_graph& graph, con
 /// (components over neighbors whose normals agree). Directions given earlier in this order are overwritten
 /// by later ones only where a later source gives one; the random ones are not constrained.
 ///
+/// \tparam ConcurrencyTag `CGAL::Sequential_tag`, `CGAL::Parallel_tag` or `CGAL::Parallel_if_available_tag`;
+///   the result does not depend on it
 /// \tparam PointRange a model of \ref PointRange
 /// \tparam NamedParameters a sequence of named parameters
 /// \param points the range `graph` was built from
@@ -124,7 +98,8 @@ inline Graph_components agreeing_components(const Neighborhood_graph& graph, con
 /// \throws Invalid_input if `points`, `graph` and `field` (or the guide) differ in size, a discontinuity
 ///   contains no point, a user direction is not finite or is parallel to its normal, or
 ///   `normal_agreement_angle` is outside (0, 180]
-template <class PointRange, class NamedParameters = parameters::Default_named_parameters>
+template <class ConcurrencyTag = CGAL::Parallel_if_available_tag, class PointRange,
+          class NamedParameters = parameters::Default_named_parameters>
 Initialization_result initialize_directions(const PointRange& points, const Neighborhood_graph& graph,
                                             Direction_field& field,
                                             const NamedParameters& np = parameters::default_values()) {
@@ -196,7 +171,7 @@ Initialization_result initialize_directions(const PointRange& points, const Neig
 
   // 4. A random seed in every component with no direction.
   const Graph_components components =
-      internal::agreeing_components(graph, field, internal::normal_agreement_cos(np));
+      internal::agreeing_components<ConcurrencyTag>(graph, field, internal::normal_agreement_cos(np));
   std::vector<std::uint8_t> has_direction(components.count(), 0);
   std::vector<std::vector<Vertex>> members(components.count());
   for (Vertex v = 0; v != n; ++v) {

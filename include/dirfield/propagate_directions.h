@@ -117,8 +117,9 @@ inline Large_vector<double> seed_distances(const Neighborhood_graph& graph, cons
     heap.pop();
     done[u] = 1;
     for (const Vertex w : graph.neighbors(u)) {
+      if (done[w]) continue;
       const double through_u = dist[u] + graph.edge_length(u, w);
-      if (!done[w] && through_u < dist[w]) {
+      if (through_u < dist[w]) {
         dist[w] = through_u;
         heap.push_or_update(w);
       }
@@ -220,7 +221,15 @@ Estimate_options wavefront_options(const Direction_field& field, const NP& np) {
 template <class ConcurrencyTag = CGAL::Parallel_if_available_tag,
           class NamedParameters = parameters::Default_named_parameters>
 Propagation_result propagate_directions(const Neighborhood_graph& graph, Direction_field& field,
-                                        const NamedParameters& np = parameters::default_values()) {
+                                        const NamedParameters& np = parameters::default_values());
+
+namespace internal {
+
+/// `propagate_directions`, leaving the edge weights it used in `weights`: they depend on the normals, the
+/// graph's radius and the agreement angle alone, so the relaxation that follows can start from them.
+template <class ConcurrencyTag, class NamedParameters>
+Propagation_result propagate_directions(const Neighborhood_graph& graph, Direction_field& field,
+                                        const NamedParameters& np, Edge_weights& weights) {
   using Vertex = Neighborhood_graph::Vertex;
   const std::size_t n = graph.number_of_vertices();
   if (field.size() != n) throw Invalid_input("propagate_directions: the graph and the field differ in size");
@@ -241,7 +250,6 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
   // graph order the key is that distance (so dist is exact, with decrease-key); with the geodesic order dist
   // is computed first, and the key of a border vertex is its smoothed distance.
   const std::vector<std::uint8_t> is_seed = internal::directed_vertices(field);
-  internal::Edge_weights weights;
   auto compute_weights = [&] {
     weights = internal::edge_weights<ConcurrencyTag>(graph, field, graph.radius(), min_cos);
   };
@@ -336,6 +344,15 @@ Propagation_result propagate_directions(const Neighborhood_graph& graph, Directi
     ++result.fallbacks;
   }
   return result;
+}
+
+}  // namespace internal
+
+template <class ConcurrencyTag, class NamedParameters>
+Propagation_result propagate_directions(const Neighborhood_graph& graph, Direction_field& field,
+                                        const NamedParameters& np) {
+  internal::Edge_weights weights;
+  return internal::propagate_directions<ConcurrencyTag>(graph, field, np, weights);
 }
 
 }  // namespace dirfield

@@ -229,11 +229,11 @@ std::size_t relax_coarser_levels(const Neighborhood_graph& graph, Direction_fiel
   return levels;
 }
 
-}  // namespace internal
-
+/// `relax_directions`, starting from `weights` where they are the ones a pass needs (as the wavefront leaves
+/// them: the graph's radius, the same agreement angle), computing them otherwise.
 template <class ConcurrencyTag, class NamedParameters>
-Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,
-                                   const NamedParameters& np) {
+Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field, const NamedParameters& np,
+                                   Edge_weights weights) {
   using Vertex = Neighborhood_graph::Vertex;
   using parameters::value_or;
   const std::size_t n = graph.number_of_vertices();
@@ -271,7 +271,6 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   }
 
   Relaxation_result result;
-  internal::Edge_weights weights;
   if (multiresolution) {
     if (!radii.empty()) throw Invalid_input("relaxation_radii cannot be combined with multiresolution");
     result.levels += internal::relax_coarser_levels<ConcurrencyTag>(graph, field, options.guide, options.guide_weight,
@@ -279,7 +278,7 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   }
   auto weights_for_pass = [&](std::size_t pass) {
     const double h = radii.empty() ? graph.radius() : radii[std::min(pass, radii.size() - 1)];
-    if (weights.weight.empty() || weights.radius != h)
+    if (weights.weight.size() != graph.number_of_edges() || weights.radius != h || weights.min_normal_cos != min_cos)
       weights = internal::edge_weights<ConcurrencyTag>(graph, field, h, min_cos, !radii.empty());
   };
   const auto all = [](Vertex) { return true; };
@@ -338,6 +337,14 @@ Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_fi
   weights_for_pass(result.passes == 0 ? 0 : result.passes - 1);  // zero passes: no weights yet
   result.energy.push_back(internal::smoothness_energy<ConcurrencyTag>(graph, field, weights, options.transport));
   return result;
+}
+
+}  // namespace internal
+
+template <class ConcurrencyTag, class NamedParameters>
+Relaxation_result relax_directions(const Neighborhood_graph& graph, Direction_field& field,
+                                   const NamedParameters& np) {
+  return internal::relax_directions<ConcurrencyTag>(graph, field, np, internal::Edge_weights());
 }
 
 }  // namespace dirfield

@@ -19,7 +19,6 @@
 #include <cmath>
 #include <cstdint>
 #include <functional>
-#include <limits>
 #include <numeric>
 #include <vector>
 
@@ -57,15 +56,13 @@ std::vector<std::uint32_t> front_order(const Large_vector<double>& key, const La
 /// [first[l], first[l + 1]) of the returned list.
 inline std::vector<std::uint32_t> front_levels(const Neighborhood_graph& graph, const std::vector<std::uint32_t>& order,
                                                std::vector<std::size_t>& first) {
-  const std::size_t n = graph.number_of_vertices();
-  constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> rank(n, unset), level(n, 0);
-  for (std::size_t i = 0; i != order.size(); ++i) rank[order[i]] = std::uint32_t(i);
+  // In the order's sequence the earlier neighbors are those with a level already; every other vertex (a
+  // seed, one not reached, one later in the order) has level 0 so far, and 0 + 1 never raises l.
+  std::vector<std::uint32_t> level(graph.number_of_vertices(), 0);
   std::uint32_t levels = 0;
   for (const std::uint32_t v : order) {
     std::uint32_t l = 1;
-    for (const std::uint32_t w : graph.neighbors(v))
-      if (rank[w] < rank[v]) l = std::max(l, level[w] + 1);  // seeds and unreached: rank unset
+    for (const std::uint32_t w : graph.neighbors(v)) l = std::max(l, level[w] + 1);
     level[v] = l;
     levels = std::max(levels, l);
   }
