@@ -107,11 +107,12 @@ inline Measure measure(int repeats, const std::function<void()>& f) {
 using Json = dirfield_programs::Json;
 
 /// CGAL's plain k-nearest query for every point (a Kd_tree over the points, queries in input order, one
-/// thread): the cost unit that stays comparable across machines.
+/// thread): the cost unit that stays comparable across machines. The median of three runs: one run alone
+/// varies by several percent from one to the next.
 inline double plain_knn_seconds(const std::vector<Point>& points, unsigned k) {
   using Traits = CGAL::Search_traits_3<dirfield::internal::Work_kernel>;
   using Knn = CGAL::Orthogonal_k_neighbor_search<Traits>;
-  return measure(1, [&] {
+  return measure(3, [&] {
            typename Knn::Tree tree(points.begin(), points.end());
            tree.build();
            double checksum = 0;

@@ -299,11 +299,23 @@ TEST_CASE("field: the parts seeded at random split exactly where the normals dis
   }
   const dirfield::Direction_field field(normals, 1);
   using dirfield::internal::agreeing_components;
-  // Every edge counted: the graph's own components, numbered the same way.
+  // Every edge counted: the components a breadth-first search finds, numbered by their first vertex.
   const dirfield::Graph_components all = agreeing_components<CGAL::Parallel_tag>(graph, field, -1);
-  const dirfield::Graph_components bfs = graph.connected_components();
-  CHECK(all.component_of == bfs.component_of);
-  CHECK(all.size == bfs.size);
+  const std::uint32_t none = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> bfs(graph.number_of_vertices(), none);
+  std::uint32_t parts = 0;
+  for (Vertex seed = 0; seed != graph.number_of_vertices(); ++seed) {
+    if (bfs[seed] != none) continue;
+    std::vector<Vertex> queue{seed};
+    bfs[seed] = parts;
+    for (std::size_t head = 0; head != queue.size(); ++head)
+      for (const Vertex w : graph.neighbors(queue[head]))
+        if (bfs[w] == none) bfs[w] = parts, queue.push_back(w);
+    ++parts;
+  }
+  CHECK(all.component_of == bfs);
+  CHECK(all.count() == parts);
+  CHECK(graph.connected_components().component_of == bfs);
   const dirfield::Graph_components split = agreeing_components<CGAL::Parallel_tag>(graph, field, 0.5);
   REQUIRE(split.count() == 2);
   CHECK(split.component_of[0] == 0);

@@ -16,6 +16,7 @@
 
 #include <dirfield/errors.h>
 #include <dirfield/internal/search/Cell_grid.h>
+#include <dirfield/internal/search/graph_components.h>
 #include <dirfield/internal/search/Neighbor_lists.h>
 #include <dirfield/internal/search/Point_tree.h>
 #include <dirfield/internal/kernel.h>
@@ -123,26 +124,12 @@ class Neighborhood_graph {
   /// \returns the mean number of neighbors per vertex (0 for an empty graph)
   double mean_degree() const { return points_.empty() ? 0. : double(lists_.edges()) / double(points_.size()); }
 
-  /// Connected components by breadth-first search; deterministic (numbered in vertex order).
+  /// Connected components, numbered by their first vertex (in vertex order); the same at any thread count.
   /// \returns each vertex's component and each component's size
   Graph_components connected_components() const {
-    const Vertex none = std::numeric_limits<Vertex>::max();
     Graph_components c;
-    c.component_of.assign(points_.size(), none);
-    std::vector<Vertex> queue;
-    for (Vertex seed = 0; seed != Vertex(points_.size()); ++seed) {
-      if (c.component_of[seed] != none) continue;
-      const auto id = std::uint32_t(c.size.size());
-      queue.assign(1, seed);
-      c.component_of[seed] = id;
-      for (std::size_t head = 0; head != queue.size(); ++head)
-        for (Vertex w : neighbors(queue[head]))
-          if (c.component_of[w] == none) {
-            c.component_of[w] = id;
-            queue.push_back(w);
-          }
-      c.size.push_back(queue.size());
-    }
+    internal::components_over<CGAL::Parallel_if_available_tag>(
+        *this, [](Vertex, Vertex, std::size_t) { return true; }, c.component_of, c.size);
     return c;
   }
 

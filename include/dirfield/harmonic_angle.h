@@ -281,7 +281,7 @@ Harmonic_angle solve_angle(const Neighborhood_graph& graph, const Direction_fiel
   const Discontinuity &source = discontinuities[source_first ? 0 : 1], &sink = discontinuities[source_first ? 1 : 0];
   const double min_cos = normal_agreement_cos(np);
 
-  const std::vector<std::uint32_t> component = positive_components(graph, weight);
+  const std::vector<std::uint32_t> component = positive_components<ConcurrencyTag>(graph, weight);
   const std::uint32_t joined = joining_component(graph, component, source, sink);
   const Vertex start = nearest_in(graph, component, joined, source.center);
   const Vertex end = nearest_in(graph, component, joined, sink.center);

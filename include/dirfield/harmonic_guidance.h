@@ -9,11 +9,12 @@
 // In a limb far from every source and sink (a leg, an arm, an ear) u is exponentially flat: its variation
 // across the limb's tip falls below a double's resolution of u itself, the solve's rounding becomes its
 // gradient, and singularities appear where the continuous gradient has none. The solution is therefore
-// refined in double-double arithmetic (internal/solvers/Double_double.h): the residual is computed in 32 digits and
-// the correction solved with the same factorization until it no longer changes any point's differences to
-// its neighbors (by a millionth of them: the gradient's direction to a microradian), and the gradient is
-// taken from differences of those values. Where u is not flat that is one round. A harmonic function on a sphere with one source and one sink (an
-// annulus) has no critical point at all, so what the rounding hid is all there is.
+// refined in double-double arithmetic (internal/solvers/Double_double.h): the residual is computed in 32
+// digits and the correction solved with the same factorization until it no longer changes any point's
+// differences to its neighbors (by a millionth of them: the gradient's direction to a microradian), and the
+// gradient is taken from differences of those values. Where u is not flat that is one round. A harmonic
+// function on a sphere with one source and one sink (an annulus) has no critical point at all, so what the
+// rounding hid is all there is.
 //
 // Inside a discontinuity u is not constant but continues as the logarithm of the distance to the center,
 // u = u_rim + (flux / 2 pi) log(distance / radius), the flux through the rim measured from the previous solve
@@ -31,8 +32,8 @@
 // Solver (named parameter `harmonic_solver`): Eigen's sparse Cholesky (SimplicialLDLT) up to 200,000 free
 // points; above, where the factor's fill makes it slower and larger than an iterative solve, conjugate
 // gradients preconditioned by smoothed-aggregation multigrid (internal/solvers/Laplace_multigrid.h,
-// tolerance 1e-10 per solve, the double-double refinement on top), also where the factorization fails
-// (`Harmonic_guidance::direct` then says false).
+// to a residual of 1e-10, 1e-6 for the solves that only measure a flux or a double-double correction),
+// also where the factorization fails (`Harmonic_guidance::direct` then says false).
 // Components of the Laplacian with no source and no sink get u = 0.5 and no direction (the result counts them);
 // at least one source and one sink are required.
 //
@@ -193,11 +194,12 @@ class Laplace_solver {
 
   bool direct() const { return direct_; }
 
-  /// The solution of `rhs`; conjugate gradients start from `guess` and stop at a residual of 1e-10 of |rhs|.
-  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess) {
+  /// The solution of `rhs`; conjugate gradients start from `guess` and stop at a residual of `tolerance`
+  /// times |rhs| (a factorization solves exactly).
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess, double tolerance = 1e-10) {
     if (direct_) return cholesky_.solve(rhs);
     Eigen::VectorXd x = guess;
-    iterations += multigrid_->solve(rhs, x, 1e-10, 2000);
+    iterations += multigrid_->solve(rhs, x, tolerance, 2000);
     return x;
   }
 
@@ -300,7 +302,9 @@ bool locally_negligible(const Neighborhood_graph& graph, const Laplace_system& s
   return std::all_of(negligible.begin(), negligible.end(), [](std::uint8_t x) { return x != 0; });
 }
 
-/// A correction that turns no gradient by more than this many radians ends the refinement.
+/// A correction that turns no gradient by more than this many radians ends the refinement. It is also the
+/// relative residual each correction is solved to: the correction needs no more accuracy than the test that
+/// ends the rounds, and each round still gains six digits (far into a limb the rounds go on).
 constexpr double negligible_turn = 1e-6;
 
 /// Refines the free values of `u` (a solution of `system` in double precision) by corrections solved with
@@ -316,7 +320,7 @@ double refine_in_double_double(const Neighborhood_graph& graph, const Large_vect
   double previous = std::numeric_limits<double>::infinity();
   for (int round = 0; round != 8; ++round) {
     const Eigen::VectorXd residual = double_double_residual<ConcurrencyTag>(graph, weight, system, u, jump);
-    const Eigen::VectorXd correction = solver.solve(residual, zero);
+    const Eigen::VectorXd correction = solver.solve(residual, zero, negligible_turn);
     const double change = correction.lpNorm<Eigen::Infinity>();
     if (!(change < 0.5 * previous)) return residual.norm();  // no longer converging (or not finite): keep u
     const bool last = locally_negligible<ConcurrencyTag>(graph, system, u, correction, jump, negligible_turn);
@@ -347,10 +351,10 @@ Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction
       const auto v = Vertex(i);
       if (system.row[v] < 0) continue;
       const Frame frame(field.normal(v));
-      bool closed;
-      if (store && store->kept(v)) store->umbrella(graph, frame, v, kept);
-      const std::vector<Umbrella_triangle>& umbrella =
-          store && store->kept(v) ? kept : builder.build(graph, field, v, closed);
+      const bool stored = store && store->kept(v);
+      bool closed;  // (the builder's report; not needed here)
+      if (stored) store->umbrella(graph, frame, v, kept);
+      const std::vector<Umbrella_triangle>& umbrella = stored ? kept : builder.build(graph, field, v, closed);
       Planar sum;
       double total = 0;
       for (const Umbrella_triangle& t : umbrella) {
@@ -384,6 +388,9 @@ Vector_array potential_gradient(const Neighborhood_graph& graph, const Direction
   return direction;
 }
 
+/// The relative residual of the potential's solves that only measure the flux through the rims.
+constexpr double flux_tolerance = 1e-6;
+
 /// The potential's solution in double-double with the system it solves (the free points' rows).
 struct Harmonic_solution {
   Laplace_system system;
@@ -409,7 +416,7 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
   result.boundary_points = boundary.sources + boundary.sinks;
 
   // Components of the Laplacian (edges of positive weight) with no boundary point keep u = 0.5.
-  const std::vector<std::uint32_t> component = positive_components(graph, weight);
+  const std::vector<std::uint32_t> component = positive_components<ConcurrencyTag>(graph, weight);
   std::vector<std::uint8_t> has_boundary(n, 0), solved(n, 0);
   for (Vertex v = 0; v != n; ++v) has_boundary[component[v]] |= boundary.is_fixed(v);
   const std::uint32_t components = n == 0 ? 0 : *std::max_element(component.begin(), component.end()) + 1;
@@ -426,11 +433,13 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
     Laplace_solver<ConcurrencyTag>& solver = *owned;
     result.direct = solver.direct();
     Eigen::VectorXd free = Eigen::VectorXd::Zero(Eigen::Index(system.unknowns));
-    free = solver.solve(boundary_terms(graph, weight, system, boundary), free);
     // The logarithm inside the discontinuities, then the free points again: the flux settles in two rounds.
+    // The solves before the last only measure the flux, which a round still moves by far more than the
+    // millionth those solves leave in it: they stop at flux_tolerance.
+    free = solver.solve(boundary_terms(graph, weight, system, boundary), free, flux_tolerance);
     for (int round = 0; round != 2; ++round) {
       continue_logarithmically(graph, weight, system, discontinuities, free, boundary);
-      free = solver.solve(boundary_terms(graph, weight, system, boundary), free);
+      free = solver.solve(boundary_terms(graph, weight, system, boundary), free, round == 0 ? flux_tolerance : 1e-10);
     }
     for (Vertex v = 0; v != n; ++v)
       if (system.row[v] >= 0) u[v] = free[system.row[v]];
@@ -473,8 +482,8 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
 ///   \cgalParamNEnd
 ///   \cgalParamNBegin{harmonic_solver}
 ///     \cgalParamDescription{how the Laplace system is solved: sparse Cholesky, conjugate gradients
-///       preconditioned by smoothed-aggregation multigrid (tolerance 1e-10, at most 2,000 iterations per
-///       solve), or the first up to 200,000 unknowns and the second above; conjugate gradients also where the
+///       preconditioned by smoothed-aggregation multigrid (to a residual of 1e-10, at most 2,000 iterations
+///       per solve), or the first up to 200,000 unknowns and the second above; conjugate gradients also where the
 ///       factorization fails}
 ///     \cgalParamType{`Harmonic_solver`}
 ///     \cgalParamDefault{`Harmonic_solver::automatic`}

@@ -22,7 +22,6 @@
 #include <dirfield/Guide.h>
 #include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/field/Edge_weights.h>
-#include <dirfield/internal/field/agreeing_components.h>
 #include <dirfield/parameters.h>
 
 #include <cstdint>
@@ -41,6 +40,22 @@ struct Initialization_result {
   std::size_t random_seeds = 0;                     ///< components seeded at a random vertex
   std::vector<Neighborhood_graph::Vertex> seeds;    ///< every directed vertex, in vertex order
 };
+
+namespace internal {
+
+/// Components of the graph restricted to edges whose normals agree (cos at least `min_normal_cos`),
+/// numbered by their first vertex.
+template <class ConcurrencyTag>
+Graph_components agreeing_components(const Neighborhood_graph& graph, const Direction_field& field, double min_normal_cos) {
+  const auto agree = [&](Neighborhood_graph::Vertex u, Neighborhood_graph::Vertex w, std::size_t) {
+    return field.normal(u) * field.normal(w) >= min_normal_cos;
+  };
+  Graph_components c;
+  components_over<ConcurrencyTag>(graph, agree, c.component_of, c.size);
+  return c;
+}
+
+}  // namespace internal
 
 /// Gives `field` the directions the wavefront grows from, in this order: the points inside the
 /// `discontinuities` (constrained unless the discontinuity is free), the user's directions (`direction_map`;

@@ -79,7 +79,7 @@ inline Vector bring(const Vector& d, const Vector& from, const Vector& to, bool 
 }
 
 /// A unit vector in the plane normal to n, or zero if v has no tangential part.
-inline Vector tangent_unit(const Vector& v, const Vector& n) {
+DIRFIELD_HOT_INLINE Vector tangent_unit(const Vector& v, const Vector& n) {
   const Vector t = project(v, n);
   const double l2 = t.squared_length();
   return l2 > 1e-24 ? t / std::sqrt(l2) : Vector(0, 0, 0);

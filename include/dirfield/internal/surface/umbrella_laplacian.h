@@ -25,28 +25,21 @@
 namespace dirfield {
 namespace internal {
 
-/// The components of the graph's edges of positive weight (CSR order): a label per vertex, in 0, 1, ...
-inline std::vector<std::uint32_t> positive_components(const Neighborhood_graph& graph, const Large_vector<double>& weight) {
-  using Vertex = Neighborhood_graph::Vertex;
-  constexpr std::uint32_t unset = std::numeric_limits<std::uint32_t>::max();
-  std::vector<std::uint32_t> label(graph.number_of_vertices(), unset);
-  std::vector<Vertex> queue;
-  std::uint32_t next = 0;
-  for (Vertex seed = 0; seed != label.size(); ++seed) {
-    if (label[seed] != unset) continue;
-    queue.assign(1, seed);
-    label[seed] = next;
-    for (std::size_t head = 0; head != queue.size(); ++head) {
-      std::size_t e = graph.first_edge(queue[head]);
-      for (const Vertex w : graph.neighbors(queue[head]))
-        if (weight[e++] > 0 && label[w] == unset) {
-          label[w] = next;
-          queue.push_back(w);
-        }
-    }
-    ++next;
-  }
+/// The components of the graph's edges of positive weight (CSR order, symmetric): a label per vertex, in
+/// 0, 1, ..., numbered by their first vertex.
+template <class ConcurrencyTag>
+std::vector<std::uint32_t> positive_components(const Neighborhood_graph& graph, const Large_vector<double>& weight) {
+  const auto positive = [&](Neighborhood_graph::Vertex, Neighborhood_graph::Vertex, std::size_t e) { return weight[e] > 0; };
+  std::vector<std::uint32_t> label;
+  std::vector<std::size_t> size;
+  components_over<ConcurrencyTag>(graph, positive, label, size);
   return label;
+}
+
+/// The position of w in v's neighbor list (the lists are sorted). \pre w is a neighbor of v
+inline std::size_t neighbor_position(const Neighborhood_graph& graph, Neighborhood_graph::Vertex v, Neighborhood_graph::Vertex w) {
+  const auto list = graph.neighbors(v);
+  return std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
 }
 
 /// The largest cotangent an umbrella angle contributes (that of about half a degree).
@@ -85,11 +78,9 @@ class Umbrella_store {
     std::vector<std::uint32_t> count;                   // per vertex of the block; 0xFFFFFFFF: not kept
     std::vector<std::array<std::uint16_t, 2>> corners;  // the block's triangles, in vertex order
     void add(const Neighborhood_graph& graph, Vertex v, const std::vector<Umbrella_triangle>& umbrella) {
-      const auto list = graph.neighbors(v);
-      const auto position = [&](Vertex w) { return std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin()); };
       const std::size_t before = corners.size();
       for (const Umbrella_triangle& t : umbrella) {
-        const std::size_t a = position(t.a), b = position(t.b);
+        const std::size_t a = neighbor_position(graph, v, t.a), b = neighbor_position(graph, v, t.b);
         if (a > 0xFFFF || b > 0xFFFF) {
           corners.resize(before);
           count.push_back(0xFFFFFFFF);
@@ -138,10 +129,7 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
   Large_vector<double> weight(graph.number_of_edges(), 0.);
   std::vector<std::uint8_t> open(n, 0);
   if (area) area->assign(n, 0.);
-  auto edge = [&](Vertex v, Vertex w) {  // the index of edge (v, w): neighbor lists are sorted
-    const auto list = graph.neighbors(v);
-    return graph.first_edge(v) + std::size_t(std::lower_bound(list.begin(), list.end(), w) - list.begin());
-  };
+  auto edge = [&](Vertex v, Vertex w) { return graph.first_edge(v) + neighbor_position(graph, v, w); };
   std::vector<Umbrella_store::Recorder> recorders(store ? (n + 1023) / 1024 : 0);
   for_each_block<ConcurrencyTag>(n, 1024, [&](std::size_t block, std::size_t begin, std::size_t end) {
     Umbrella_builder builder(min_cos);
@@ -192,7 +180,7 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
   // umbrellas, and the smaller weights would cut a cluster off the rest (or a point that almost coincides
   // with another off everything). Every edge between two such pieces takes the mean of its two ends'
   // weights instead, so the Laplacian is as connected as the umbrellas are.
-  const std::vector<std::uint32_t> piece = positive_components(graph, weight);
+  const std::vector<std::uint32_t> piece = positive_components<ConcurrencyTag>(graph, weight);
   for (const std::vector<Bridge>& block : bridges)
     for (const Bridge& bridge : block)
       if (piece[bridge.v] != piece[bridge.w])
@@ -201,7 +189,7 @@ Large_vector<double> umbrella_weights(const Neighborhood_graph& graph, const Dir
   // by rings, duplicates) joins its neighbors whose normals agree by a fixed weight, small against the
   // cotangent weights of a regular umbrella (about 0.5 to 1).
   if (n == 0) return weight;
-  const std::vector<std::uint32_t> still = positive_components(graph, weight);
+  const std::vector<std::uint32_t> still = positive_components<ConcurrencyTag>(graph, weight);
   std::vector<std::size_t> piece_size(n, 0);
   for (const auto p : still) ++piece_size[p];
   const std::size_t largest = *std::max_element(piece_size.begin(), piece_size.end());

@@ -1,5 +1,6 @@
-// Internal: the components of the graph over the edges whose normals agree, the parts the wavefront can
-// reach from one seed (initialize_directions gives every part without a direction a random one).
+// Internal: connected components of a symmetric graph over the edges a predicate accepts: the graph's own
+// (`Neighborhood_graph::connected_components`) and those over neighbors whose normals agree, the parts the
+// wavefront can reach from one seed (`initialize_directions` seeds every part without a direction).
 //
 // A union-find in parallel: each block of vertices unites its edges (u, w), w > u (the graph is symmetric),
 // by compare-and-swap, always hanging the larger root under the smaller one. So every root is its
@@ -7,16 +8,16 @@
 // of their roots gives the same result at any thread count.
 //
 // SPDX-License-Identifier: GPL-3.0-or-later
-#ifndef DIRFIELD_INTERNAL_FIELD_AGREEING_COMPONENTS_H
-#define DIRFIELD_INTERNAL_FIELD_AGREEING_COMPONENTS_H
+#ifndef DIRFIELD_INTERNAL_SEARCH_GRAPH_COMPONENTS_H
+#define DIRFIELD_INTERNAL_SEARCH_GRAPH_COMPONENTS_H
 
-#include <dirfield/Direction_field.h>
-#include <dirfield/Neighborhood_graph.h>
 #include <dirfield/internal/parallel.h>
 
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <utility>
+#include <vector>
 
 namespace dirfield {
 namespace internal {
@@ -57,34 +58,38 @@ class Min_root_forest {
   std::unique_ptr<std::atomic<std::uint32_t>[]> parent_;
 };
 
-/// Components of the graph restricted to edges whose normals agree (cos at least `min_normal_cos`),
-/// numbered by their first vertex.
-template <class ConcurrencyTag>
-Graph_components agreeing_components(const Neighborhood_graph& graph, const Direction_field& field, double min_normal_cos) {
-  using Vertex = Neighborhood_graph::Vertex;
+/// The components of `graph` (symmetric: w lists v if v lists w) over the edges (u, w) with `counts(u, w, e)`,
+/// e the edge's index in CSR order (a symmetric test: it is asked from the smaller end only), numbered by
+/// their first vertex: each vertex's component into `component_of`, each component's size into `size`.
+template <class ConcurrencyTag, class Graph, class Counts>
+void components_over(const Graph& graph, const Counts& counts, std::vector<std::uint32_t>& component_of,
+                     std::vector<std::size_t>& size) {
   const std::size_t n = graph.number_of_vertices();
   Min_root_forest forest(n);
   for_each_block<ConcurrencyTag>(n, 4096, [&](std::size_t, std::size_t begin, std::size_t end) {
-    for (std::size_t u = begin; u != end; ++u)
-      for (const Vertex w : graph.neighbors(Vertex(u)))
-        if (w > u && field.normal(Vertex(u)) * field.normal(w) >= min_normal_cos) forest.unite(Vertex(u), w);
-  });
-  Graph_components c;
-  c.component_of.resize(n);
-  for (Vertex v = 0; v != n; ++v) {
-    const Vertex root = forest.find(v);  // v itself or a smaller vertex, numbered already
-    if (root == v) {
-      c.component_of[v] = std::uint32_t(c.size.size());
-      c.size.push_back(0);
-    } else {
-      c.component_of[v] = c.component_of[root];
+    for (std::size_t u = begin; u != end; ++u) {
+      std::size_t e = graph.first_edge(std::uint32_t(u));
+      for (const auto w : graph.neighbors(std::uint32_t(u))) {
+        if (w > u && counts(std::uint32_t(u), w, e)) forest.unite(std::uint32_t(u), w);
+        ++e;
+      }
     }
-    ++c.size[c.component_of[v]];
+  });
+  component_of.resize(n);
+  size.clear();
+  for (std::uint32_t v = 0; v != n; ++v) {
+    const std::uint32_t root = forest.find(v);  // v itself or a smaller vertex, numbered already
+    if (root == v) {
+      component_of[v] = std::uint32_t(size.size());
+      size.push_back(0);
+    } else {
+      component_of[v] = component_of[root];
+    }
+    ++size[component_of[v]];
   }
-  return c;
 }
 
 }  // namespace internal
 }  // namespace dirfield
 
-#endif  // DIRFIELD_INTERNAL_FIELD_AGREEING_COMPONENTS_H
+#endif  // DIRFIELD_INTERNAL_SEARCH_GRAPH_COMPONENTS_H
