@@ -139,33 +139,42 @@ inline Laplace_system laplace_unknowns(const Harmonic_boundary& boundary, const 
   return system;
 }
 
-/// The lower triangle of L_ff over `system`'s unknowns, into `system.matrix`.
+/// The lower triangle of L_ff over `system`'s unknowns, into `system.matrix`, filled by columns: column c
+/// (the unknown of a point v) holds v's diagonal, then -w_vw for its neighbors w of nonzero weight with a
+/// later unknown (the weights are symmetric, and the lists sorted: the rows ascend).
 inline void laplace_matrix(const Neighborhood_graph& graph, const Large_vector<double>& weight, Laplace_system& system) {
   using Vertex = Neighborhood_graph::Vertex;
+  using Index = Eigen::SparseMatrix<double>::StorageIndex;
   const std::size_t n = graph.number_of_vertices();
-  // The lower triangle's entries: the edges of nonzero weight between unknowns (most weights are zero: an
-  // umbrella holds a few of the graph's neighbors), counted first so that the list takes no more room.
-  const auto lower_entries = [&](auto&& entry) {
-    for (Vertex v = 0; v != n; ++v) {
-      const std::int64_t r = system.row[v];
-      if (r < 0) continue;
-      double diagonal = 0;
-      std::size_t e = graph.first_edge(v);
-      for (const Vertex w : graph.neighbors(v)) {
-        const double wvw = weight[e++];
-        diagonal += wvw;
-        if (wvw != 0 && system.row[w] >= 0 && system.row[w] < r) entry(r, system.row[w], -wvw);
+  std::vector<Index> start(1, 0);
+  start.reserve(system.unknowns + 1);
+  for (Vertex v = 0; v != n; ++v) {  // (most weights are zero: an umbrella holds a few of the neighbors)
+    if (system.row[v] < 0) continue;
+    std::size_t e = graph.first_edge(v), count = 1;
+    for (const Vertex w : graph.neighbors(v)) count += weight[e++] != 0 && system.row[w] > system.row[v];
+    start.push_back(start.back() + Index(count));
+  }
+  Eigen::SparseMatrix<double>& m = system.matrix;
+  m.resize(Eigen::Index(system.unknowns), Eigen::Index(system.unknowns));
+  m.resizeNonZeros(Eigen::Index(start.back()));
+  std::copy(start.begin(), start.end(), m.outerIndexPtr());
+  Index k = 0;
+  for (Vertex v = 0; v != n; ++v) {
+    const std::int64_t c = system.row[v];
+    if (c < 0) continue;
+    const Index diagonal = k++;
+    m.innerIndexPtr()[diagonal] = Index(c);
+    m.valuePtr()[diagonal] = 0;
+    std::size_t e = graph.first_edge(v);
+    for (const Vertex w : graph.neighbors(v)) {
+      const double wvw = weight[e++];
+      m.valuePtr()[diagonal] += wvw;
+      if (wvw != 0 && system.row[w] > c) {
+        m.innerIndexPtr()[k] = Index(system.row[w]);
+        m.valuePtr()[k++] = -wvw;
       }
-      entry(r, r, diagonal);
     }
-  };
-  std::size_t count = 0;
-  lower_entries([&](std::int64_t, std::int64_t, double) { ++count; });
-  std::vector<Eigen::Triplet<double>> entries;
-  entries.reserve(count);
-  lower_entries([&](std::int64_t r, std::int64_t c, double value) { entries.emplace_back(r, c, value); });
-  system.matrix.resize(Eigen::Index(system.unknowns), Eigen::Index(system.unknowns));
-  system.matrix.setFromTriplets(entries.begin(), entries.end());
+  }
 }
 
 inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Large_vector<double>& weight,

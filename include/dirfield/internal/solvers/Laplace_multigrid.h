@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -154,6 +155,40 @@ inline Row_matrix smoothed_interpolation(const Row_matrix& a, const Eigen::Vecto
   return Eigen::Map<const Row_matrix>(a.rows(), count, entries, start.data(), column.data(), value.data());
 }
 
+/// The whole symmetric matrix, by rows, from its lower triangle by columns (compressed, each column's rows
+/// ascending): row r is the lower triangle's row r left of the diagonal, then its column r.
+inline Row_matrix symmetric_rows(const Eigen::SparseMatrix<double>& lower) {
+  const Eigen::Index n = lower.cols();
+  const auto* column_start = lower.outerIndexPtr();
+  const auto* row_of = lower.innerIndexPtr();
+  const double* value = lower.valuePtr();
+  std::vector<Eigen::Index> start(std::size_t(n) + 1, 0);
+  for (Eigen::Index c = 0; c != n; ++c) {
+    start[std::size_t(c) + 1] += column_start[c + 1] - column_start[c];
+    for (auto k = column_start[c]; k != column_start[c + 1]; ++k)
+      if (row_of[k] != c) ++start[std::size_t(row_of[k]) + 1];
+  }
+  for (std::size_t r = 0; r != std::size_t(n); ++r) start[r + 1] += start[r];
+  Row_matrix full(n, n);
+  full.resizeNonZeros(start.back());
+  std::vector<Eigen::Index> fill(start.begin(), start.end() - 1);
+  auto* column = full.innerIndexPtr();
+  double* entry = full.valuePtr();
+  for (Eigen::Index c = 0; c != n; ++c)  // columns in order: each row's part left of the diagonal ascends
+    for (auto k = column_start[c]; k != column_start[c + 1]; ++k)
+      if (row_of[k] != c) {
+        column[fill[std::size_t(row_of[k])]] = Row_matrix::StorageIndex(c);
+        entry[fill[std::size_t(row_of[k])]++] = value[k];
+      }
+  for (Eigen::Index r = 0; r != n; ++r)
+    for (auto k = column_start[r]; k != column_start[r + 1]; ++k) {
+      column[fill[std::size_t(r)]] = row_of[k];
+      entry[fill[std::size_t(r)]++] = value[k];
+    }
+  for (std::size_t r = 0; r != start.size(); ++r) full.outerIndexPtr()[r] = Row_matrix::StorageIndex(start[r]);
+  return full;
+}
+
 /// Conjugate gradients preconditioned by the V-cycle, for one symmetric M-matrix.
 template <class ConcurrencyTag>
 class Laplace_multigrid {
@@ -162,7 +197,7 @@ class Laplace_multigrid {
   /// it empties once it has its own copy.
   explicit Laplace_multigrid(Eigen::SparseMatrix<double>&& lower, std::size_t coarsest_rows = 2000) {
     levels_.emplace_back();
-    levels_[0].a = Row_matrix(lower.selfadjointView<Eigen::Lower>());
+    levels_[0].a = symmetric_rows(lower);
     lower = Eigen::SparseMatrix<double>();
     while (true) {
       Level& fine = levels_.back();
@@ -275,7 +310,7 @@ class Laplace_multigrid {
     smooth(level, false);
   }
 
-  std::vector<Level> levels_;
+  std::deque<Level> levels_;  // (a deque: adding a level moves none of the others' matrices)
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> coarsest_;
 };
 
