@@ -184,6 +184,9 @@ inline Laplace_system laplace_system(const Neighborhood_graph& graph, const Larg
   return system;
 }
 
+/// The relative residual a Laplace solve by conjugate gradients stops at, unless its caller needs fewer digits.
+constexpr double solve_tolerance = 1e-10;
+
 /// The sparse Cholesky factorization of a Laplace system, or conjugate gradients preconditioned by algebraic
 /// multigrid.
 template <class ConcurrencyTag>
@@ -205,7 +208,7 @@ class Laplace_solver {
 
   /// The solution of `rhs`; conjugate gradients start from `guess` and stop at a residual of `tolerance`
   /// times |rhs| (a factorization solves exactly).
-  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess, double tolerance = 1e-10) {
+  Eigen::VectorXd solve(const Eigen::VectorXd& rhs, const Eigen::VectorXd& guess, double tolerance = solve_tolerance) {
     if (direct_) return cholesky_.solve(rhs);
     Eigen::VectorXd x = guess;
     iterations += multigrid_->solve(rhs, x, tolerance, 2000);
@@ -448,7 +451,7 @@ Harmonic_solution solve_potential(const Neighborhood_graph& graph, const Large_v
     free = solver.solve(boundary_terms(graph, weight, system, boundary), free, flux_tolerance);
     for (int round = 0; round != 2; ++round) {
       continue_logarithmically(graph, weight, system, discontinuities, free, boundary);
-      free = solver.solve(boundary_terms(graph, weight, system, boundary), free, round == 0 ? flux_tolerance : 1e-10);
+      free = solver.solve(boundary_terms(graph, weight, system, boundary), free, round == 0 ? flux_tolerance : solve_tolerance);
     }
     for (Vertex v = 0; v != n; ++v)
       if (system.row[v] >= 0) u[v] = free[system.row[v]];

@@ -1,6 +1,7 @@
 // Internal: connected components of a symmetric graph over the edges a predicate accepts: the graph's own
-// (`Neighborhood_graph::connected_components`) and those over neighbors whose normals agree, the parts the
-// wavefront can reach from one seed (`initialize_directions` seeds every part without a direction).
+// (`Neighborhood_graph::connected_components`), those over neighbors whose normals agree, the parts the
+// wavefront can reach from one seed (`initialize_directions` seeds every part without a direction), and the
+// pieces of the umbrella Laplacian (`positive_components`).
 //
 // A union-find in parallel: each block of vertices unites its edges (u, w), w > u (the graph is symmetric),
 // by compare-and-swap, always hanging the larger root under the smaller one. So every root is its
